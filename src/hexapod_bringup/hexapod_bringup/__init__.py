@@ -1,0 +1,1 @@
+"""Experiment orchestration, recording, replay and reports for the hexapod graph."""

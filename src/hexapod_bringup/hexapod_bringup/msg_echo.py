@@ -1,0 +1,54 @@
+"""Echo node: republishes raw CDR from one topic on another, without deserialising.
+
+Parameters: ``type`` (e.g. ``hexapod_msgs/msg/LegTarget``), ``input``, ``output`` topics.
+Used to check interfaces across processes and as the trivial command source of benchmarks.
+"""
+import importlib
+
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+
+
+def import_message(type_name: str) -> type:
+    """Return the message class for 'pkg/msg/Name' (or 'pkg/Name')."""
+    parts = type_name.split('/')
+    if len(parts) == 2:
+        parts = [parts[0], 'msg', parts[1]]
+    if len(parts) != 3 or not all(parts):
+        raise ValueError(f'bad message type name {type_name!r}; expected pkg/msg/Name')
+    module = importlib.import_module(f'{parts[0]}.{parts[1]}')
+    try:
+        return getattr(module, parts[2])
+    except AttributeError:
+        raise ValueError(f'no message {parts[2]!r} in {parts[0]}.{parts[1]}') from None
+
+
+class MsgEcho(Node):
+
+    def __init__(self) -> None:
+        super().__init__('msg_echo')
+        type_name = self.declare_parameter('type', 'std_msgs/msg/String').value
+        msg_type = import_message(type_name)
+        self._pub = self.create_publisher(msg_type, self.declare_parameter('output', 'out').value,
+                                          10)
+        self.create_subscription(msg_type, self.declare_parameter('input', 'in').value,
+                                 self._pub.publish, 10, raw=True)
+
+
+def main(args=None) -> None:
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = MsgEcho()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == '__main__':
+    main()
