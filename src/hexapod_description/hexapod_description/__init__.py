@@ -1,0 +1,1 @@
+"""The hexapod of the paper as data and code: parameters, MJCF/URDF, scenes, kinematics."""
