@@ -1,0 +1,1 @@
+"""MuJoCo bridge: the robot interface over a simulation of the hexapod."""

@@ -1,0 +1,376 @@
+"""MuJoCo sim bridge node: the robot interface of docs/robot_interface.md, over a simulation.
+
+Publishes, every control tick: /clock, /joint_states, /feet/<leg>/wrench, /body/pose, /imu,
+and simulator ground truth on /sim/feet; subscribes /joint_commands. Lockstep mode advances
+one control period once commands stamped with the current tick arrived for all 18 joints (or
+after lockstep_timeout of wall time, counted); realtime mode is paced by the wall clock.
+"""
+from __future__ import annotations
+
+from collections import deque
+import math
+import time
+from typing import Dict, Optional
+
+from builtin_interfaces.msg import Time
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import Point, PoseStamped, WrenchStamped
+from hexapod_description.robot import JOINT_NAMES, LEGS
+from hexapod_msgs.msg import FeetGroundTruth
+import numpy as np
+import rclpy
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rcl_interfaces.msg import (FloatingPointRange, ParameterDescriptor,
+                                SetParametersResult)
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import Imu, JointState
+from std_srvs.srv import SetBool, Trigger
+
+from .command_filter import CommandFilter
+from .sim_core import INTERPOLATIONS, make_sim
+
+MODES = ('lockstep', 'realtime')
+
+# Sensor and command topics: reliable, keep last 10 (lockstep must lose nothing).
+SENSOR_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
+                        history=HistoryPolicy.KEEP_LAST, durability=DurabilityPolicy.VOLATILE)
+
+
+def _stamp(ns: int) -> Time:
+    return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
+
+
+def _ns(t: Time) -> int:
+    return t.sec * 1_000_000_000 + t.nanosec
+
+
+class SimBridge(Node):
+
+    def __init__(self) -> None:
+        super().__init__('sim_bridge')
+        ro = dict(read_only=True)
+
+        def declare(name, default, description, rng=None, **kw):
+            d = ParameterDescriptor(description=description, **kw)
+            if rng is not None:
+                d.floating_point_range = [FloatingPointRange(from_value=rng[0],
+                                                             to_value=rng[1])]
+            return self.declare_parameter(name, default, d).value
+
+        self.scene = declare('scene', 'flat', 'scene spec (flat, paper_blocks, rough:seed=N,'
+                             'max_height=H, slope:angle_deg=A) or path to an MJCF .xml', **ro)
+        robot_file = declare('robot_file', '', 'robot parameter YAML; empty: the packaged '
+                             'hexapod_description robot.yaml', **ro)
+        physics_dt = declare('physics_dt', 0.001, 'MuJoCo time step (s)', **ro)
+        rate = declare('control_rate', 20.0, 'control ticks per second (Hz); 1/rate must be a '
+                       'multiple of physics_dt', **ro)
+        self.mode = declare('mode', 'lockstep', 'lockstep or realtime', **ro)
+        interpolation = declare('command_interpolation', 'hold', 'hold: a target applies for '
+                                'the whole tick; linear: ramps from the previous target', **ro)
+        self.lockstep_timeout = declare('lockstep_timeout', 1.0, 'wall seconds to wait for a '
+                                        "tick's commands before advancing anyway (counted)",
+                                        (1e-3, 3600.0))
+        self.command_timeout = declare('command_timeout', 0.5, 'realtime watchdog: wall '
+                                       'seconds without a command before holding posture',
+                                       (1e-3, 3600.0))
+        self.paused = declare('start_paused', False, 'start paused; resume with /sim/pause '
+                              '(data: false)', **ro)
+        self.max_sim_time = declare('max_sim_time', 0.0, 'exit cleanly after this much sim '
+                                    'time (s); 0 runs until shut down', (0.0, 1e9))
+        self.wait_for_subscribers = declare(
+            'wait_for_subscribers', 1, 'lockstep: publish the first tick only once /joint_states '
+            'has this many matched subscriptions (sensors sent before would be lost)', **ro)
+        self.ground_truth = declare('publish_ground_truth', True, 'publish /sim/feet', **ro)
+        self.stats_period = declare('stats_period', 1.0, 'wall seconds between /diagnostics '
+                                    'messages', (0.05, 3600.0), **ro)
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+
+        for value, name in ((physics_dt, 'physics_dt'), (rate, 'control_rate')):
+            if not (isinstance(value, float) and math.isfinite(value) and value > 0):
+                raise ValueError(f'parameter {name} must be a finite number > 0, got {value}')
+        if self.mode not in MODES:
+            raise ValueError(f'parameter mode must be one of {MODES}, got {self.mode!r}')
+        if interpolation not in INTERPOLATIONS:
+            raise ValueError(f'parameter command_interpolation must be one of '
+                             f'{INTERPOLATIONS}, got {interpolation!r}')
+        self.sim = make_sim(self.scene, 1.0 / rate, interpolation, physics_dt,
+                            robot_file or None)
+        self.period_ns = int(round(1e9 / rate))
+        self.filter = CommandFilter(self.sim.limits)
+        self.tick = 0
+        self.pending: Dict[str, float] = {}
+        self.stats = dict(ticks=0, lockstep_timeouts=0, stale_commands=0, future_commands=0,
+                          late_ticks=0, watchdog_trips=0)
+        self._last_command_wall: Optional[float] = None
+        self._watchdog_tripped = False
+        self._wall_start = time.monotonic()
+        self._sim_start = 0.0
+        self._throttle: Dict[str, float] = {}
+        self._tick_wall: deque = deque(maxlen=100_000)   # wall time of each tick, for jitter
+
+        qos = SENSOR_QOS
+        self.pub_clock = self.create_publisher(Clock, '/clock', qos)
+        self.pub_joints = self.create_publisher(JointState, '/joint_states', qos)
+        self.pub_wrench = {leg: self.create_publisher(WrenchStamped, f'/feet/{leg}/wrench', qos)
+                           for leg in LEGS}
+        self.pub_pose = self.create_publisher(PoseStamped, '/body/pose', qos)
+        self.pub_imu = self.create_publisher(Imu, '/imu', qos)
+        self.pub_feet = self.create_publisher(FeetGroundTruth, '/sim/feet', qos)
+        self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
+        self.create_subscription(JointState, '/joint_commands', self._on_command, qos)
+        self.create_service(Trigger, '/sim/reset', self._on_reset)
+        self.create_service(SetBool, '/sim/pause', self._on_pause)
+        self._next_stats = time.monotonic() + self.stats_period
+        self.get_logger().info(
+            f'scene {self.scene}, {self.mode}, control {rate:g} Hz, physics dt {physics_dt:g} s '
+            f'({self.sim.substeps} substeps), interpolation {interpolation}'
+            + (', paused' if self.paused else ''))
+
+    # ----------------------------------------------------------------- parameters, services
+    def _on_set_parameters(self, params) -> SetParametersResult:
+        for p in params:
+            if p.name in ('lockstep_timeout', 'command_timeout', 'max_sim_time'):
+                v = p.value
+                if p.type_ not in (Parameter.Type.DOUBLE,) or not math.isfinite(v) or v < 0 or (
+                        v == 0 and p.name != 'max_sim_time'):
+                    return SetParametersResult(successful=False,
+                                               reason=f'{p.name} must be a finite number > 0')
+        for p in params:
+            if p.name == 'lockstep_timeout':
+                self.lockstep_timeout = p.value
+            elif p.name == 'command_timeout':
+                self.command_timeout = p.value
+            elif p.name == 'max_sim_time':
+                self.max_sim_time = p.value
+        return SetParametersResult(successful=True)
+
+    def _on_reset(self, request, response):
+        self.sim.reset()
+        self.pending.clear()
+        response.success, response.message = True, 'reset to the standing keyframe'
+        self.get_logger().info(response.message)
+        return response
+
+    def _on_pause(self, request, response):
+        self.paused = bool(request.data)
+        response.success, response.message = True, 'paused' if self.paused else 'running'
+        self.get_logger().info(response.message)
+        return response
+
+    # ----------------------------------------------------------------------------- commands
+    def _warn(self, key: str, text: str, period: float = 2.0) -> None:
+        now = time.monotonic()
+        if now >= self._throttle.get(key, 0.0):
+            self._throttle[key] = now + period
+            self.get_logger().warning(text)
+
+    def _on_command(self, msg: JointState) -> None:
+        if self.mode == 'lockstep':
+            stamp = _ns(msg.header.stamp)
+            current = self.tick * self.period_ns
+            if stamp < current:
+                self.stats['stale_commands'] += 1
+                self._warn('stale', f'stale command stamped {stamp * 1e-9:.3f} s at tick '
+                           f'{current * 1e-9:.3f} s (rejected; counted '
+                           f'{self.stats["stale_commands"]})')
+                return
+            if stamp > current:
+                self.stats['future_commands'] += 1
+                self._warn('future', f'command stamped {stamp * 1e-9:.3f} s ahead of tick '
+                           f'{current * 1e-9:.3f} s (rejected)')
+                return
+        res = self.filter.check(msg.name, msg.position, msg.velocity, msg.effort)
+        if not res.ok:
+            self._warn(res.reason.split(':')[0], f'rejected command: {res.reason} (counted '
+                       f'{self.filter.rejected_total})')
+            return
+        if res.clamped:
+            self._warn('clamped', f'clamped to joint limits: {", ".join(res.clamped)}')
+        self.pending.update(res.targets)
+        self._last_command_wall = time.monotonic()
+        if self._watchdog_tripped:
+            self._watchdog_tripped = False
+            self.get_logger().info('commands resumed')
+
+    # -------------------------------------------------------------------------------- ticks
+    def _apply_and_advance(self) -> None:
+        self.sim.set_targets(self.pending)
+        self.pending = {}
+        if not self.sim.advance():
+            self.get_logger().error('physics diverged; reset to the standing keyframe '
+                                    f'(count {self.sim.physics_resets})')
+        self.tick += 1
+        self.stats['ticks'] += 1
+        self._tick_wall.append(time.monotonic())
+
+    def publish_tick(self) -> None:
+        s = self.sim.snapshot()
+        stamp = _stamp(self.tick * self.period_ns)
+        self.pub_clock.publish(Clock(clock=stamp))
+        js = JointState()
+        js.header.stamp = stamp
+        js.name = list(JOINT_NAMES)
+        js.position, js.velocity, js.effort = (s.position.tolist(), s.velocity.tolist(),
+                                               s.effort.tolist())
+        self.pub_joints.publish(js)
+        for i, leg in enumerate(LEGS):
+            w = WrenchStamped()
+            w.header.stamp, w.header.frame_id = stamp, f'{leg}_foot'
+            w.wrench.force.x, w.wrench.force.y, w.wrench.force.z = s.foot_force[i].tolist()
+            w.wrench.torque.x, w.wrench.torque.y, w.wrench.torque.z = s.foot_torque[i].tolist()
+            self.pub_wrench[leg].publish(w)
+        pose = PoseStamped()
+        pose.header.stamp, pose.header.frame_id = stamp, 'world'
+        p, q = pose.pose.position, pose.pose.orientation
+        p.x, p.y, p.z = s.base_position.tolist()
+        q.w, q.x, q.y, q.z = s.base_quat.tolist()
+        self.pub_pose.publish(pose)
+        imu = Imu()
+        imu.header.stamp, imu.header.frame_id = stamp, 'base_link'
+        o = imu.orientation
+        o.w, o.x, o.y, o.z = s.imu_quat.tolist()
+        g, a = imu.angular_velocity, imu.linear_acceleration
+        g.x, g.y, g.z = s.imu_gyro.tolist()
+        a.x, a.y, a.z = s.imu_accel.tolist()
+        self.pub_imu.publish(imu)
+        if self.ground_truth:
+            f = FeetGroundTruth()
+            f.header.stamp, f.header.frame_id = stamp, 'world'
+            f.legs = list(LEGS)
+            f.positions = [Point(x=x, y=y, z=z) for x, y, z in s.foot_world.tolist()]
+            f.contact = s.foot_contact.tolist()
+            f.normal_force = s.foot_contact_force.tolist()
+            self.pub_feet.publish(f)
+
+    def real_time_factor(self) -> float:
+        wall = time.monotonic() - self._wall_start
+        return (self.sim.time - self._sim_start) / wall if wall > 0 else 0.0
+
+    def stats_items(self) -> Dict[str, str]:
+        items = {k: str(v) for k, v in self.stats.items()}
+        items.update(rejected_commands=str(self.filter.rejected_total),
+                     clamped_joints=str(self.filter.clamped),
+                     accepted_commands=str(self.filter.accepted),
+                     physics_resets=str(self.sim.physics_resets),
+                     sim_time=f'{self.sim.time:.3f}',
+                     real_time_factor=f'{self.real_time_factor():.3f}')
+        items.update({f'rejected_{k}': str(v) for k, v in self.filter.rejected.items()})
+        if len(self._tick_wall) > 2:
+            dt = np.diff(np.array(self._tick_wall)) * 1e3
+            items.update(tick_period_median_ms=f'{np.median(dt):.3f}',
+                         tick_period_p99_ms=f'{np.percentile(dt, 99):.3f}',
+                         tick_period_max_ms=f'{dt.max():.3f}')
+        return items
+
+    def publish_stats(self) -> None:
+        status = DiagnosticStatus(name='sim_bridge', hardware_id='mujoco')
+        bad = self.stats['lockstep_timeouts'] + self.filter.rejected_total + \
+            self.stats['stale_commands'] + self.stats['watchdog_trips']
+        status.level = DiagnosticStatus.WARN if bad else DiagnosticStatus.OK
+        status.message = 'counted bad input or timeouts' if bad else 'ok'
+        status.values = [KeyValue(key=k, value=v) for k, v in self.stats_items().items()]
+        arr = DiagnosticArray(status=[status])
+        arr.header.stamp = _stamp(self.tick * self.period_ns)
+        self.pub_diag.publish(arr)
+
+    def _done(self) -> bool:
+        return self.max_sim_time > 0 and self.tick * self.period_ns >= self.max_sim_time * 1e9
+
+    def _ready(self) -> bool:
+        return self.mode != 'lockstep' or (
+            self.pub_joints.get_subscription_count() >= self.wait_for_subscribers)
+
+    def run(self, executor: SingleThreadedExecutor) -> None:
+        """Main loop (lockstep or realtime) until shutdown or max_sim_time."""
+        period = self.period_ns * 1e-9
+        published = False
+        deadline = 0.0
+        while rclpy.ok(context=self.context) and not self._done():
+            now = time.monotonic()
+            if now >= self._next_stats:
+                self._next_stats = now + self.stats_period
+                self.publish_stats()
+            if self.paused or not published and not self._ready():
+                executor.spin_once(timeout_sec=0.05)
+                deadline = time.monotonic() + (self.lockstep_timeout
+                                               if self.mode == 'lockstep' else period)
+                continue
+            if not published:
+                self._wall_start, self._sim_start = time.monotonic(), self.sim.time
+                self.publish_tick()
+                published = True
+                deadline = time.monotonic() + (self.lockstep_timeout
+                                               if self.mode == 'lockstep' else period)
+                continue
+            if self.mode == 'lockstep':
+                if len(self.pending) < len(JOINT_NAMES):
+                    if now < deadline:
+                        executor.spin_once(timeout_sec=min(deadline - now, 0.1))
+                        continue
+                    self.stats['lockstep_timeouts'] += 1
+                    legs = {j.split('_')[0] for j in JOINT_NAMES}
+                    missing = sorted(leg for leg in legs if not all(
+                        f'{leg}_{s}' in self.pending for s in ('tc', 'ctr', 'fti')))
+                    self._warn('timeout', f'lockstep timeout at {self.sim.time:.3f} s: no '
+                               f'commands from legs {" ".join(missing)} (counted '
+                               f'{self.stats["lockstep_timeouts"]})')
+                self._apply_and_advance()
+                self.publish_tick()
+                deadline = time.monotonic() + self.lockstep_timeout
+            else:
+                if now < deadline:
+                    executor.spin_once(timeout_sec=deadline - now)
+                    continue
+                if now - deadline > period:
+                    self.stats['late_ticks'] += 1
+                    deadline = now
+                self._check_watchdog(now)
+                self._apply_and_advance()
+                self.publish_tick()
+                deadline += period
+        self.publish_stats()
+
+    def _check_watchdog(self, now: float) -> None:
+        if self._last_command_wall is None or self._watchdog_tripped:
+            return
+        if now - self._last_command_wall > self.command_timeout:
+            self._watchdog_tripped = True
+            self.stats['watchdog_trips'] += 1
+            self.pending.clear()
+            self.get_logger().warning(
+                f'no command for {now - self._last_command_wall:.2f} s (> command_timeout '
+                f'{self.command_timeout:g} s): holding the last commanded posture')
+
+    def log_stats(self) -> None:
+        self.get_logger().info('stats: ' + ', '.join(f'{k}={v}' for k, v in
+                                                     self.stats_items().items()))
+
+
+def main(args=None) -> int:
+    rclpy.init(args=args)
+    node = None
+    code = 0
+    try:
+        node = SimBridge()
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        node.run(executor)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except (ValueError, FileNotFoundError) as e:
+        # invalid parameters: a clear message and a non-zero exit
+        print(f'sim_bridge: error: {e}', flush=True)
+        code = 2
+    finally:
+        if node is not None:
+            node.log_stats()
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return code
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())

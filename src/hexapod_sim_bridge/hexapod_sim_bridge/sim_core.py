@@ -1,0 +1,192 @@
+"""MuJoCo simulation of the hexapod for the bridge node; no ROS.
+
+Owns the model and data, applies position targets to the servos over one control period
+(held or linearly interpolated) and reads every sensor of the robot interface in SI units and
+the interface's sign conventions (docs/robot_interface.md).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Dict, Optional, Union
+
+from hexapod_description.mjcf import build_mjcf
+from hexapod_description.robot import JOINT_NAMES, LEGS, load_robot, RobotParams
+import mujoco
+import numpy as np
+
+INTERPOLATIONS = ('hold', 'linear')
+
+
+@dataclass
+class Snapshot:
+    """Everything the bridge publishes for one tick (arrays are copies)."""
+
+    time: float
+    position: np.ndarray         # (18,) rad, JOINT_NAMES order
+    velocity: np.ndarray         # (18,) rad/s
+    effort: np.ndarray           # (18,) N m, servo torque
+    foot_force: np.ndarray       # (6, 3) N, load of the foot on the leg, {leg}_foot frame
+    foot_torque: np.ndarray      # (6, 3) N m, same convention
+    base_position: np.ndarray    # (3,) m, world
+    base_quat: np.ndarray        # (4,) w x y z, world <- base_link
+    imu_quat: np.ndarray         # (4,) w x y z
+    imu_gyro: np.ndarray         # (3,) rad/s, base_link
+    imu_accel: np.ndarray        # (3,) m/s^2, base_link (specific force: +g up at rest)
+    foot_world: np.ndarray       # (6, 3) m
+    foot_contact: np.ndarray     # (6,) bool
+    foot_contact_force: np.ndarray  # (6,) N, solver normal force
+
+
+def load_model(scene: str, robot: Optional[RobotParams] = None,
+               timestep: Optional[float] = None) -> mujoco.MjModel:
+    """Compile a scene spec (see hexapod_description.scenes) or an MJCF file path.
+
+    A file must contain the hexapod with the names of the generated model (e.g. a file
+    written by ``hexapod_description mjcf -o``).
+    """
+    if scene.endswith('.xml'):
+        path = Path(scene)
+        if not path.is_file():
+            raise FileNotFoundError(f'scene file not found: {scene}')
+        model = mujoco.MjModel.from_xml_path(str(path))
+    else:
+        model = mujoco.MjModel.from_xml_string(build_mjcf(robot or load_robot(), scene))
+    if timestep is not None:
+        if not timestep > 0:
+            raise ValueError(f'physics timestep must be > 0, got {timestep}')
+        model.opt.timestep = timestep
+    missing = [j for j in JOINT_NAMES if mujoco.mj_name2id(
+        model, mujoco.mjtObj.mjOBJ_JOINT, j) < 0]
+    if missing:
+        raise ValueError(f'scene {scene}: the model lacks joints {missing}')
+    return model
+
+
+class SimCore:
+    """One MuJoCo model + data, stepped a control period at a time."""
+
+    def __init__(self, model: mujoco.MjModel, control_period: float,
+                 interpolation: str = 'hold') -> None:
+        if interpolation not in INTERPOLATIONS:
+            raise ValueError(f'interpolation must be one of {INTERPOLATIONS}')
+        dt = model.opt.timestep
+        n = control_period / dt
+        if not control_period > 0 or abs(n - round(n)) > 1e-6 * max(1.0, n) or round(n) < 1:
+            raise ValueError(f'control period {control_period} s is not a positive multiple '
+                             f'of the physics step {dt} s')
+        self.model = model
+        self.data = mujoco.MjData(model)
+        self.substeps = int(round(n))
+        self.control_period = control_period
+        self.interpolation = interpolation
+        m = model
+        jid = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, j) for j in JOINT_NAMES]
+        self._qadr = np.array([m.jnt_qposadr[i] for i in jid])
+        self._vadr = np.array([m.jnt_dofadr[i] for i in jid])
+        self._act = np.array([mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, f'{j}_servo')
+                              for j in JOINT_NAMES])
+        self.limits: Dict[str, tuple] = {j: tuple(m.jnt_range[i]) for j, i in
+                                         zip(JOINT_NAMES, jid)}
+        self._sensor = {}
+        for leg in LEGS:
+            for kind in ('force', 'torque'):
+                s = m.sensor(f'{leg}_foot_{kind}')
+                self._sensor[(leg, kind)] = (s.adr[0], s.adr[0] + 3)
+        for name in ('imu_quat', 'imu_gyro', 'imu_accel'):
+            s = m.sensor(name)
+            self._sensor[name] = (s.adr[0], s.adr[0] + s.dim[0])
+        self._foot_geom = {mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, f'{leg}_foot_geom'): i
+                           for i, leg in enumerate(LEGS)}
+        self._foot_site = [m.site(f'{leg}_foot').id for leg in LEGS]
+        self._base = m.body('base_link').id
+        self._key = m.key('stand').id if m.nkey else None
+        self.physics_resets = 0
+        self.reset()
+
+    def reset(self) -> None:
+        """Back to the standing keyframe (the sim clock keeps running)."""
+        t = self.data.time
+        if self._key is not None:
+            mujoco.mj_resetDataKeyframe(self.model, self.data, self._key)
+        else:
+            mujoco.mj_resetData(self.model, self.data)
+        self.data.time = t
+        self.targets = self.data.qpos[self._qadr].copy()
+        self.data.ctrl[self._act] = self.targets
+        mujoco.mj_forward(self.model, self.data)
+
+    @property
+    def time(self) -> float:
+        return float(self.data.time)
+
+    def set_targets(self, targets: Dict[str, float]) -> None:
+        """New position targets by joint name (already validated); others are kept."""
+        for i, name in enumerate(JOINT_NAMES):
+            if name in targets:
+                self.targets[i] = targets[name]
+
+    def advance(self) -> bool:
+        """Step one control period. Returns False when the physics diverged (the state is
+        then reset to the keyframe and counted in physics_resets)."""
+        m, d = self.model, self.data
+        start = d.ctrl[self._act].copy()
+        for k in range(1, self.substeps + 1):
+            if self.interpolation == 'linear':
+                d.ctrl[self._act] = start + (self.targets - start) * (k / self.substeps)
+            else:
+                d.ctrl[self._act] = self.targets
+            mujoco.mj_step(m, d)
+        if not (np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all()) or \
+                d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number > 0:
+            self.physics_resets += 1
+            d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number = 0
+            self.reset()
+            return False
+        return True
+
+    def snapshot(self) -> Snapshot:
+        d = self.data
+        sd = d.sensordata
+
+        def sens(key):
+            a, b = self._sensor[key]
+            return sd[a:b]
+
+        contact = np.zeros(len(LEGS), bool)
+        cforce = np.zeros(len(LEGS))
+        f6 = np.zeros(6)
+        for i in range(d.ncon):
+            c = d.contact[i]
+            for g in (c.geom1, c.geom2):
+                leg = self._foot_geom.get(g)
+                if leg is not None:
+                    mujoco.mj_contactForce(self.model, d, i, f6)
+                    contact[leg] = True
+                    cforce[leg] += f6[0]
+        return Snapshot(
+            time=float(d.time),
+            position=d.qpos[self._qadr].copy(),
+            velocity=d.qvel[self._vadr].copy(),
+            effort=d.actuator_force[self._act].copy(),
+            # MuJoCo reports the force of the parent (tibia) on the foot body; the load cell
+            # reads the foot's load on the leg, the opposite.
+            foot_force=-np.array([sens((leg, 'force')) for leg in LEGS]),
+            foot_torque=-np.array([sens((leg, 'torque')) for leg in LEGS]),
+            base_position=d.xpos[self._base].copy(),
+            base_quat=d.xquat[self._base].copy(),
+            imu_quat=sens('imu_quat').copy(),
+            imu_gyro=sens('imu_gyro').copy(),
+            imu_accel=sens('imu_accel').copy(),
+            foot_world=d.site_xpos[self._foot_site].copy(),
+            foot_contact=contact,
+            foot_contact_force=cforce,
+        )
+
+
+def make_sim(scene: str, control_period: float, interpolation: str = 'hold',
+             timestep: Optional[float] = None,
+             robot_path: Union[str, Path, None] = None) -> SimCore:
+    """Load a scene and wrap it in a SimCore."""
+    robot = load_robot(robot_path) if robot_path else None
+    return SimCore(load_model(scene, robot, timestep), control_period, interpolation)
