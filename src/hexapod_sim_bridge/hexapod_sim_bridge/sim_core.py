@@ -16,6 +16,9 @@ import mujoco
 import numpy as np
 
 INTERPOLATIONS = ('hold', 'linear')
+# MuJoCo resets the data to qpos0 by itself on these; the bridge resets to the keyframe instead
+_DIVERGENCE = (mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL,
+               mujoco.mjtWarning.mjWARN_BADQACC)
 
 
 @dataclass
@@ -137,10 +140,11 @@ class SimCore:
             else:
                 d.ctrl[self._act] = self.targets
             mujoco.mj_step(m, d)
-        if not (np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all()) or \
-                d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number > 0:
+        diverged = any(d.warning[w].number > 0 for w in _DIVERGENCE)
+        if diverged or not (np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all()):
             self.physics_resets += 1
-            d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number = 0
+            for w in _DIVERGENCE:
+                d.warning[w].number = 0
             self.reset()
             return False
         return True
