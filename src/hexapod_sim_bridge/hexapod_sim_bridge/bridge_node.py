@@ -15,16 +15,15 @@ from typing import Dict, Optional
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Point, PoseStamped, WrenchStamped
+from hexapod_description.ros_interface import declare as declare_parameter
+from hexapod_description.ros_interface import INTERFACE_QOS, reject_non_finite
 from hexapod_description.robot import JOINT_NAMES, LEGS
 from hexapod_msgs.msg import FeetGroundTruth
 import numpy as np
 import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
-from rclpy.parameter import Parameter
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
-from rcl_interfaces.msg import (FloatingPointRange, ParameterDescriptor,
-                                SetParametersResult)
+from rcl_interfaces.msg import SetParametersResult
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState
 from std_srvs.srv import SetBool, Trigger
@@ -33,10 +32,6 @@ from .command_filter import CommandFilter
 from .sim_core import INTERPOLATIONS, make_sim
 
 MODES = ('lockstep', 'realtime')
-
-# Sensor and command topics: reliable, keep last 10 (lockstep must lose nothing).
-SENSOR_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
-                        history=HistoryPolicy.KEEP_LAST, durability=DurabilityPolicy.VOLATILE)
 
 
 def _stamp(ns: int) -> Time:
@@ -53,12 +48,8 @@ class SimBridge(Node):
         super().__init__('sim_bridge')
         ro = dict(read_only=True)
 
-        def declare(name, default, description, rng=None, **kw):
-            d = ParameterDescriptor(description=description, **kw)
-            if rng is not None:
-                d.floating_point_range = [FloatingPointRange(from_value=rng[0],
-                                                             to_value=rng[1])]
-            return self.declare_parameter(name, default, d).value
+        def declare(*args, **kwargs):
+            return declare_parameter(self, *args, **kwargs)
 
         self.scene = declare('scene', 'flat', 'scene spec (flat, paper_blocks, rough:seed=N,'
                              'max_height=H, slope:angle_deg=A) or path to an MJCF .xml', **ro)
@@ -81,8 +72,12 @@ class SimBridge(Node):
         self.max_sim_time = declare('max_sim_time', 0.0, 'exit cleanly after this much sim '
                                     'time (s); 0 runs until shut down', (0.0, 1e9))
         self.wait_for_subscribers = declare(
-            'wait_for_subscribers', 1, 'lockstep: publish the first tick only once /joint_states '
-            'has this many matched subscriptions (sensors sent before would be lost)', **ro)
+            'wait_for_subscribers', 1, 'lockstep: publish the first tick only once '
+            '/joint_states has this many matched subscriptions (earlier sensors would be '
+            'lost)', **ro)
+        self.wait_for_wrench_subscribers = declare(
+            'wait_for_wrench_subscribers', 0, 'lockstep: and every /feet/<leg>/wrench this many',
+            **ro)
         self.ground_truth = declare('publish_ground_truth', True, 'publish /sim/feet', **ro)
         self.stats_period = declare('stats_period', 1.0, 'wall seconds between /diagnostics '
                                     'messages', (0.05, 3600.0), **ro)
@@ -111,7 +106,7 @@ class SimBridge(Node):
         self._throttle: Dict[str, float] = {}
         self._tick_wall: deque = deque(maxlen=100_000)   # wall time of each tick, for jitter
 
-        qos = SENSOR_QOS
+        qos = INTERFACE_QOS
         self.pub_clock = self.create_publisher(Clock, '/clock', qos)
         self.pub_joints = self.create_publisher(JointState, '/joint_states', qos)
         self.pub_wrench = {leg: self.create_publisher(WrenchStamped, f'/feet/{leg}/wrench', qos)
@@ -131,21 +126,12 @@ class SimBridge(Node):
 
     # ----------------------------------------------------------------- parameters, services
     def _on_set_parameters(self, params) -> SetParametersResult:
-        for p in params:
-            if p.name in ('lockstep_timeout', 'command_timeout', 'max_sim_time'):
-                v = p.value
-                if p.type_ not in (Parameter.Type.DOUBLE,) or not math.isfinite(v) or v < 0 or (
-                        v == 0 and p.name != 'max_sim_time'):
-                    return SetParametersResult(successful=False,
-                                               reason=f'{p.name} must be a finite number > 0')
-        for p in params:
-            if p.name == 'lockstep_timeout':
-                self.lockstep_timeout = p.value
-            elif p.name == 'command_timeout':
-                self.command_timeout = p.value
-            elif p.name == 'max_sim_time':
-                self.max_sim_time = p.value
-        return SetParametersResult(successful=True)
+        result = reject_non_finite(params)
+        if result.successful:
+            for p in params:
+                if p.name in ('lockstep_timeout', 'command_timeout', 'max_sim_time'):
+                    setattr(self, p.name, p.value)
+        return result
 
     def _on_reset(self, request, response):
         self.sim.reset()
@@ -281,14 +267,16 @@ class SimBridge(Node):
 
     def _ready(self) -> bool:
         return self.mode != 'lockstep' or (
-            self.pub_joints.get_subscription_count() >= self.wait_for_subscribers)
+            self.pub_joints.get_subscription_count() >= self.wait_for_subscribers and all(
+                p.get_subscription_count() >= self.wait_for_wrench_subscribers
+                for p in self.pub_wrench.values()))
 
     def run(self, executor: SingleThreadedExecutor) -> None:
         """Main loop (lockstep or realtime) until shutdown or max_sim_time."""
         period = self.period_ns * 1e-9
         published = False
         deadline = 0.0
-        while rclpy.ok(context=self.context) and not self._done():
+        while rclpy.ok(context=self.context):
             now = time.monotonic()
             if now >= self._next_stats:
                 self._next_stats = now + self.stats_period
@@ -317,6 +305,8 @@ class SimBridge(Node):
                     self._warn('timeout', f'lockstep timeout at {self.sim.time:.3f} s: no '
                                f'commands from legs {" ".join(missing)} (counted '
                                f'{self.stats["lockstep_timeouts"]})')
+                if self._done():
+                    break   # the last tick was answered (or timed out): nothing to advance
                 self._apply_and_advance()
                 self.publish_tick()
                 deadline = time.monotonic() + self.lockstep_timeout
@@ -324,6 +314,8 @@ class SimBridge(Node):
                 if now < deadline:
                     executor.spin_once(timeout_sec=deadline - now)
                     continue
+                if self._done():
+                    break
                 if now - deadline > period:
                     self.stats['late_ticks'] += 1
                     deadline = now

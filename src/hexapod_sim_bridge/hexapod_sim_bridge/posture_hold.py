@@ -1,13 +1,12 @@
 """Trivial lockstep controller: answers every /joint_states with /joint_commands that hold a
 posture (the first joint state it received, or the `positions` parameter), stamped with the
 state's time. Used by benchmarks and tests as the cheapest possible graph."""
+from hexapod_description.ros_interface import INTERFACE_QOS
 import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rcl_interfaces.msg import ParameterDescriptor
 from sensor_msgs.msg import JointState
-
-from .bridge_node import SENSOR_QOS
 
 
 class PostureHold(Node):
@@ -18,8 +17,8 @@ class PostureHold(Node):
             'positions', [0.0], ParameterDescriptor(
                 description='18 joint targets (JOINT_NAMES order); [0.0]: hold the first '
                             'received joint state', read_only=True)).value)
-        self.pub = self.create_publisher(JointState, '/joint_commands', SENSOR_QOS)
-        self.create_subscription(JointState, '/joint_states', self._on_state, SENSOR_QOS)
+        self.pub = self.create_publisher(JointState, '/joint_commands', INTERFACE_QOS)
+        self.create_subscription(JointState, '/joint_states', self._on_state, INTERFACE_QOS)
         self.names = None
 
     def _on_state(self, msg: JointState) -> None:

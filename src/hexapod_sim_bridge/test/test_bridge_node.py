@@ -8,7 +8,7 @@ from geometry_msgs.msg import PoseStamped, WrenchStamped
 from hexapod_description.mjcf import standing_joint_angles
 from hexapod_description.robot import JOINT_NAMES, LEGS, load_robot
 from hexapod_msgs.msg import FeetGroundTruth
-from hexapod_sim_bridge.bridge_node import SENSOR_QOS
+from hexapod_description.ros_interface import INTERFACE_QOS as SENSOR_QOS
 import numpy as np
 import pytest
 from rosgraph_msgs.msg import Clock

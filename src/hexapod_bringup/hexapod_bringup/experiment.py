@@ -1,0 +1,161 @@
+"""Experiment configuration (one YAML per experiment), validated with errors that name the bad
+key; no ROS.
+
+    name: case4_blocks
+    scene: paper_blocks          # scene spec of hexapod_description.scenes, or an .xml path
+    duration: 30.0               # sim seconds
+    seed: 0                      # for random scenes (rough) unless the scene spec sets it
+    driver: sim                  # sim (the MuJoCo bridge)
+    mode: lockstep               # lockstep | realtime
+    control_rate: 20.0           # Hz
+    physics_dt: 0.001            # s
+    gait: {gait: tripod, swing_period: 1.0, stance_period: 1.0, step_height: 0.06,
+           stroke: 0.015, start_time: 0.5}
+    legs: {adaptive: true, omega_n: 300.0, zeta: 0.7, force_threshold: 1.0}
+    bridge: {lockstep_timeout: 1.0}            # extra sim_bridge parameters
+    record: {topics: all}                      # or a list of topic names
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+import math
+from pathlib import Path
+from typing import Any, Dict, List, Mapping, Optional, Union
+
+import yaml
+
+GAIT_KEYS = {'gait': str, 'swing_period': float, 'stance_period': float,
+             'step_height': float, 'stroke': float, 'start_time': float}
+LEG_KEYS = {'adaptive': bool, 'omega_n': float, 'zeta': float, 'virtual_mass': float,
+            'force_threshold': float, 'hysteresis': float, 'min_swing_progress': float,
+            'normal_axis': str, 'ground_search_depth': float, 'ground_search_speed': float,
+            'input_timeout': float}
+BRIDGE_KEYS = {'lockstep_timeout': float, 'command_timeout': float,
+               'command_interpolation': str, 'publish_ground_truth': bool,
+               'stats_period': float}
+TOP_KEYS = {'name', 'scene', 'duration', 'seed', 'driver', 'mode', 'control_rate',
+            'physics_dt', 'gait', 'legs', 'bridge', 'record', 'description'}
+DRIVERS = ('sim',)
+MODES = ('lockstep', 'realtime')
+
+
+class ConfigError(ValueError):
+    """A malformed experiment config; the message names the key."""
+
+
+@dataclass
+class Experiment:
+    name: str
+    scene: str = 'paper_blocks'
+    duration: float = 30.0
+    seed: int = 0
+    driver: str = 'sim'
+    mode: str = 'lockstep'
+    control_rate: float = 20.0
+    physics_dt: float = 0.001
+    gait: Dict[str, Any] = field(default_factory=dict)
+    legs: Dict[str, Any] = field(default_factory=dict)
+    bridge: Dict[str, Any] = field(default_factory=dict)
+    record_topics: Optional[List[str]] = None     # None: all
+    description: str = ''
+    source: Optional[str] = None
+
+    def scene_spec(self) -> str:
+        """The scene with the experiment's seed applied to random scenes."""
+        if self.scene.startswith('rough') and 'seed=' not in self.scene:
+            sep = ',' if ':' in self.scene else ':'
+            return f'{self.scene}{sep}seed={self.seed}'
+        return self.scene
+
+    def to_dict(self) -> Dict[str, Any]:
+        return dict(name=self.name, scene=self.scene, duration=self.duration, seed=self.seed,
+                    driver=self.driver, mode=self.mode, control_rate=self.control_rate,
+                    physics_dt=self.physics_dt, gait=dict(self.gait), legs=dict(self.legs),
+                    bridge=dict(self.bridge),
+                    record=dict(topics=self.record_topics or 'all'),
+                    description=self.description)
+
+
+def _typed(where: str, key: str, value: Any, kind: type) -> Any:
+    if kind is float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or \
+                not math.isfinite(value):
+            raise ConfigError(f'{where}{key}: must be a finite number, got {value!r}')
+        return float(value)
+    if kind is bool:
+        if not isinstance(value, bool):
+            raise ConfigError(f'{where}{key}: must be true or false, got {value!r}')
+        return value
+    if kind is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ConfigError(f'{where}{key}: must be an integer, got {value!r}')
+        return value
+    if not isinstance(value, str) or not value:
+        raise ConfigError(f'{where}{key}: must be a non-empty string, got {value!r}')
+    return value
+
+
+def _section(data: Mapping[str, Any], name: str, keys: Mapping[str, type]) -> Dict[str, Any]:
+    sec = data.get(name) or {}
+    if not isinstance(sec, Mapping):
+        raise ConfigError(f'{name}: must be a mapping, got {type(sec).__name__}')
+    out = {}
+    for k, v in sec.items():
+        if k not in keys:
+            raise ConfigError(f'{name}.{k}: unknown key; known keys: {", ".join(sorted(keys))}')
+        out[k] = _typed(f'{name}.', k, v, keys[k])
+    return out
+
+
+def parse_experiment(data: Any, source: Optional[str] = None) -> Experiment:
+    if not isinstance(data, Mapping):
+        raise ConfigError('the config must be a YAML mapping')
+    for k in data:
+        if k not in TOP_KEYS:
+            raise ConfigError(f'{k}: unknown key; known keys: {", ".join(sorted(TOP_KEYS))}')
+    if 'name' not in data:
+        raise ConfigError('name: missing')
+    exp = Experiment(name=_typed('', 'name', data['name'], str), source=source)
+    for key, kind in (('scene', str), ('driver', str), ('mode', str), ('description', str)):
+        if key in data:
+            setattr(exp, key, _typed('', key, data[key], kind))
+    for key in ('duration', 'control_rate', 'physics_dt'):
+        if key in data:
+            v = _typed('', key, data[key], float)
+            if v <= 0:
+                raise ConfigError(f'{key}: must be > 0, got {v}')
+            setattr(exp, key, v)
+    if 'seed' in data:
+        exp.seed = _typed('', 'seed', data['seed'], int)
+    if exp.driver not in DRIVERS:
+        raise ConfigError(f'driver: must be one of {", ".join(DRIVERS)}, got {exp.driver!r}')
+    if exp.mode not in MODES:
+        raise ConfigError(f'mode: must be one of {", ".join(MODES)}, got {exp.mode!r}')
+    exp.gait = _section(data, 'gait', GAIT_KEYS)
+    exp.legs = _section(data, 'legs', LEG_KEYS)
+    exp.bridge = _section(data, 'bridge', BRIDGE_KEYS)
+    record = data.get('record') or {}
+    if not isinstance(record, Mapping) or set(record) - {'topics'}:
+        raise ConfigError('record: must be a mapping with the key topics')
+    topics = record.get('topics', 'all')
+    if topics != 'all':
+        if not isinstance(topics, list) or not all(
+                isinstance(t, str) and t.startswith('/') for t in topics):
+            raise ConfigError('record.topics: must be "all" or a list of topic names '
+                              '(starting with /)')
+        exp.record_topics = list(topics)
+    return exp
+
+
+def load_experiment(path: Union[str, Path]) -> Experiment:
+    p = Path(path)
+    if not p.is_file():
+        raise ConfigError(f'config file not found: {p}')
+    try:
+        data = yaml.safe_load(p.read_text())
+    except yaml.YAMLError as e:
+        raise ConfigError(f'{p}: not valid YAML: {e}') from None
+    try:
+        return parse_experiment(data, str(p))
+    except ConfigError as e:
+        raise ConfigError(f'{p}: {e}') from None

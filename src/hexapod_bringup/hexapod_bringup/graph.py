@@ -1,0 +1,135 @@
+"""The node graph of one experiment: the command line of every node, and the check that the
+graph is connected before the first tick. Used by the orchestrator and the integration tests.
+"""
+from __future__ import annotations
+
+import sys
+import time
+from typing import Any, Dict, List, Mapping, Sequence, Tuple
+
+from hexapod_description.robot import LEGS
+
+from .experiment import Experiment
+
+
+def _param(key: str, value: Any) -> List[str]:
+    if isinstance(value, bool):
+        text = 'true' if value else 'false'
+    elif isinstance(value, float):
+        text = repr(value)
+    elif isinstance(value, int):
+        text = str(value)
+    else:
+        text = str(value)
+    return ['-p', f'{key}:={text}']
+
+
+def _ros_args(node_name: str, params: Mapping[str, Any]) -> List[str]:
+    argv = ['--ros-args', '-r', f'__node:={node_name}']
+    for k, v in params.items():
+        argv += _param(k, v)
+    return argv
+
+
+def graph_commands(exp: Experiment, python: str = sys.executable, start_paused: bool = True,
+                   extra_subscribers: int = 0) -> Dict[str, List[str]]:
+    """Process name -> argv for the bridge, the planner and the six leg controllers.
+
+    The chain readiness: each leg subscribes /joint_states once its commands reach the
+    bridge, the planner once every leg hears it; the bridge publishes its first tick once
+    all of them (and extra_subscribers more, e.g. a recorder) listen to /joint_states.
+    """
+    cmds: Dict[str, List[str]] = {}
+    bridge = dict(scene=exp.scene_spec(), mode=exp.mode, control_rate=exp.control_rate,
+                  physics_dt=exp.physics_dt, max_sim_time=exp.duration,
+                  start_paused=start_paused, use_sim_time=False,
+                  wait_for_subscribers=len(LEGS) + 1 + extra_subscribers,
+                  wait_for_wrench_subscribers=1 + extra_subscribers)
+    bridge.update(exp.bridge)
+    cmds['sim_bridge'] = [python, '-m', 'hexapod_sim_bridge.bridge_node',
+                          *_ros_args('sim_bridge', bridge)]
+    planner = dict(use_sim_time=True)
+    planner.update(exp.gait)
+    cmds['gait_planner'] = [python, '-m', 'hexapod_gait_planner.planner_node',
+                            *_ros_args('gait_planner', planner)]
+    for leg in LEGS:
+        params = dict(leg=leg, control_rate=exp.control_rate, use_sim_time=True)
+        params.update(exp.legs)
+        cmds[f'leg_{leg}'] = [python, '-m', 'hexapod_leg_controller.leg_node',
+                              *_ros_args(f'leg_{leg}', params)]
+    return cmds
+
+
+def expected_endpoints(extra_subscribers: int = 0) -> Dict[str, Tuple[int, int]]:
+    """topic -> (publishers, subscriptions) the graph needs before the first tick.
+
+    extra_subscribers: subscriptions every topic has on top (e.g. a recorder).
+    """
+    n = len(LEGS)
+    e = {
+        '/joint_states': (1, n + 1 + extra_subscribers),
+        '/joint_commands': (n, 1 + extra_subscribers),
+        '/clock': (1, 0),
+    }
+    for leg in LEGS:
+        e[f'/feet/{leg}/wrench'] = (1, 1 + extra_subscribers)
+        e[f'/legs/{leg}/target'] = (1, 1 + extra_subscribers)
+        e[f'/legs/{leg}/state'] = (1, extra_subscribers)
+    return e
+
+
+def missing_endpoints(node: Any, expected: Mapping[str, Tuple[int, int]]) -> List[str]:
+    """What is not there yet, as readable strings ([] when the graph is complete)."""
+    out = []
+    for topic, (pubs, subs) in expected.items():
+        p, s = node.count_publishers(topic), node.count_subscribers(topic)
+        if p < pubs or s < subs:
+            out.append(f'{topic} ({p}/{pubs} publishers, {s}/{subs} subscriptions)')
+    return out
+
+
+def wait_for_graph(node: Any, executor: Any, expected: Mapping[str, Tuple[int, int]],
+                   timeout: float, alive: Any = None, settle: float = 0.5) -> List[str]:
+    """Spin until every expected endpoint exists, then `settle` seconds more so that endpoint
+    matching completes. Returns what was still missing ([] on success). `alive()`, if given,
+    is called each round and may raise to abort (e.g. a node died)."""
+    deadline = time.monotonic() + timeout
+    missing = missing_endpoints(node, expected)
+    while missing and time.monotonic() < deadline:
+        if alive is not None:
+            alive()
+        executor.spin_once(timeout_sec=0.1)
+        missing = missing_endpoints(node, expected)
+    if not missing:
+        end = time.monotonic() + settle
+        while time.monotonic() < end:
+            executor.spin_once(timeout_sec=0.05)
+    return missing
+
+
+def resume_bridge(node: Any, executor: Any, timeout: float = 10.0) -> None:
+    """Call /sim/pause with data: false (the bridge started paused)."""
+    from std_srvs.srv import SetBool
+    client = node.create_client(SetBool, '/sim/pause')
+    try:
+        if not client.wait_for_service(timeout_sec=timeout):
+            raise RuntimeError('/sim/pause service not available')
+        future = client.call_async(SetBool.Request(data=False))
+        executor.spin_until_future_complete(future, timeout_sec=timeout)
+        if not future.done() or not future.result().success:
+            raise RuntimeError('/sim/pause did not answer')
+    finally:
+        node.destroy_client(client)
+
+
+def start_graph(group: Any, exp: Experiment, names: Sequence[str] = (),
+                extra_subscribers: int = 0) -> List[str]:
+    """Start the graph's processes in a ProcessGroup; returns their names."""
+    cmds = graph_commands(exp, extra_subscribers=extra_subscribers)
+    started = []
+    for name, argv in cmds.items():
+        if names and name not in names:
+            continue
+        group.start(name, argv)
+        started.append(name)
+    return started

@@ -1,0 +1,1 @@
+"""High-level gait planning: tripod/ripple/wave schedules, Bezier swing, linear stance."""

@@ -1,0 +1,213 @@
+"""Gait scheduling and foot trajectories of the high-level layer (Sect. 3); no ROS.
+
+A gait is a sequence of leg groups that swing in turn. Within one cycle of length
+swing_period + stance_period, group g lifts off at g * cycle / n_groups and swings for
+swing_period; the rest of the cycle it stands. Swing follows a degree-5 Bezier curve from
+lift-off to the next foothold reaching the step height; stance is the linear motion of
+eq. (5), p(t) = p0 + (S / T) t, from the foothold to the lift-off point.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+import math
+from typing import Dict, Mapping, Sequence, Tuple
+
+import numpy as np
+
+SWING, STANCE = 0, 1
+
+GAITS: Dict[str, Tuple[Tuple[str, ...], ...]] = {
+    # the paper's gait: two tripods alternate
+    'tripod': (('lf', 'rm', 'lr'), ('rf', 'lm', 'rr')),
+    # one side's legs in a wave, the other side half a cycle later (OpenSHC's ripple order)
+    'ripple': (('lr', 'rf'), ('lm', 'rr'), ('lf', 'rm')),
+    # one leg at a time, back to front, right then left
+    'wave': (('rr',), ('rm',), ('rf',), ('lr',), ('lm',), ('lf',)),
+}
+
+
+@dataclass(frozen=True)
+class GaitParams:
+    """Gait timing and step shape (s, m). stance_period 0 means (n_groups - 1) *
+    swing_period, the smallest stance that keeps one group swinging at a time."""
+
+    gait: str = 'tripod'
+    swing_period: float = 1.0
+    stance_period: float = 1.0
+    step_height: float = 0.06
+    stroke: float = 0.015
+    start_time: float = 0.0
+
+    def validate(self) -> 'GaitParams':
+        if self.gait not in GAITS:
+            raise ValueError(f'gait must be one of {", ".join(GAITS)}, got {self.gait!r}')
+        for name in ('swing_period', 'stance_period', 'step_height', 'stroke', 'start_time'):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and math.isfinite(v)) or v < 0:
+                raise ValueError(f'{name} must be a finite number >= 0, got {v!r}')
+        if self.swing_period <= 0:
+            raise ValueError('swing_period must be > 0')
+        n = len(GAITS[self.gait])
+        if self.stance_period and self.stance_period < (n - 1) * self.swing_period - 1e-9:
+            raise ValueError(f'{self.gait}: stance_period must be >= {n - 1} x swing_period '
+                             f'({(n - 1) * self.swing_period:g} s) or 0 for that value, so that '
+                             f'only one group swings at a time')
+        return self
+
+    @property
+    def stance(self) -> float:
+        n = len(GAITS[self.gait])
+        return self.stance_period or (n - 1) * self.swing_period
+
+    @property
+    def cycle(self) -> float:
+        return self.swing_period + self.stance
+
+
+@dataclass(frozen=True)
+class PhaseInfo:
+    phase: int             # SWING or STANCE
+    progress: float        # 0..1 within the phase
+    index: int             # phases since the start (changes exactly when a new phase begins)
+    duration: float        # s
+
+
+def leg_offsets(gait: str) -> Dict[str, int]:
+    """Group index of each leg."""
+    return {leg: g for g, group in enumerate(GAITS[gait]) for leg in group}
+
+
+def phase_of(params: GaitParams, leg: str, t: float) -> PhaseInfo:
+    """Phase of a leg at time t. Before start_time, and from it until a leg's first lift-off,
+    the leg stands."""
+    n = len(GAITS[params.gait])
+    g = leg_offsets(params.gait)[leg]
+    cycle, sw, st = params.cycle, params.swing_period, params.stance
+    lift0 = params.start_time + g * cycle / n        # this leg's first lift-off
+    if t < lift0:
+        # initial stance, from the start of the run to the first lift-off
+        dur = lift0 if lift0 > 0 else 1.0
+        return PhaseInfo(STANCE, min(max(t / dur, 0.0), 1.0), 0, dur)
+    tau = t - lift0
+    k = int(math.floor(tau / cycle + 1e-12))
+    r = tau - k * cycle
+    if r < sw:
+        return PhaseInfo(SWING, r / sw, 1 + 2 * k, sw)
+    return PhaseInfo(STANCE, (r - sw) / st, 2 + 2 * k, st)
+
+
+def bezier(points: np.ndarray, s: float) -> np.ndarray:
+    """Bezier curve of the control points (n+1, 3) at s in [0, 1] (Bernstein form)."""
+    n = len(points) - 1
+    w = np.array([math.comb(n, i) * s ** i * (1 - s) ** (n - i) for i in range(n + 1)])
+    return w @ points
+
+
+def bezier_derivative(points: np.ndarray, s: float) -> np.ndarray:
+    """d/ds of the Bezier curve."""
+    n = len(points) - 1
+    return n * bezier(np.diff(points, axis=0), s)
+
+
+def swing_control_points(lift_off: np.ndarray, touchdown: np.ndarray, step_height: float,
+                         stance_velocity: np.ndarray, swing_period: float) -> np.ndarray:
+    """Degree-5 Bezier control points of a swing.
+
+    The end points are the lift-off and touchdown positions; P1 and P4 make the foot's
+    velocity at both ends equal the stance velocity (no jerk in x/y at lift-off and
+    touchdown) with zero vertical speed; P2 and P3 at 1.6 x step_height above the end points
+    put the apex (s = 0.5) exactly step_height above them (Bernstein weights 10/32 each).
+    """
+    p0, p5 = np.asarray(lift_off, float), np.asarray(touchdown, float)
+    v = np.asarray(stance_velocity, float) * swing_period / 5.0
+    v = np.array([v[0], v[1], 0.0])
+    up = np.array([0.0, 0.0, 1.6 * step_height])
+    return np.stack([p0, p0 + v, p0 + up, p5 + up, p5 - v, p5])
+
+
+@dataclass
+class FootTarget:
+    """What the planner sends a leg for one tick (LegTarget without the header)."""
+
+    phase: int
+    progress: float
+    index: int
+    duration: float
+    position: np.ndarray
+    phase_end: np.ndarray
+    stance_velocity: np.ndarray
+    step_height: float
+    stroke: float
+
+
+class GaitPlanner:
+    """Per-leg nominal foot trajectories from the schedule and the body velocity command.
+
+    The body velocity (vx, vy, wz) in base_link sets each leg's stroke vector
+    S = (v + w x r_home) * T_stance; by default (no command) the paper's straight walk along
+    +x with stroke `params.stroke`. Every stance foot moves at -S / T_stance (eq. 5), so all
+    stance feet agree and none is dragged; a swing goes to the foothold home + S / 2. A new
+    command takes effect for each leg at its next lift-off, so trajectories stay continuous.
+    Before start_time every foot stands at home.
+    """
+
+    def __init__(self, params: GaitParams, home: Mapping[str, Sequence[float]]) -> None:
+        self.params = params.validate()
+        self.home = {leg: np.asarray(p, float) for leg, p in home.items()}
+        self.velocity = (params.stroke / self.params.stance, 0.0, 0.0)
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget every leg's phase (e.g. after the clock went backwards)."""
+        self._legs: Dict[str, dict] = {
+            leg: dict(index=-1, start=h.copy(), end=h.copy(), stroke=self._stroke_of(leg))
+            for leg, h in self.home.items()}
+
+    def set_body_velocity(self, vx: float, vy: float, wz: float) -> None:
+        if not all(math.isfinite(v) for v in (vx, vy, wz)):
+            raise ValueError('body velocity must be finite')
+        self.velocity = (vx, vy, wz)
+
+    def _stroke_of(self, leg: str) -> np.ndarray:
+        vx, vy, wz = self.velocity
+        h = self.home[leg]
+        return np.array([vx - wz * h[1], vy + wz * h[0], 0.0]) * self.params.stance
+
+    def nominal_body_distance(self, t: float) -> float:
+        """Distance the body travels from 0 to t at the default command (m): the stance feet
+        move at stroke / T_stance from start_time on."""
+        return self.params.stroke / self.params.stance * max(0.0, t - self.params.start_time)
+
+    def target(self, leg: str, t: float) -> FootTarget:
+        """Nominal target of one leg at time t (t must not decrease between calls)."""
+        p = self.params
+        ph = phase_of(p, leg, t)
+        st = self._legs[leg]
+        home = self.home[leg]
+        if ph.index != st['index']:
+            # a new phase starts where the previous one ended; a swing latches the command
+            if st['index'] >= 0:
+                st['start'] = st['end']
+            if ph.phase == SWING:
+                st['stroke'] = self._stroke_of(leg)
+            st['index'] = ph.index
+            v = -st['stroke'] / p.stance
+            if ph.phase == SWING:
+                st['end'] = home + st['stroke'] / 2
+            elif ph.index == 0:
+                st['end'] = st['start'] + v * max(0.0, ph.duration - p.start_time)
+            else:
+                st['end'] = st['start'] + v * p.stance
+        stroke = st['stroke']
+        v = -stroke / p.stance
+        if ph.phase == STANCE:
+            # eq. (5): p(t) = p0 + (S / T) t, here with S pointing backwards in base_link
+            elapsed = (max(0.0, t - p.start_time) if ph.index == 0
+                       else ph.progress * ph.duration)
+            pos = st['start'] + v * elapsed
+        else:
+            ctrl = swing_control_points(st['start'], st['end'], p.step_height, v,
+                                        p.swing_period)
+            pos = bezier(ctrl, ph.progress)
+        return FootTarget(ph.phase, ph.progress, ph.index, ph.duration, pos, st['end'].copy(),
+                          v, p.step_height, float(np.linalg.norm(stroke)))

@@ -1,0 +1,151 @@
+"""Gait planner node (the paper's high-level layer, Fig. 2).
+
+On every /joint_states message (the robot's tick, stamped t_k) it sends each leg its target
+for t_k on /legs/<leg>/target (hexapod_msgs/LegTarget). /cmd_vel (geometry_msgs/Twist:
+linear.x, linear.y, angular.z in base_link) sets the body velocity; without it the robot
+walks straight ahead with the configured stroke, the paper's experiment. A /cmd_vel older than
+cmd_vel_timeout (sim time) stops the walk (feet step in place).
+"""
+from __future__ import annotations
+
+from geometry_msgs.msg import Twist
+from hexapod_description.ros_interface import declare, INTERFACE_QOS as QOS
+from hexapod_description.ros_interface import reject_non_finite
+from hexapod_description.robot import LEGS, load_robot
+from hexapod_msgs.msg import LegTarget
+import rclpy
+from rclpy.clock import Clock, ClockType
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+
+from .gait import GaitParams, GaitPlanner, GAITS
+
+
+class GaitPlannerNode(Node):
+
+    def __init__(self) -> None:
+        super().__init__('gait_planner')
+        ro = dict(read_only=True)
+        d = GaitParams()
+        params = GaitParams(
+            gait=declare(self, 'gait', d.gait, f'gait: {", ".join(GAITS)}', **ro),
+            swing_period=declare(self, 'swing_period', d.swing_period, 'swing duration (s)',
+                                 (0.05, 60.0), **ro),
+            stance_period=declare(self, 'stance_period', d.stance_period, 'stance duration '
+                                  '(s); 0: (groups - 1) x swing_period', (0.0, 600.0), **ro),
+            step_height=declare(self, 'step_height', d.step_height, 'swing apex above '
+                                'lift-off (m)', (0.0, 0.15), **ro),
+            stroke=declare(self, 'stroke', d.stroke, 'step stroke of the default straight walk '
+                           '(m); body speed = stroke / stance_period', (0.0, 0.1), **ro),
+            start_time=declare(self, 'start_time', d.start_time, 'sim time at which the gait '
+                               'starts; feet stand at home before (s)', (0.0, 1e6), **ro))
+        self.cmd_vel_timeout = declare(self, 'cmd_vel_timeout', 0.5, 'seconds after which a '
+                                       '/cmd_vel is stale and the walk stops', (0.01, 1e6))
+        robot_file = declare(self, 'robot_file', '', 'robot parameter YAML; empty: packaged',
+                             **ro)
+        wait_for_legs = declare(self, 'wait_for_legs', True, 'subscribe /joint_states (and so '
+                                'start answering ticks) only once every leg target publisher '
+                                'is matched: a lockstep driver then knows the chain is ready',
+                                **ro)
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+        robot = load_robot(robot_file or None)
+        self.planner = GaitPlanner(params, {leg: robot.standing_foot(leg) for leg in LEGS})
+        self.default_velocity = self.planner.velocity
+        self._last_cmd_vel = None
+        self._last_t = None
+        self.pubs = {leg: self.create_publisher(LegTarget, f'/legs/{leg}/target', QOS)
+                     for leg in LEGS}
+        self.create_subscription(Twist, '/cmd_vel', self._on_cmd_vel, 10)
+        self._tick_sub = None
+        self._ready_timer = None
+        if wait_for_legs:
+            self._ready_timer = self.create_timer(
+                0.05, self._subscribe_when_ready, clock=Clock(clock_type=ClockType.STEADY_TIME))
+        else:
+            self._subscribe_ticks()
+        self.get_logger().info(
+            f'{params.gait} gait: swing {params.swing_period:g} s, stance '
+            f'{params.validate().stance:g} s, step height {params.step_height:g} m, stroke '
+            f'{params.stroke:g} m, start at {params.start_time:g} s')
+
+    def _subscribe_when_ready(self) -> None:
+        if all(pub.get_subscription_count() > 0 for pub in self.pubs.values()):
+            self._ready_timer.cancel()
+            self.destroy_timer(self._ready_timer)
+            self._subscribe_ticks()
+            self.get_logger().info('every leg is listening: answering ticks')
+
+    def _subscribe_ticks(self) -> None:
+        self._tick_sub = self.create_subscription(JointState, '/joint_states', self._on_tick,
+                                                  QOS)
+
+    def _on_set_parameters(self, params):
+        result = reject_non_finite(params)
+        if result.successful:
+            for p in params:
+                if p.name == 'cmd_vel_timeout':
+                    self.cmd_vel_timeout = p.value
+        return result
+
+    def _on_cmd_vel(self, msg: Twist) -> None:
+        try:
+            self.planner.set_body_velocity(msg.linear.x, msg.linear.y, msg.angular.z)
+        except ValueError as e:
+            self.get_logger().warning(f'/cmd_vel ignored: {e}', throttle_duration_sec=2.0)
+            return
+        self._last_cmd_vel = self.get_clock().now().nanoseconds
+
+    def _on_tick(self, msg: JointState) -> None:
+        stamp = msg.header.stamp
+        t = stamp.sec + stamp.nanosec * 1e-9
+        if self._last_t is not None and t < self._last_t:
+            self.get_logger().warning('time went backwards: gait restarted')
+            self.planner.reset()
+        self._last_t = t
+        if self._last_cmd_vel is not None and \
+                self.get_clock().now().nanoseconds - self._last_cmd_vel > \
+                self.cmd_vel_timeout * 1e9:
+            self.planner.set_body_velocity(0.0, 0.0, 0.0)
+            self._last_cmd_vel = None
+            self.get_logger().info('/cmd_vel stale: stepping in place')
+        for leg in LEGS:
+            tgt = self.planner.target(leg, t)
+            m = LegTarget()
+            m.header.stamp, m.header.frame_id = stamp, 'base_link'
+            m.leg = leg
+            m.phase = tgt.phase
+            m.phase_progress = float(tgt.progress)
+            m.phase_index = int(tgt.index)
+            m.phase_duration = float(tgt.duration)
+            m.foot_position.x, m.foot_position.y, m.foot_position.z = tgt.position.tolist()
+            e = m.phase_end_position
+            e.x, e.y, e.z = tgt.phase_end.tolist()
+            v = m.stance_velocity
+            v.x, v.y, v.z = tgt.stance_velocity.tolist()
+            m.step_height = float(tgt.step_height)
+            m.stroke = float(tgt.stroke)
+            self.pubs[leg].publish(m)
+
+
+def main(args=None) -> int:
+    rclpy.init(args=args)
+    node = None
+    code = 0
+    try:
+        node = GaitPlannerNode()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except ValueError as e:
+        print(f'gait_planner: error: {e}', flush=True)
+        code = 2
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return code
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())

@@ -1,0 +1,126 @@
+"""Gait schedule and foot trajectories (no ROS)."""
+import numpy as np
+import pytest
+
+from hexapod_description.robot import LEGS, load_robot, TRIPODS
+from hexapod_gait_planner.gait import (bezier, bezier_derivative, GaitParams, GaitPlanner,
+                                       GAITS, phase_of, STANCE, SWING, swing_control_points)
+
+ROBOT = load_robot()
+HOME = {leg: ROBOT.standing_foot(leg) for leg in LEGS}
+PAPER = GaitParams()   # tripod, swing = stance = 1 s, step height 0.06, stroke 0.015
+
+
+def test_paper_defaults():
+    assert (PAPER.gait, PAPER.swing_period, PAPER.stance_period, PAPER.step_height,
+            PAPER.stroke) == ('tripod', 1.0, 1.0, 0.06, 0.015)
+    assert GAITS['tripod'] == TRIPODS
+
+
+def test_tripod_phase_offsets():
+    for t in np.arange(0.0, 6.0, 0.05):
+        a = {phase_of(PAPER, leg, t).phase for leg in TRIPODS[0]}
+        b = {phase_of(PAPER, leg, t).phase for leg in TRIPODS[1]}
+        assert len(a) == 1 and len(b) == 1 and a != b     # tripods in antiphase
+    assert phase_of(PAPER, 'lf', 0.25).phase == SWING
+    assert phase_of(PAPER, 'rf', 0.25).phase == STANCE
+    assert phase_of(PAPER, 'rf', 1.25).phase == SWING
+    assert phase_of(PAPER, 'lf', 1.25).progress == pytest.approx(0.25)
+
+
+@pytest.mark.parametrize('gait,n_swing', [('tripod', 3), ('ripple', 2), ('wave', 1)])
+def test_one_group_swings_at_a_time(gait, n_swing):
+    p = GaitParams(gait=gait, stance_period=0.0)
+    for t in np.arange(0.01, 3 * p.cycle, 0.05):
+        swinging = [leg for leg in LEGS if phase_of(p, leg, t).phase == SWING]
+        assert len(swinging) in (0, n_swing)
+    # every leg swings once per cycle
+    for leg in LEGS:
+        n = sum(1 for t in np.arange(0.0, p.cycle, 0.01) if phase_of(p, leg, t).phase == SWING)
+        assert n == pytest.approx(p.swing_period / 0.01, abs=1)
+
+
+def test_phase_index_changes_exactly_at_phase_changes():
+    prev = None
+    for t in np.arange(0.0, 8.0, 0.05):
+        ph = phase_of(PAPER, 'lm', t)
+        if prev is not None:
+            assert (ph.index != prev.index) == (ph.phase != prev.phase)
+        prev = ph
+
+
+def test_bezier_endpoints_apex_and_continuity():
+    lift, touch = np.array([0.0, 0.2, -0.12]), np.array([0.015, 0.2, -0.12])
+    v = np.array([-0.015, 0.0, 0.0])
+    ctrl = swing_control_points(lift, touch, 0.06, v, 1.0)
+    np.testing.assert_allclose(bezier(ctrl, 0.0), lift, atol=1e-15)
+    np.testing.assert_allclose(bezier(ctrl, 1.0), touch, atol=1e-15)
+    zs = [bezier(ctrl, s)[2] for s in np.linspace(0, 1, 1001)]
+    assert max(zs) == pytest.approx(lift[2] + 0.06, abs=1e-12)
+    assert int(np.argmax(zs)) == 500
+    # velocity at lift-off and touchdown equals the stance velocity (C1 with eq. 5)
+    np.testing.assert_allclose(bezier_derivative(ctrl, 0.0) / 1.0, v, atol=1e-12)
+    np.testing.assert_allclose(bezier_derivative(ctrl, 1.0) / 1.0, v, atol=1e-12)
+
+
+def test_stance_displacement_is_stroke_over_T_eq5():
+    planner = GaitPlanner(PAPER, HOME)
+    # rf stands during [2, 3) after its first swing [1, 2)
+    pts = {}
+    for t in np.arange(0.0, 3.0 + 1e-9, 0.05):
+        tgt = planner.target('rf', t)
+        pts[round(t, 2)] = tgt
+    a, b = pts[2.0], pts[2.5]
+    assert a.phase == STANCE and a.progress == pytest.approx(0.0)
+    np.testing.assert_allclose(b.position - a.position, [-0.015 * 0.5, 0, 0], atol=1e-12)
+    np.testing.assert_allclose(a.stance_velocity, [-0.015, 0, 0], atol=1e-12)
+    np.testing.assert_allclose(a.position, HOME['rf'] + [0.0075, 0, 0], atol=1e-12)
+
+
+def test_trajectories_are_continuous_through_phase_changes():
+    planner = GaitPlanner(PAPER, HOME)
+    dt = 0.001
+    prev = {leg: planner.target(leg, 0.0).position for leg in LEGS}
+    for k in range(1, 6001):
+        for leg in LEGS:
+            p = planner.target(leg, k * dt).position
+            assert np.linalg.norm(p - prev[leg]) < 0.002, (leg, k * dt)
+            prev[leg] = p
+
+
+def test_all_stance_feet_move_together():
+    planner = GaitPlanner(PAPER, HOME)
+    for t in np.arange(0.0, 6.0, 0.05):
+        vs = [planner.target(leg, t).stance_velocity for leg in LEGS
+              if phase_of(PAPER, leg, t).phase == STANCE]
+        for v in vs:
+            np.testing.assert_allclose(v, vs[0])
+
+
+def test_cmd_velocity_turns_the_strokes():
+    planner = GaitPlanner(PAPER, HOME)
+    planner.set_body_velocity(0.0, 0.01, 0.0)
+    # the command takes effect at each leg's next lift-off
+    tgt = planner.target('lf', 0.0)
+    np.testing.assert_allclose(tgt.stance_velocity, [0, -0.01, 0], atol=1e-12)
+    planner.set_body_velocity(0.0, 0.0, 0.1)
+    tgt = planner.target('rf', 1.0)
+    h = HOME['rf']
+    np.testing.assert_allclose(tgt.stance_velocity, -np.array([-0.1 * h[1], 0.1 * h[0], 0]))
+    with pytest.raises(ValueError):
+        planner.set_body_velocity(float('nan'), 0, 0)
+
+
+@pytest.mark.parametrize('kw,match', [(dict(gait='gallop'), 'gait must be'),
+                                      (dict(swing_period=0.0), 'swing_period'),
+                                      (dict(step_height=-0.01), 'step_height'),
+                                      (dict(stroke=float('nan')), 'stroke'),
+                                      (dict(gait='wave', stance_period=2.0), 'stance_period')])
+def test_invalid_params(kw, match):
+    with pytest.raises(ValueError, match=match):
+        GaitParams(**kw).validate()
+
+
+def test_nominal_distance():
+    planner = GaitPlanner(PAPER, HOME)
+    assert planner.nominal_body_distance(10.0) == pytest.approx(0.15)

@@ -1,0 +1,155 @@
+"""One leg's low-level controller (Sect. 3, Fig. 2): the planner's nominal foot position,
+the reactive contact behaviour, the impedance model of eq. (6) and the IK of eqs. (1)-(4).
+No ROS: the node feeds it one tick at a time.
+
+Reactive offset. The commanded foot is p = p_nom + o + (0, 0, z), with o the reactive offset
+and z the impedance offset. After an early touchdown the foot holds the touchdown point and
+moves with the stance feet (the planner's stance velocity), so it does not slide; o is then
+whatever separates it from the nominal swing. A planned stance keeps the offset it starts
+with (the foot stays at the height where it touched, e.g. on a block); a swing blends the
+offset it lifts off with back to zero (smoothstep), so the next foothold is nominal again.
+
+Impedance. In executed stance with the foot loaded, eq. (6) is driven by F_z, the z component
+of the force the foot applies on the ground (the opposite of the measured load N), so that
+z -> -F_z / K = N / K: the virtual spring gives way upwards under load. Otherwise F_z = 0 and
+z relaxes to 0.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+import math
+from typing import Optional
+
+from hexapod_description.kinematics import LegKinematics
+import numpy as np
+
+from .contact import ContactParams, ContactStateMachine, STANCE, SWING
+from .impedance import ImpedanceFilter
+
+NORMAL_AXES = ('tibia', 'base_z')
+
+
+@dataclass(frozen=True)
+class LegParams:
+    adaptive: bool = True
+    omega_n: float = 300.0           # rad/s, Table 1
+    zeta: float = 0.7                # Table 1
+    virtual_mass: float = 0.4491     # kg, M = m / 3 (Sect. 4)
+    contact: ContactParams = field(default_factory=ContactParams)
+    normal_axis: str = 'tibia'       # 'tibia': force z of the foot sensor; 'base_z': vertical
+    ground_search_depth: float = 0.0  # m; 0 disables the late-touchdown ground search
+    ground_search_speed: float = 0.05  # m/s
+
+    def validate(self) -> 'LegParams':
+        self.contact.validate()
+        if self.normal_axis not in NORMAL_AXES:
+            raise ValueError(f'normal_axis must be one of {NORMAL_AXES}')
+        if not (math.isfinite(self.ground_search_depth) and self.ground_search_depth >= 0):
+            raise ValueError('ground_search_depth must be >= 0')
+        if not (math.isfinite(self.ground_search_speed) and self.ground_search_speed > 0):
+            raise ValueError('ground_search_speed must be > 0')
+        return self
+
+
+@dataclass
+class LegTick:
+    """The planner's target for one tick (hexapod_msgs/LegTarget without the header)."""
+
+    time: float
+    phase: int
+    progress: float
+    index: int
+    position: np.ndarray
+    stance_velocity: np.ndarray
+
+
+@dataclass
+class LegOutput:
+    planned_phase: int
+    phase: int
+    contact: bool
+    normal_force: float
+    early_touchdown: bool
+    touchdown_event: bool
+    impedance_offset: float
+    reactive_offset: np.ndarray
+    commanded_position: np.ndarray
+    joint_targets: np.ndarray
+    ik_reachable: bool
+
+
+def smoothstep(s: float) -> float:
+    s = min(max(s, 0.0), 1.0)
+    return s * s * (3.0 - 2.0 * s)
+
+
+class LegController:
+
+    def __init__(self, kinematics: LegKinematics, params: LegParams, dt: float) -> None:
+        self.kin = kinematics
+        self.params = params.validate()
+        self.dt = dt
+        self.contact = ContactStateMachine(params.contact, params.adaptive)
+        self.impedance = ImpedanceFilter(params.virtual_mass, params.omega_n, params.zeta, dt)
+        self._index: Optional[int] = None
+        self._offset_start = np.zeros(3)
+        self._prev: Optional[np.ndarray] = None      # reactive point of the previous tick
+        self._prev_velocity = np.zeros(3)
+        self._prev_time: Optional[float] = None
+        self._searching = False
+        self._search_floor = 0.0
+
+    def normal_load(self, force: np.ndarray, joints: np.ndarray) -> float:
+        """The foot's normal load (N, > 0 pressing) from its sensor force (foot frame)."""
+        if self.params.normal_axis == 'tibia':
+            return float(force[2])
+        return float((self.kin.foot_rotation(joints) @ force)[2])
+
+    def step(self, tick: LegTick, force: np.ndarray, joints: np.ndarray) -> LegOutput:
+        """One control tick. force: foot sensor force (3,) in {leg}_foot; joints (3,)."""
+        force = np.asarray(force, float)
+        joints = np.asarray(joints, float)
+        if not (np.isfinite(force).all() and np.isfinite(joints).all()
+                and np.isfinite(tick.position).all()):
+            raise ValueError('non-finite leg input')
+        normal = self.normal_load(force, joints)
+        ev = self.contact.update(tick.phase, tick.index, tick.progress, normal)
+        nominal = np.asarray(tick.position, float)
+        dt = self.dt if self._prev_time is None else max(tick.time - self._prev_time, 1e-9)
+        if not self.params.adaptive:
+            react, z = nominal, 0.0
+        else:
+            if tick.index != self._index:
+                # a new planned phase: the offset is what separates the continued reactive
+                # trajectory from the new nominal one
+                self._index = tick.index
+                if self._prev is not None:
+                    self._offset_start = self._prev + self._prev_velocity * dt - nominal
+                self._searching = (tick.phase == STANCE and self.params.ground_search_depth > 0
+                                   and not ev.contact)
+                self._search_floor = self._offset_start[2] - self.params.ground_search_depth
+            if ev.touchdown_event:
+                react = self._prev if self._prev is not None else nominal
+            elif ev.early_touchdown:
+                react = self._prev + np.asarray(tick.stance_velocity, float) * dt
+            elif tick.phase == SWING:
+                react = nominal + self._offset_start * (1.0 - smoothstep(tick.progress))
+            else:
+                if self._searching:
+                    if ev.contact:
+                        self._searching = False
+                    else:
+                        self._offset_start[2] = max(
+                            self._offset_start[2] - self.params.ground_search_speed * dt,
+                            self._search_floor)
+                react = nominal + self._offset_start
+            loaded = ev.phase == STANCE and ev.contact
+            z = self.impedance.step(-normal if loaded else 0.0)
+        if self._prev is not None:
+            self._prev_velocity = (react - self._prev) / dt
+        self._prev, self._prev_time = react.copy(), tick.time
+        cmd = react + np.array([0.0, 0.0, z])
+        ik = self.kin.ik(cmd)
+        return LegOutput(tick.phase, ev.phase, ev.contact, normal, ev.early_touchdown,
+                         ev.touchdown_event, z, react - nominal, cmd, ik.angles,
+                         bool(ik.reachable))

@@ -1,0 +1,282 @@
+"""Leg controller node, one process per leg (the paper's low-level layer, Fig. 2).
+
+For each tick t_k it waits for its three inputs stamped t_k: the planner's target
+(/legs/<leg>/target), its foot wrench (/feet/<leg>/wrench) and /joint_states; then runs the
+contact detection, the impedance model and the IK (leg.py) and publishes its three joint
+targets on /joint_commands and its state on /legs/<leg>/state, both stamped t_k. If some input
+of a tick is still missing input_timeout wall seconds after the first one arrived (or is
+invalid: NaN, wrong names), it answers that tick with its last command and
+inputs_missing: true, so that a lockstep simulation never waits on a leg.
+"""
+from __future__ import annotations
+
+import math
+import time
+from typing import Dict, Optional
+
+from geometry_msgs.msg import WrenchStamped
+from hexapod_description.kinematics import LegKinematics
+from hexapod_description.robot import check_leg, leg_joint_names, load_robot
+from hexapod_description.ros_interface import declare, INTERFACE_QOS, reject_non_finite
+from hexapod_msgs.msg import LegState, LegTarget
+import numpy as np
+import rclpy
+from rclpy.clock import Clock, ClockType
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rcl_interfaces.msg import SetParametersResult
+from sensor_msgs.msg import JointState
+
+from .contact import ContactParams
+from .leg import LegController, LegParams, LegTick, NORMAL_AXES
+
+DYNAMIC = ('omega_n', 'zeta', 'force_threshold', 'hysteresis', 'min_swing_progress',
+           'adaptive', 'ground_search_depth', 'ground_search_speed')
+
+
+class LegControllerNode(Node):
+
+    def __init__(self) -> None:
+        super().__init__('leg_controller')
+        ro = dict(read_only=True)
+        self.leg = check_leg(declare(self, 'leg', 'lf', 'leg name: lf lm lr rf rm rr', **ro))
+        d = LegParams()
+        self.adaptive = declare(self, 'adaptive', d.adaptive, 'reactive contact behaviour and '
+                                'impedance (false: the paper case 1)')
+        self.omega_n = declare(self, 'omega_n', d.omega_n, 'impedance natural frequency, eq. 7 '
+                               '(rad/s)', (1.0, 5000.0))
+        self.zeta = declare(self, 'zeta', d.zeta, 'impedance damping ratio, eq. 8',
+                            (0.0, 10.0))
+        self.virtual_mass = declare(self, 'virtual_mass', d.virtual_mass, 'M of eq. 6 (kg); '
+                                    'the paper: a third of the robot mass', (1e-3, 100.0), **ro)
+        self.force_threshold = declare(self, 'force_threshold', d.contact.threshold,
+                                       'normal load that ends a swing (N)', (1e-3, 1000.0))
+        self.hysteresis = declare(self, 'hysteresis', d.contact.hysteresis, 'touchdown / '
+                                  'lift-off hysteresis (N); 0 off', (0.0, 1000.0))
+        self.min_swing_progress = declare(self, 'min_swing_progress',
+                                          d.contact.min_swing_progress, 'earliest swing '
+                                          'progress at which a touchdown counts', (0.0, 0.99))
+        self.normal_axis = declare(self, 'normal_axis', d.normal_axis, 'normal load: tibia '
+                                   '(sensor force z) or base_z (vertical in base_link)', **ro)
+        self.ground_search_depth = declare(self, 'ground_search_depth', d.ground_search_depth,
+                                           'late-touchdown search depth (m); 0 off',
+                                           (0.0, 0.1))
+        self.ground_search_speed = declare(self, 'ground_search_speed', d.ground_search_speed,
+                                           'late-touchdown search speed (m/s)', (1e-3, 1.0))
+        rate = declare(self, 'control_rate', 20.0, 'control ticks per second (Hz)',
+                       (1.0, 2000.0), **ro)
+        self.input_timeout = declare(self, 'input_timeout', 0.25, 'wall seconds to wait for a '
+                                     "tick's missing inputs before holding", (1e-3, 60.0))
+        robot_file = declare(self, 'robot_file', '', 'robot parameter YAML; empty: packaged',
+                             **ro)
+        wait_for_driver = declare(self, 'wait_for_driver', True, 'subscribe /joint_states only '
+                                  'once /joint_commands is matched to the driver, so that a '
+                                  'lockstep driver knows this leg is ready', **ro)
+        if self.normal_axis not in NORMAL_AXES:
+            raise ValueError(f'parameter normal_axis must be one of {NORMAL_AXES}')
+        self.dt = 1.0 / rate
+        self.kin = LegKinematics(load_robot(robot_file or None), self.leg)
+        self.joints = leg_joint_names(self.leg)
+        self.controller = LegController(self.kin, self._leg_params(), self.dt)
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+
+        self._inputs: Dict[int, dict] = {}          # stamp ns -> target / wrench / joints
+        self._first_seen: Dict[int, float] = {}     # stamp ns -> wall time of its first input
+        self._answered = -1
+        self._last_command: Optional[np.ndarray] = None
+        self._last_joints: Optional[np.ndarray] = None
+        self._joint_index = None
+        self.missed = 0
+        self.invalid = 0
+
+        qos = INTERFACE_QOS
+        self.pub_cmd = self.create_publisher(JointState, '/joint_commands', qos)
+        self.pub_state = self.create_publisher(LegState, f'/legs/{self.leg}/state', qos)
+        self.create_subscription(LegTarget, f'/legs/{self.leg}/target', self._on_target, qos)
+        self.create_subscription(WrenchStamped, f'/feet/{self.leg}/wrench', self._on_wrench,
+                                 qos)
+        steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self.create_timer(0.02, self._check_timeouts, clock=steady)
+        self._ready_timer = None
+        if wait_for_driver:
+            self._ready_timer = self.create_timer(0.05, self._subscribe_when_ready, clock=steady)
+        else:
+            self.create_subscription(JointState, '/joint_states', self._on_joints, qos)
+        self.get_logger().info(
+            f'leg {self.leg}: adaptive {self.adaptive}, omega_n {self.omega_n:g}, zeta '
+            f'{self.zeta:g}, threshold {self.force_threshold:g} N, {rate:g} Hz')
+
+    def _subscribe_when_ready(self) -> None:
+        if self.pub_cmd.get_subscription_count() > 0:
+            self._ready_timer.cancel()
+            self.destroy_timer(self._ready_timer)
+            self.create_subscription(JointState, '/joint_states', self._on_joints,
+                                     INTERFACE_QOS)
+            self.get_logger().info('the driver is listening: answering ticks')
+
+    # ------------------------------------------------------------------------ parameters
+    def _leg_params(self, **override) -> LegParams:
+        v = {k: getattr(self, k) for k in DYNAMIC}
+        v.update(override)
+        return LegParams(
+            adaptive=v['adaptive'], omega_n=v['omega_n'], zeta=v['zeta'],
+            virtual_mass=self.virtual_mass,
+            contact=ContactParams(v['force_threshold'], v['hysteresis'],
+                                  v['min_swing_progress']),
+            normal_axis=self.normal_axis, ground_search_depth=v['ground_search_depth'],
+            ground_search_speed=v['ground_search_speed'])
+
+    def _on_set_parameters(self, params) -> SetParametersResult:
+        result = reject_non_finite(params)
+        values = {p.name: p.value for p in params if p.name in DYNAMIC}
+        if not result.successful or not values:
+            return result
+        try:
+            controller = LegController(self.kin, self._leg_params(**values), self.dt)
+        except ValueError as e:
+            return SetParametersResult(successful=False, reason=str(e))
+        for k, v in values.items():
+            setattr(self, k, v)
+        # takes effect from the next tick, from a fresh controller state
+        self.controller = controller
+        self.get_logger().info('parameters changed: ' + ', '.join(
+            f'{k}={v}' for k, v in values.items()))
+        return result
+
+    # ---------------------------------------------------------------------------- inputs
+    @staticmethod
+    def _ns(stamp) -> int:
+        return stamp.sec * 1_000_000_000 + stamp.nanosec
+
+    def _store(self, stamp, key: str, value) -> None:
+        ns = self._ns(stamp)
+        if ns <= self._answered:
+            return
+        slot = self._inputs.setdefault(ns, {})
+        self._first_seen.setdefault(ns, time.monotonic())
+        slot[key] = value
+        if len(slot) == 3:
+            self._answer(ns)
+
+    def _on_target(self, msg: LegTarget) -> None:
+        pos = np.array([msg.foot_position.x, msg.foot_position.y, msg.foot_position.z])
+        vel = np.array([msg.stance_velocity.x, msg.stance_velocity.y, msg.stance_velocity.z])
+        if msg.leg != self.leg or not (np.isfinite(pos).all() and np.isfinite(vel).all()
+                                       and math.isfinite(msg.phase_progress)):
+            self._invalid(f'target for {msg.leg!r} with non-finite or foreign content')
+            return
+        self._store(msg.header.stamp, 'target', (msg, pos, vel))
+
+    def _on_wrench(self, msg: WrenchStamped) -> None:
+        f = msg.wrench.force
+        force = np.array([f.x, f.y, f.z])
+        if not np.isfinite(force).all():
+            self._invalid('non-finite foot wrench')
+            return
+        self._store(msg.header.stamp, 'wrench', force)
+
+    def _on_joints(self, msg: JointState) -> None:
+        if self._joint_index is None or len(msg.name) <= max(self._joint_index) or \
+                tuple(msg.name[i] for i in self._joint_index) != self.joints:
+            try:
+                self._joint_index = [list(msg.name).index(j) for j in self.joints]
+            except ValueError:
+                self._joint_index = None
+                self._invalid(f'/joint_states without {", ".join(self.joints)}')
+                return
+        if len(msg.position) != len(msg.name):
+            self._invalid('/joint_states with mismatched lengths')
+            return
+        q = np.array([msg.position[i] for i in self._joint_index])
+        if not np.isfinite(q).all():
+            self._invalid('non-finite joint states')
+            return
+        self._last_joints = q
+        self._store(msg.header.stamp, 'joints', q)
+
+    def _invalid(self, what: str) -> None:
+        self.invalid += 1
+        self.get_logger().warning(f'invalid input ignored: {what} (count {self.invalid})',
+                                  throttle_duration_sec=2.0)
+
+    # --------------------------------------------------------------------------- outputs
+    def _answer(self, ns: int) -> None:
+        slot = self._inputs.pop(ns)
+        self._first_seen.pop(ns, None)
+        msg, pos, vel = slot['target']
+        tick = LegTick(ns * 1e-9, msg.phase, msg.phase_progress, msg.phase_index, pos, vel)
+        out = self.controller.step(tick, slot['wrench'], slot['joints'])
+        self._last_command = out.joint_targets
+        self._publish(ns, msg.header.stamp, out.joint_targets, out, missing=False)
+
+    def _check_timeouts(self) -> None:
+        now = time.monotonic()
+        for ns in sorted(self._inputs):
+            if now - self._first_seen.get(ns, now) < self.input_timeout:
+                continue
+            slot = self._inputs.pop(ns)
+            self._first_seen.pop(ns, None)
+            if ns <= self._answered:
+                continue
+            hold = self._last_command if self._last_command is not None else self._last_joints
+            self.missed += 1
+            missing = ', '.join(sorted({'target', 'wrench', 'joints'} - set(slot)))
+            self.get_logger().warning(
+                f'tick {ns * 1e-9:.3f} s: missing {missing}; holding the last command '
+                f'(missed {self.missed})', throttle_duration_sec=2.0)
+            if hold is None:
+                continue
+            stamp = rclpy.time.Time(nanoseconds=ns).to_msg()
+            self._publish(ns, stamp, hold, None, missing=True)
+
+    def _publish(self, ns: int, stamp, joints: np.ndarray, out, missing: bool) -> None:
+        self._answered = max(self._answered, ns)
+        for old in [k for k in self._inputs if k < ns]:
+            # an older tick that never completed is superseded by this one
+            self._inputs.pop(old)
+            self._first_seen.pop(old, None)
+        cmd = JointState()
+        cmd.header.stamp = stamp
+        cmd.name = list(self.joints)
+        cmd.position = [float(x) for x in joints]
+        self.pub_cmd.publish(cmd)
+        s = LegState()
+        s.header.stamp, s.header.frame_id = stamp, 'base_link'
+        s.leg = self.leg
+        s.inputs_missing = missing
+        s.joint_targets = [float(x) for x in joints]
+        s.ik_reachable = True
+        if out is not None:
+            s.planned_phase, s.phase = int(out.planned_phase), int(out.phase)
+            s.contact, s.normal_force = bool(out.contact), float(out.normal_force)
+            s.early_touchdown, s.touchdown_event = out.early_touchdown, out.touchdown_event
+            s.impedance_offset = float(out.impedance_offset)
+            r = s.reactive_offset
+            r.x, r.y, r.z = out.reactive_offset.tolist()
+            c = s.commanded_foot_position
+            c.x, c.y, c.z = out.commanded_position.tolist()
+            s.ik_reachable = out.ik_reachable
+        self.pub_state.publish(s)
+
+
+def main(args=None) -> int:
+    rclpy.init(args=args)
+    node = None
+    code = 0
+    try:
+        node = LegControllerNode()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except ValueError as e:
+        print(f'leg_controller: error: {e}', flush=True)
+        code = 2
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return code
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())

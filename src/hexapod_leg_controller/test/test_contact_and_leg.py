@@ -1,0 +1,118 @@
+"""Contact state machine and the leg controller core (no ROS)."""
+from hexapod_description.kinematics import LegKinematics
+from hexapod_description.robot import load_robot
+from hexapod_leg_controller.contact import (ContactParams, ContactStateMachine, STANCE,
+                                            SWING)
+from hexapod_leg_controller.leg import LegController, LegParams, LegTick
+import numpy as np
+import pytest
+
+ROBOT = load_robot()
+
+
+def _swing(sm, forces, index=1):
+    n = len(forces)
+    return [sm.update(SWING, index, k / n, f) for k, f in enumerate(forces)]
+
+
+def test_early_touchdown_at_the_threshold():
+    sm = ContactStateMachine(ContactParams(threshold=1.0))
+    ev = _swing(sm, [4.0, 0.0, 0.0, 0.9, 1.0, 1.01, 0.0, 3.0])
+    assert [e.phase for e in ev] == [SWING] * 5 + [STANCE] * 3
+    assert [e.touchdown_event for e in ev] == [False] * 5 + [True, False, False]
+    assert all(e.early_touchdown for e in ev[5:])
+    # a new planned stance ends the early-touchdown state
+    e = sm.update(STANCE, 2, 0.0, 3.0)
+    assert e.phase == STANCE and not e.early_touchdown
+
+
+def test_load_left_at_lift_off_is_not_a_touchdown():
+    sm = ContactStateMachine(ContactParams())
+    ev = _swing(sm, [4.0, 3.0, 2.0])
+    assert all(e.phase == SWING for e in ev)
+
+
+def test_first_swing_tick_load_predates_lift_off():
+    # unloaded on the first tick (e.g. a robot just placed on the ground), then loaded
+    sm = ContactStateMachine(ContactParams())
+    ev = _swing(sm, [0.0, 2.0, 2.0, 0.0, 2.0])
+    assert [e.touchdown_event for e in ev] == [False, False, False, False, True]
+
+
+def test_no_reaction_when_adaptive_is_off():
+    sm = ContactStateMachine(ContactParams(), adaptive=False)
+    ev = _swing(sm, [0.0, 5.0, 5.0])
+    assert all(e.phase == SWING and not e.early_touchdown for e in ev)
+    assert ev[1].contact          # the contact is still reported
+
+
+def test_hysteresis_and_min_progress():
+    sm = ContactStateMachine(ContactParams(threshold=1.0, hysteresis=0.5,
+                                           min_swing_progress=0.5))
+    # unloaded only below 0.5 N; touchdown only from half the swing
+    ev = _swing(sm, [2.0, 0.7, 0.4, 2.0, 0.0, 0.0, 1.5, 0.0])
+    assert [e.touchdown_event for e in ev] == [False] * 6 + [True, False]
+    with pytest.raises(ValueError):
+        ContactParams(threshold=1.0, hysteresis=1.5).validate()
+
+
+def _leg(adaptive=True, **kw):
+    return LegController(LegKinematics(ROBOT, 'lm'), LegParams(adaptive=adaptive, **kw), 0.05)
+
+
+def test_early_touchdown_holds_the_touchdown_height_and_moves_with_stance():
+    leg = _leg()
+    home = ROBOT.standing_foot('lm')
+    v = np.array([-0.015, 0.0, 0.0])
+    # 20 ticks of a planned swing whose foot descends linearly from 0.04 to 0 above home
+    outs = []
+    for k in range(20):
+        pos = home + np.array([0.0, 0.0, 0.04 * (1 - k / 19)])
+        force = [0, 0, 3.0] if k == 0 else ([0, 0, 0.2] if k < 12 else [0, 0, 4.0])
+        outs.append(leg.step(LegTick(k * 0.05, SWING, k / 20, 1, pos, v), force, [0, 0, -1.5]))
+    td = [o.touchdown_event for o in outs].index(True)
+    assert td == 12
+    z_td = outs[11].commanded_position[2] - outs[11].impedance_offset
+    for o in outs[td:]:
+        assert o.phase == STANCE and o.early_touchdown
+        assert o.commanded_position[2] - o.impedance_offset == pytest.approx(z_td, abs=1e-12)
+    dx = outs[-1].commanded_position[0] - outs[td].commanded_position[0]
+    assert dx == pytest.approx(-0.015 * 0.05 * (19 - td))
+    # the impedance gives way upwards under load, by N / K
+    k = 0.4491 * 300.0 ** 2
+    assert outs[-1].impedance_offset == pytest.approx(4.0 / k, rel=1e-3)
+    # the stance that follows keeps the touchdown height
+    o = leg.step(LegTick(1.0, STANCE, 0.0, 2, home, v), [0, 0, 4.0], [0, 0, -1.5])
+    assert o.commanded_position[2] - o.impedance_offset == pytest.approx(z_td, abs=1e-9)
+    assert not o.early_touchdown
+
+
+def test_non_adaptive_leg_follows_the_nominal_trajectory():
+    leg = _leg(adaptive=False)
+    home = ROBOT.standing_foot('lm')
+    for k in range(10):
+        pos = home + np.array([0.0, 0.0, 0.02])
+        o = leg.step(LegTick(k * 0.05, SWING, k / 10, 1, pos, np.zeros(3)), [0, 0, 5.0],
+                     [0, 0, -1.5])
+        np.testing.assert_allclose(o.commanded_position, pos)
+        assert o.impedance_offset == 0.0 and not o.early_touchdown
+
+
+def test_ground_search_descends_by_a_bounded_depth():
+    leg = _leg(ground_search_depth=0.01, ground_search_speed=0.05)
+    home = ROBOT.standing_foot('lm')
+    outs = [leg.step(LegTick(k * 0.05, STANCE, k / 20, 2, home, np.zeros(3)), [0, 0, 0.0],
+                     [0, 0, -1.5]) for k in range(20)]
+    dz = [o.reactive_offset[2] for o in outs]
+    assert min(dz) == pytest.approx(-0.01)
+    assert all(b <= a + 1e-15 for a, b in zip(dz, dz[1:]))
+
+
+def test_unreachable_command_is_flagged_not_nan():
+    leg = _leg(adaptive=False)
+    o = leg.step(LegTick(0.0, STANCE, 0.0, 0, np.array([0.0, 1.0, -0.5]), np.zeros(3)),
+                 [0, 0, 0], [0, 0, -1.5])
+    assert not o.ik_reachable and np.isfinite(o.joint_targets).all()
+    with pytest.raises(ValueError):
+        leg.step(LegTick(0.05, STANCE, 0.0, 0, np.array([0.0, np.nan, -0.1]), np.zeros(3)),
+                 [0, 0, 0], [0, 0, -1.5])

@@ -1,0 +1,107 @@
+"""The whole graph (bridge + planner + 6 leg processes, lockstep) walking in MuJoCo."""
+import time
+
+from geometry_msgs.msg import PoseStamped, WrenchStamped
+from hexapod_bringup.experiment import parse_experiment
+from hexapod_bringup.graph import expected_endpoints, resume_bridge, start_graph, wait_for_graph
+from hexapod_bringup.metrics import quat_to_rpy, tripod_alternation
+from hexapod_description.robot import LEGS, TRIPODS
+from hexapod_description.ros_interface import INTERFACE_QOS
+from hexapod_gait_planner.gait import GaitParams, GaitPlanner
+from hexapod_msgs.msg import FeetGroundTruth, LegState, LegTarget
+import numpy as np
+import pytest
+from sensor_msgs.msg import JointState
+
+pytestmark = pytest.mark.ros
+
+
+def run_graph(procs, probe, **config):
+    exp = parse_experiment(dict(name='test', **config))
+    node = probe.node
+    rec = dict(pose=[], feet=[], state={leg: [] for leg in LEGS},
+               target={leg: [] for leg in LEGS})
+    # the probe listens to /joint_states and the wrenches too, so that the bridge (told of one
+    # extra subscriber) starts only once the probe is matched
+    node.create_subscription(JointState, '/joint_states', lambda m: None, INTERFACE_QOS)
+    for leg in LEGS:
+        node.create_subscription(WrenchStamped, f'/feet/{leg}/wrench', lambda m: None,
+                                 INTERFACE_QOS)
+    node.create_subscription(PoseStamped, '/body/pose', rec['pose'].append, INTERFACE_QOS)
+    node.create_subscription(FeetGroundTruth, '/sim/feet', rec['feet'].append, INTERFACE_QOS)
+    for leg in LEGS:
+        node.create_subscription(LegState, f'/legs/{leg}/state', rec['state'][leg].append,
+                                 INTERFACE_QOS)
+        node.create_subscription(LegTarget, f'/legs/{leg}/target', rec['target'][leg].append,
+                                 INTERFACE_QOS)
+    start_graph(procs, exp, extra_subscribers=1)
+
+    def alive():
+        dead = procs.dead()
+        assert not dead, {n: procs.log_text(n)[-2000:] for n in dead}
+    missing = wait_for_graph(node, probe.executor, expected_endpoints(), 60, alive)
+    assert not missing, missing
+    resume_bridge(node, probe.executor)
+    bridge = procs.procs['sim_bridge']
+    deadline = time.monotonic() + 20 * exp.duration + 60
+    while bridge.poll() is None and time.monotonic() < deadline:
+        alive_legs = [n for n in procs.dead() if n != 'sim_bridge']
+        assert not alive_legs, alive_legs
+        probe.executor.spin_once(timeout_sec=0.1)
+    assert bridge.returncode == 0, procs.log_text('sim_bridge')
+    probe.spin_until(lambda: False, 0.5)
+    log = procs.log_text('sim_bridge')
+    assert 'lockstep_timeouts=0' in log, log
+    return exp, rec
+
+
+def test_walks_forward_on_flat_ground_with_alternating_tripods(procs, ros_probe):
+    exp, rec = run_graph(procs, ros_probe, scene='flat', duration=10.0,
+                         gait=dict(start_time=0.0), legs=dict(adaptive=True))
+    n = int(round(exp.duration * exp.control_rate)) + 1
+    assert len(rec['pose']) == n
+    pos = np.array([[p.pose.position.x, p.pose.position.y, p.pose.position.z]
+                    for p in rec['pose']])
+    quat = np.array([[p.pose.orientation.w, p.pose.orientation.x, p.pose.orientation.y,
+                      p.pose.orientation.z] for p in rec['pose']])
+    nominal = GaitPlanner(GaitParams(start_time=0.0), {
+        leg: np.zeros(3) for leg in LEGS}).nominal_body_distance(exp.duration)
+    walked = pos[-1, 0] - pos[0, 0]
+    assert walked == pytest.approx(nominal, rel=0.2), (walked, nominal)
+    rpy = np.degrees(quat_to_rpy(quat))
+    assert np.abs(rpy[:, :2]).max() < 5.0
+    # ground-truth contacts alternate between the tripods in mid-swing
+    contact = {leg: [f.contact[i] for f in rec['feet']] for i, leg in enumerate(LEGS)}
+    mid = {leg: [t.phase == LegTarget.SWING and 0.2 < t.phase_progress < 0.8
+                 for t in rec['target'][leg]] for leg in LEGS}
+    k = min(len(rec['feet']), *(len(v) for v in mid.values()))
+    assert k >= n - 1
+    frac = tripod_alternation({leg: c[:k] for leg, c in contact.items()},
+                              {leg: m[:k] for leg, m in mid.items()}, TRIPODS)
+    assert frac > 0.95
+    # every leg answered every tick itself
+    for leg in LEGS:
+        assert not any(s.inputs_missing for s in rec['state'][leg][:-1])
+
+
+def test_early_touchdown_on_the_paper_blocks(procs, ros_probe):
+    exp, rec = run_graph(procs, ros_probe, scene='paper_blocks', duration=12.0,
+                         legs=dict(adaptive=True, omega_n=300.0, zeta=0.7))
+    events = [(leg, s.header.stamp.sec + s.header.stamp.nanosec * 1e-9)
+              for leg in LEGS for s in rec['state'][leg] if s.touchdown_event]
+    assert events, 'no early touchdown detected'
+    # at least one of them is a foot on a block: ground truth foot height at that tick
+    feet = {f.header.stamp.sec * 10**9 + f.header.stamp.nanosec: f for f in rec['feet']}
+    on_block = 0
+    for leg in LEGS:
+        for s in rec['state'][leg]:
+            if s.touchdown_event:
+                f = feet.get(s.header.stamp.sec * 10**9 + s.header.stamp.nanosec)
+                if f is not None and f.positions[LEGS.index(leg)].z > 0.01 + 0.012:
+                    on_block += 1
+    assert on_block >= 1, events
+    z = np.array([p.pose.position.z for p in rec['pose']])
+    quat = [[p.pose.orientation.w, p.pose.orientation.x, p.pose.orientation.y,
+             p.pose.orientation.z] for p in rec['pose']]
+    rpy = np.degrees(quat_to_rpy(np.array(quat)))
+    assert z.min() > 0.1 and np.abs(rpy[:, :2]).max() < 15.0     # did not fall
