@@ -11,7 +11,7 @@ setup(
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
-        ('share/' + package_name + '/config', glob('config/*.yaml')),
+        ('share/' + package_name + '/config/experiments', glob('config/experiments/*.yaml')),
     ],
     install_requires=['setuptools'],
     zip_safe=True,
@@ -22,6 +22,9 @@ setup(
     entry_points={
         'console_scripts': [
             'msg_echo = hexapod_bringup.msg_echo:main',
+            'recorder = hexapod_bringup.recorder_node:main',
+            'composed = hexapod_bringup.composed:main',
+            'hexapod = hexapod_bringup.cli:main',
         ],
     },
 )

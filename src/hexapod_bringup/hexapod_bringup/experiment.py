@@ -116,9 +116,11 @@ def parse_experiment(data: Any, source: Optional[str] = None) -> Experiment:
     if 'name' not in data:
         raise ConfigError('name: missing')
     exp = Experiment(name=_typed('', 'name', data['name'], str), source=source)
-    for key, kind in (('scene', str), ('driver', str), ('mode', str), ('description', str)):
+    for key in ('scene', 'driver', 'mode'):
         if key in data:
-            setattr(exp, key, _typed('', key, data[key], kind))
+            setattr(exp, key, _typed('', key, data[key], str))
+    if data.get('description'):
+        exp.description = _typed('', 'description', data['description'], str)
     for key in ('duration', 'control_rate', 'physics_dt'):
         if key in data:
             v = _typed('', key, data[key], float)

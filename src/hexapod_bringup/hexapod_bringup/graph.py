@@ -31,33 +31,43 @@ def _ros_args(node_name: str, params: Mapping[str, Any]) -> List[str]:
     return argv
 
 
-def graph_commands(exp: Experiment, python: str = sys.executable, start_paused: bool = True,
-                   extra_subscribers: int = 0) -> Dict[str, List[str]]:
-    """Process name -> argv for the bridge, the planner and the six leg controllers.
+NODE_MODULES = {'sim_bridge': 'hexapod_sim_bridge.bridge_node',
+                'gait_planner': 'hexapod_gait_planner.planner_node',
+                'leg': 'hexapod_leg_controller.leg_node'}
+
+
+def graph_parameters(exp: Experiment, start_paused: bool = True, extra_subscribers: int = 0
+                     ) -> Dict[str, Tuple[str, Dict[str, Any]]]:
+    """Node name -> (module, parameters) for the bridge, the planner and the six legs.
 
     The chain readiness: each leg subscribes /joint_states once its commands reach the
     bridge, the planner once every leg hears it; the bridge publishes its first tick once
     all of them (and extra_subscribers more, e.g. a recorder) listen to /joint_states.
     """
-    cmds: Dict[str, List[str]] = {}
+    nodes: Dict[str, Tuple[str, Dict[str, Any]]] = {}
     bridge = dict(scene=exp.scene_spec(), mode=exp.mode, control_rate=exp.control_rate,
                   physics_dt=exp.physics_dt, max_sim_time=exp.duration,
                   start_paused=start_paused, use_sim_time=False,
                   wait_for_subscribers=len(LEGS) + 1 + extra_subscribers,
                   wait_for_wrench_subscribers=1 + extra_subscribers)
     bridge.update(exp.bridge)
-    cmds['sim_bridge'] = [python, '-m', 'hexapod_sim_bridge.bridge_node',
-                          *_ros_args('sim_bridge', bridge)]
+    nodes['sim_bridge'] = (NODE_MODULES['sim_bridge'], bridge)
     planner = dict(use_sim_time=True)
     planner.update(exp.gait)
-    cmds['gait_planner'] = [python, '-m', 'hexapod_gait_planner.planner_node',
-                            *_ros_args('gait_planner', planner)]
+    nodes['gait_planner'] = (NODE_MODULES['gait_planner'], planner)
     for leg in LEGS:
         params = dict(leg=leg, control_rate=exp.control_rate, use_sim_time=True)
         params.update(exp.legs)
-        cmds[f'leg_{leg}'] = [python, '-m', 'hexapod_leg_controller.leg_node',
-                              *_ros_args(f'leg_{leg}', params)]
-    return cmds
+        nodes[f'leg_{leg}'] = (NODE_MODULES['leg'], params)
+    return nodes
+
+
+def graph_commands(exp: Experiment, python: str = sys.executable, start_paused: bool = True,
+                   extra_subscribers: int = 0) -> Dict[str, List[str]]:
+    """Process name -> argv, one process per node (see graph_parameters)."""
+    return {name: [python, '-m', module, *_ros_args(name, params)]
+            for name, (module, params) in
+            graph_parameters(exp, start_paused, extra_subscribers).items()}
 
 
 def expected_endpoints(extra_subscribers: int = 0) -> Dict[str, Tuple[int, int]]:

@@ -24,8 +24,8 @@ from .gait import GaitParams, GaitPlanner, GAITS
 
 class GaitPlannerNode(Node):
 
-    def __init__(self) -> None:
-        super().__init__('gait_planner')
+    def __init__(self, **node_kwargs) -> None:
+        super().__init__(node_kwargs.pop('node_name', 'gait_planner'), **node_kwargs)
         ro = dict(read_only=True)
         d = GaitParams()
         params = GaitParams(

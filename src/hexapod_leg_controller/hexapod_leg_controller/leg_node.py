@@ -36,8 +36,8 @@ DYNAMIC = ('omega_n', 'zeta', 'force_threshold', 'hysteresis', 'min_swing_progre
 
 class LegControllerNode(Node):
 
-    def __init__(self) -> None:
-        super().__init__('leg_controller')
+    def __init__(self, **node_kwargs) -> None:
+        super().__init__(node_kwargs.pop('node_name', 'leg_controller'), **node_kwargs)
         ro = dict(read_only=True)
         self.leg = check_leg(declare(self, 'leg', 'lf', 'leg name: lf lm lr rf rm rr', **ro))
         d = LegParams()

@@ -44,8 +44,8 @@ def _ns(t: Time) -> int:
 
 class SimBridge(Node):
 
-    def __init__(self) -> None:
-        super().__init__('sim_bridge')
+    def __init__(self, **node_kwargs) -> None:
+        super().__init__(node_kwargs.pop('node_name', 'sim_bridge'), **node_kwargs)
         ro = dict(read_only=True)
 
         def declare(*args, **kwargs):

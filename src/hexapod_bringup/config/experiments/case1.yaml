@@ -1,0 +1,25 @@
+# The paper's Table 1, case 1 (non-adaptive: no contact reaction, no impedance), on its block scene (Sect. 4, Fig. 3).
+name: case1
+description: "Table 1 case 1: adaptive false, omega_n 300.0, zeta 0.7"
+scene: paper_blocks
+duration: 30.0
+seed: 0
+driver: sim
+mode: lockstep
+control_rate: 20.0
+physics_dt: 0.001
+gait:
+  gait: tripod
+  swing_period: 1.0
+  stance_period: 1.0
+  step_height: 0.06
+  stroke: 0.015
+  start_time: 0.5
+legs:
+  adaptive: false
+  omega_n: 300.0
+  zeta: 0.7
+  virtual_mass: 0.4491
+  force_threshold: 1.0
+record:
+  topics: all

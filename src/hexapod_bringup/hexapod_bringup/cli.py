@@ -1,0 +1,189 @@
+"""hexapod: the orchestrator. Runs experiments, records them, replays and reports bags.
+
+    hexapod run CONFIG.yaml [--bag DIR] [--composed]   one experiment -> one bag
+    hexapod sweep [--duration S]                        Table 1's five cases + the report
+    hexapod replay BAG [--rate R] [--topics T ...] [--loop]
+    hexapod redrive BAG                                 recorded sensors -> fresh controllers,
+                                                        commands compared with the recorded
+    hexapod report BAG [BAG ...] [--out DIR]            figures + report.md
+    hexapod info BAG                                    topics, types, counts, duration, config
+    hexapod recover BAG                                 complete a bag whose recorder was killed
+
+Experiment configs: see hexapod_bringup/experiment.py; the shipped ones are in
+share/hexapod_bringup/config/experiments (case1..case5, flat_demo). Runs use their own
+ROS_DOMAIN_ID (a free one, or the one you set) and localhost discovery.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+from pathlib import Path
+import sys
+import tempfile
+import time
+from typing import List, Optional
+
+import yaml
+
+from .experiment import ConfigError, load_experiment
+
+TABLE1 = [f'case{i}' for i in range(1, 6)]
+
+
+def experiments_dir() -> Path:
+    try:
+        from ament_index_python.packages import get_package_share_directory
+        return Path(get_package_share_directory('hexapod_bringup')) / 'config' / 'experiments'
+    except (ImportError, LookupError, ValueError):
+        return Path(__file__).resolve().parents[1] / 'config' / 'experiments'
+
+
+def _resolve_config(name: str) -> Path:
+    p = Path(name)
+    if p.is_file():
+        return p
+    shipped = experiments_dir() / f'{name}.yaml'
+    if shipped.is_file():
+        return shipped
+    raise ConfigError(f'config file not found: {name} (nor {shipped})')
+
+
+def _bags_root(args) -> Path:
+    root = os.environ.get('HEXAPOD_ROOT')
+    return Path(args.bags_dir) if args.bags_dir else Path(root or '.') / 'bags'
+
+
+def cmd_run(args) -> int:
+    from .orchestrator import default_bag_path, run_experiment
+    exp = load_experiment(_resolve_config(args.config))
+    if args.duration:
+        exp.duration = args.duration
+    bag = Path(args.bag) if args.bag else default_bag_path(_bags_root(args), exp.name)
+    res = run_experiment(exp, bag, composed=args.composed, progress=not args.quiet)
+    print(res.message)
+    print(f'bag: {res.bag}' + ('' if res.ok else f'  (logs: {res.logs})'))
+    if not res.ok:
+        print(f'failed: {res.culprit}', file=sys.stderr)
+    return 0 if res.ok else 1
+
+
+def cmd_sweep(args) -> int:
+    from .orchestrator import run_experiment
+    from .report import write_report
+    stamp = time.strftime('%Y%m%d-%H%M%S')
+    root = _bags_root(args) / f'sweep_{stamp}'
+    bags = []
+    t0 = time.monotonic()
+    for case in TABLE1:
+        exp = load_experiment(_resolve_config(case))
+        if args.duration:
+            exp.duration = args.duration
+        res = run_experiment(exp, root / case, composed=args.composed, progress=not args.quiet)
+        print(res.message, flush=True)
+        if not res.ok:
+            print(f'sweep stopped: {case} failed ({res.culprit}); bag kept at {res.bag}',
+                  file=sys.stderr)
+            return 1
+        bags.append(res.bag)
+    wall = time.monotonic() - t0
+    out = Path(args.out) if args.out else root / 'report'
+    report = write_report(bags, out)
+    print(f'sweep: {len(bags)} runs in {wall:.1f} s wall; bags in {root}')
+    print(f'report: {report}')
+    return 0
+
+
+def cmd_replay(args) -> int:
+    from .replay import main_replay
+    return main_replay(args.bag, args.rate, args.topics, args.loop)
+
+
+def cmd_redrive(args) -> int:
+    from .replay import redrive
+    with tempfile.TemporaryDirectory() as logs:
+        res = redrive(Path(args.bag), Path(logs))
+    print(f'redrive: {res.ticks} ticks, {res.compared} recorded commands compared, '
+          f'{res.identical} identical, {res.timeouts} timeouts')
+    for d in res.differences:
+        print(f'  differs at {d}')
+    return 0 if res.ok else 1
+
+
+def cmd_report(args) -> int:
+    from .report import write_report
+    out = Path(args.out) if args.out else Path(args.bags[0]).parent / 'report'
+    print(f'report: {write_report([Path(b) for b in args.bags], out)}')
+    return 0
+
+
+def cmd_info(args) -> int:
+    from .bag import bag_info
+    info = bag_info(Path(args.bag))
+    print(f'bag:      {info["path"]}')
+    print(f'duration: {info["duration"]:.3f} s (from {info["start"]:.3f} s)')
+    print(f'messages: {info["message_count"]}')
+    width = max(len(t) for t in info['topics']) if info['topics'] else 0
+    for topic, t in sorted(info['topics'].items()):
+        print(f'  {topic:<{width}}  {t["count"]:7d}  {t["type"]}')
+    custom = info['custom_data'] or {}
+    if custom.get('revision'):
+        print(f'code:     {custom["revision"]}')
+    if custom.get('config'):
+        print('config:')
+        for line in custom['config'].splitlines():
+            print(f'  {line}')
+    return 0
+
+
+def cmd_recover(args) -> int:
+    from .bag import recover
+    bag, n, what = recover(Path(args.bag))
+    print(f'recovered {n} messages into {bag} ({what})')
+    return 0
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    parser = argparse.ArgumentParser(prog='hexapod', description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument('--bags-dir', help='where runs are recorded (default: <repo>/bags)')
+    parser.add_argument('-q', '--quiet', action='store_true', help='no progress bar')
+    sub = parser.add_subparsers(dest='cmd', required=True)
+    p = sub.add_parser('run', help='run one experiment')
+    p.add_argument('config', help='experiment YAML, or a shipped name (case1..5, flat_demo)')
+    p.add_argument('--bag', help='bag directory to create')
+    p.add_argument('--duration', type=float, help='override the sim duration (s)')
+    p.add_argument('--composed', action='store_true', help='all nodes in one process')
+    p.set_defaults(func=cmd_run)
+    p = sub.add_parser('sweep', help="the paper's five configurations + report")
+    p.add_argument('--duration', type=float, help='override the sim duration (s)')
+    p.add_argument('--out', help='report directory')
+    p.add_argument('--composed', action='store_true')
+    p.set_defaults(func=cmd_sweep)
+    p = sub.add_parser('replay', help='publish a bag with its timing')
+    p.add_argument('bag')
+    p.add_argument('--rate', type=float, default=1.0)
+    p.add_argument('--topics', nargs='+')
+    p.add_argument('--loop', action='store_true')
+    p.set_defaults(func=cmd_replay)
+    p = sub.add_parser('redrive', help='recorded sensors into fresh controllers; compare')
+    p.add_argument('bag')
+    p.set_defaults(func=cmd_redrive)
+    p = sub.add_parser('report', help='figures and tables from bags')
+    p.add_argument('bags', nargs='+')
+    p.add_argument('--out')
+    p.set_defaults(func=cmd_report)
+    for name, func in (('info', cmd_info), ('recover', cmd_recover)):
+        p = sub.add_parser(name)
+        p.add_argument('bag')
+        p.set_defaults(func=func)
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except (ConfigError, FileNotFoundError, FileExistsError, ValueError,
+            yaml.YAMLError) as e:
+        print(f'hexapod: error: {e}', file=sys.stderr)
+        return 2
+
+
+if __name__ == '__main__':
+    sys.exit(main())

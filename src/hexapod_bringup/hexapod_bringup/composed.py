@@ -1,0 +1,61 @@
+"""The whole graph (bridge, planner, six legs) composed in one process with one executor.
+
+    python -m hexapod_bringup.composed <experiment.yaml>
+
+Same nodes and parameters as the multi-process graph (graph.graph_parameters); the bridge's
+lockstep loop spins the shared executor, so every callback of every node runs on this thread.
+"""
+import sys
+
+import rclpy
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.parameter import Parameter
+
+from .experiment import load_experiment
+from .graph import graph_parameters
+
+
+def _node_class(module: str):
+    if module.endswith('bridge_node'):
+        from hexapod_sim_bridge.bridge_node import SimBridge
+        return SimBridge
+    if module.endswith('planner_node'):
+        from hexapod_gait_planner.planner_node import GaitPlannerNode
+        return GaitPlannerNode
+    from hexapod_leg_controller.leg_node import LegControllerNode
+    return LegControllerNode
+
+
+def main(argv=None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    if len(argv) != 1:
+        print('usage: python -m hexapod_bringup.composed <experiment.yaml>', file=sys.stderr)
+        return 2
+    exp = load_experiment(argv[0])
+    rclpy.init()
+    executor = SingleThreadedExecutor()
+    nodes = []
+    code = 0
+    try:
+        for name, (module, params) in graph_parameters(exp, extra_subscribers=1).items():
+            overrides = [Parameter(k, value=v) for k, v in params.items()]
+            node = _node_class(module)(node_name=name, parameter_overrides=overrides)
+            nodes.append(node)
+            executor.add_node(node)
+        nodes[0].run(executor)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except ValueError as e:
+        print(f'composed: error: {e}', flush=True)
+        code = 2
+    finally:
+        for node in nodes:
+            if hasattr(node, 'log_stats'):
+                node.log_stats()
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return code
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())

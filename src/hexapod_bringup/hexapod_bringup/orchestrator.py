@@ -1,0 +1,282 @@
+"""Runs one experiment: starts the recorder and the node graph, waits until it is connected,
+runs it to the configured sim duration, watches every node, and stops everything cleanly.
+
+A node that dies, or stops answering while the clock runs, ends the run: the rest is stopped,
+the bag is closed (kept), the culprit is named and the run fails. Ctrl-C does the same.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+import fcntl
+import os
+from pathlib import Path
+import random
+import subprocess
+import sys
+import tempfile
+import time
+from typing import Dict, List
+
+from hexapod_description.robot import LEGS
+import yaml
+
+from .experiment import Experiment
+from .graph import expected_endpoints, graph_commands, resume_bridge, wait_for_graph
+from .process_group import ProcessGroup
+
+RECORDED_TYPES = {
+    '/clock': 'rosgraph_msgs/msg/Clock', '/joint_states': 'sensor_msgs/msg/JointState',
+    '/joint_commands': 'sensor_msgs/msg/JointState', '/body/pose': 'geometry_msgs/msg/PoseStamped',
+    '/imu': 'sensor_msgs/msg/Imu', '/sim/feet': 'hexapod_msgs/msg/FeetGroundTruth',
+    '/diagnostics': 'diagnostic_msgs/msg/DiagnosticArray',
+    **{f'/feet/{leg}/wrench': 'geometry_msgs/msg/WrenchStamped' for leg in LEGS},
+    **{f'/legs/{leg}/target': 'hexapod_msgs/msg/LegTarget' for leg in LEGS},
+    **{f'/legs/{leg}/state': 'hexapod_msgs/msg/LegState' for leg in LEGS},
+}
+
+
+class RunFailed(RuntimeError):
+    def __init__(self, message: str, culprit: str = '') -> None:
+        super().__init__(message)
+        self.culprit = culprit
+
+
+@dataclass
+class RunResult:
+    bag: Path
+    ok: bool
+    message: str
+    culprit: str = ''
+    wall_time: float = 0.0
+    startup_time: float = 0.0
+    real_time_factor: float = 0.0
+    logs: Path = field(default_factory=Path)
+
+
+def code_revision() -> str:
+    root = Path(__file__).resolve()
+    for p in [Path(os.environ.get('HEXAPOD_ROOT', '')), *root.parents]:
+        if (p / '.git').exists():
+            try:
+                out = subprocess.run(['git', '-C', str(p), 'describe', '--always', '--dirty'],
+                                     capture_output=True, text=True, timeout=10)
+                return out.stdout.strip() or 'unknown'
+            except (OSError, subprocess.SubprocessError):
+                break
+    return 'unknown'
+
+
+class DomainLock:
+    """A ROS_DOMAIN_ID for this run: the caller's, or a free one locked against other runs on
+    this machine (the same lock files the tests use)."""
+
+    def __init__(self) -> None:
+        self._file = None
+        if os.environ.get('ROS_DOMAIN_ID'):
+            self.domain = int(os.environ['ROS_DOMAIN_ID'])
+            return
+        ids = list(range(1, 101))
+        random.shuffle(ids)
+        for d in ids:
+            f = open(f'/tmp/hexapod-ros-domain-{d}.lock', 'w')
+            try:
+                fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except OSError:
+                f.close()
+                continue
+            self._file, self.domain = f, d
+            return
+        raise RuntimeError('no free ROS_DOMAIN_ID')
+
+    def release(self) -> None:
+        if self._file is not None:
+            fcntl.flock(self._file, fcntl.LOCK_UN)
+            self._file.close()
+            self._file = None
+
+
+class Progress:
+    """One line of sim time and real-time factor; a line every 5 s when not on a terminal."""
+
+    def __init__(self, total: float, label: str) -> None:
+        self.total, self.label = total, label
+        self.tty = sys.stderr.isatty()
+        self._last = 0.0
+        self.start = time.monotonic()
+
+    def update(self, sim: float, force: bool = False) -> None:
+        now = time.monotonic()
+        if not force and now - self._last < (0.2 if self.tty else 5.0):
+            return
+        self._last = now
+        wall = now - self.start
+        rtf = sim / wall if wall > 0 else 0.0
+        frac = min(sim / self.total, 1.0) if self.total else 1.0
+        bar = '#' * int(30 * frac) + '-' * (30 - int(30 * frac))
+        line = (f'{self.label} [{bar}] {sim:6.1f}/{self.total:.0f} s sim, '
+                f'real-time factor {rtf:5.2f}')
+        if self.tty:
+            sys.stderr.write('\r' + line)
+            if force:
+                sys.stderr.write('\n')
+        else:
+            sys.stderr.write(line + '\n')
+        sys.stderr.flush()
+
+
+def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
+                   hang_timeout: float = 10.0, startup_timeout: float = 90.0,
+                   progress: bool = True) -> RunResult:
+    """Run one experiment into the bag directory `bag` (must not exist)."""
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+    from rosgraph_msgs.msg import Clock
+    from hexapod_description.ros_interface import INTERFACE_QOS
+    from hexapod_msgs.msg import LegState, LegTarget
+
+    bag = Path(bag)
+    if bag.exists():
+        raise FileExistsError(f'bag exists already: {bag}')
+    bag.parent.mkdir(parents=True, exist_ok=True)
+    logs = bag.parent / f'{bag.name}.logs'
+    lock = DomainLock()
+    env = dict(os.environ, ROS_DOMAIN_ID=str(lock.domain),
+               ROS_AUTOMATIC_DISCOVERY_RANGE=os.environ.get('ROS_AUTOMATIC_DISCOVERY_RANGE',
+                                                            'LOCALHOST'),
+               ROS_LOG_DIR=str(logs / 'ros'))
+    cfg = tempfile.NamedTemporaryFile('w', suffix='.yaml', delete=False)
+    yaml.safe_dump(exp.to_dict(), cfg, sort_keys=False)
+    cfg.close()
+    topics = exp.record_topics or list(RECORDED_TYPES)
+    recorder_argv = [sys.executable, '-m', 'hexapod_bringup.recorder_node', '--ros-args',
+                     '-p', f'output:={bag}', '-p', 'use_sim_time:=true',
+                     '-p', f'config_file:={cfg.name}',
+                     '-p', f"revision:='{code_revision()}'",
+                     '-p', 'topic_types:=[' + ','.join(
+                         f"'{t}:{RECORDED_TYPES[t]}'" for t in topics if t in RECORDED_TYPES)
+                     + ']']
+    if exp.record_topics:
+        recorder_argv += ['-p', 'topics:=[' + ','.join(f"'{t}'" for t in topics) + ']']
+    group = ProcessGroup(logs, env)
+    context = rclpy.Context()
+    rclpy.init(context=context, domain_id=lock.domain)
+    node = rclpy.create_node('orchestrator', context=context)
+    executor = SingleThreadedExecutor(context=context)
+    executor.add_node(node)
+    seen: Dict[str, float] = {}
+    clock = {'t': 0.0, 'wall': time.monotonic()}
+
+    def on_clock(msg):
+        t = msg.clock.sec + msg.clock.nanosec * 1e-9
+        if t > clock['t']:
+            clock['t'], clock['wall'] = t, time.monotonic()
+
+    node.create_subscription(Clock, '/clock', on_clock, INTERFACE_QOS)
+    for leg in LEGS:
+        node.create_subscription(LegState, f'/legs/{leg}/state',
+                                 lambda m, n=f'leg_{leg}': seen.__setitem__(n, time.monotonic()),
+                                 INTERFACE_QOS)
+    node.create_subscription(LegTarget, '/legs/lf/target',
+                             lambda m: seen.__setitem__('gait_planner', time.monotonic()),
+                             INTERFACE_QOS)
+    t_start = time.monotonic()
+    result = RunResult(bag, False, '', logs=logs)
+    bar = Progress(exp.duration, exp.name) if progress else None
+    try:
+        group.start('recorder', recorder_argv)
+        if composed:
+            group.start('composed', [sys.executable, '-m', 'hexapod_bringup.composed',
+                                     cfg.name])
+        else:
+            for name, argv in graph_commands(exp, extra_subscribers=1).items():
+                group.start(name, argv)
+
+        def alive():
+            dead = group.dead()
+            if dead:
+                name = dead[0]
+                raise RunFailed(f'node {name} died during start-up (exit code '
+                                f'{group.procs[name].returncode}); see {logs / (name + ".log")}',
+                                name)
+        missing = wait_for_graph(node, executor, expected_endpoints(1), startup_timeout,
+                                 alive)
+        if missing:
+            raise RunFailed('the graph did not connect within '
+                            f'{startup_timeout:g} s: missing ' + '; '.join(missing[:5]),
+                            'startup')
+        resume_bridge(node, executor)
+        result.startup_time = time.monotonic() - t_start
+        t_run = time.monotonic()
+        bridge = 'composed' if composed else 'sim_bridge'
+        while True:
+            executor.spin_once(timeout_sec=0.05)
+            if bar:
+                bar.update(clock['t'])
+            rc = group.procs[bridge].poll()
+            dead = [n for n in group.dead() if n != bridge or rc != 0]
+            if dead:
+                name = dead[0]
+                raise RunFailed(f'node {name} died at sim time {clock["t"]:.2f} s (exit code '
+                                f'{group.procs[name].returncode}); see '
+                                f'{logs / (name + ".log")}', name)
+            if rc == 0:
+                break
+            now = time.monotonic()
+            if now - clock['wall'] > hang_timeout:
+                raise RunFailed(f'{bridge} hangs: sim time stuck at {clock["t"]:.2f} s for '
+                                f'{hang_timeout:g} s', bridge)
+            if not composed and clock['t'] > 1.0:
+                for name in ['gait_planner'] + [f'leg_{leg}' for leg in LEGS]:
+                    last = seen.get(name, t_run)
+                    if now - last > hang_timeout / 2 and clock['wall'] > last:
+                        raise RunFailed(f'{name} hangs: no output for {now - last:.1f} s while '
+                                        f'the clock ran to {clock["t"]:.2f} s', name)
+        result.wall_time = time.monotonic() - t_run
+        result.real_time_factor = exp.duration / result.wall_time if result.wall_time else 0.0
+        if bar:
+            bar.update(clock['t'], force=True)
+        result.ok, result.message = True, f'{exp.name}: {exp.duration:g} s sim in ' \
+            f'{result.wall_time:.1f} s wall (real-time factor {result.real_time_factor:.2f})'
+    except RunFailed as e:
+        result.message, result.culprit = str(e), e.culprit
+    except KeyboardInterrupt:
+        result.message, result.culprit = 'interrupted (Ctrl-C)', 'user'
+    finally:
+        if bar and not result.ok:
+            sys.stderr.write('\n')
+        others = [n for n in group.procs if n != 'recorder']
+        group.stop(others)
+        # let the recorder take the last messages, then let it finish the bag
+        end = time.monotonic() + 0.5
+        while time.monotonic() < end:
+            executor.spin_once(timeout_sec=0.05)
+        group.stop(['recorder'], timeout=10.0)
+        if 'recorder' in group.procs and group.procs['recorder'].returncode not in (0, None) \
+                and result.ok:
+            result.ok = False
+            result.message = f'recorder failed; see {logs / "recorder.log"}'
+            result.culprit = 'recorder'
+        executor.shutdown()
+        node.destroy_node()
+        rclpy.shutdown(context=context)
+        os.unlink(cfg.name)
+        lock.release()
+    if not (bag / 'metadata.yaml').exists() and bag.exists():
+        from .bag import recover
+        recover(bag)
+        result.message += ' (bag recovered)'
+    return result
+
+
+def list_logs(result: RunResult) -> List[Path]:
+    return sorted(result.logs.glob('*.log')) if result.logs.exists() else []
+
+
+def default_bag_path(root: Path, name: str) -> Path:
+    stamp = time.strftime('%Y%m%d-%H%M%S')
+    p = Path(root) / f'{stamp}_{name}'
+    k = 2
+    while p.exists():
+        p = Path(root) / f'{stamp}_{name}_{k}'
+        k += 1
+    return p

@@ -1,0 +1,172 @@
+"""Recorder node: raw CDR of the graph's topics into a rosbag2 bag with MCAP storage.
+
+No deserialisation: each message is written as received. Log time is the message's own
+stamp when its first field is a Header or a Time (every topic of the robot interface, the
+planner and the legs, /clock), else the node's clock (sim time with use_sim_time), the same
+as `ros2 bag record --use-sim-time`. The bag is flushed every flush_period seconds (a SIGKILL
+loses at most that much; `hexapod recover` completes such a bag). Parameters:
+
+- output: bag directory to create.
+- topics: topic names to record; empty: every topic seen (but `exclude`).
+- topic_types: 'topic:pkg/msg/Type' entries to subscribe before any publisher appears.
+- config_file, revision: stored in the bag (metadata.yaml custom_data and an MCAP metadata record).
+"""
+from __future__ import annotations
+
+from pathlib import Path
+import signal
+import time
+from typing import Dict, List
+
+from hexapod_description.ros_interface import declare
+import rclpy
+from rclpy.clock import Clock, ClockType
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
+from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+from .bag import BagWriter, stamp_reader, typestore
+from .msg_echo import import_message
+
+# deep reader history: DDS acknowledges into it, so a busy Python thread loses nothing
+RECORD_QOS = QoSProfile(depth=5000, history=HistoryPolicy.KEEP_LAST,
+                        reliability=ReliabilityPolicy.RELIABLE)
+DEFAULT_EXCLUDE = ['/rosout', '/parameter_events']
+
+
+def _duration(d) -> Dict[str, int]:
+    ns = d.nanoseconds
+    return {'sec': ns // 1_000_000_000, 'nsec': ns % 1_000_000_000}
+
+
+def qos_dict(q) -> Dict[str, object]:
+    """rosbag2 v9 offered_qos_profiles entry of an rclpy QoSProfile."""
+    return {'history': q.history.name.lower(), 'depth': q.depth,
+            'reliability': q.reliability.name.lower(),
+            'durability': q.durability.name.lower(), 'deadline': _duration(q.deadline),
+            'lifespan': _duration(q.lifespan), 'liveliness': q.liveliness.name.lower(),
+            'liveliness_lease_duration': _duration(q.liveliness_lease_duration),
+            'avoid_ros_namespace_conventions': q.avoid_ros_namespace_conventions}
+
+
+class Recorder(Node):
+
+    def __init__(self, **node_kwargs) -> None:
+        super().__init__(node_kwargs.pop('node_name', 'recorder'), **node_kwargs)
+        ro = dict(read_only=True)
+        output = declare(self, 'output', '', 'bag directory to create', **ro)
+        self.selected: List[str] = list(declare(self, 'topics', [''], 'topics to record; '
+                                                "[''] or []: all", **ro))
+        self.selected = [t for t in self.selected if t]
+        self.exclude = set(declare(self, 'exclude', DEFAULT_EXCLUDE, 'topics never recorded',
+                                   **ro))
+        topic_types = [t for t in declare(self, 'topic_types', [''], "'topic:type' to "
+                                          'subscribe at once', **ro) if t]
+        flush_period = declare(self, 'flush_period', 0.5, 'wall seconds between flushes',
+                               (0.01, 60.0), **ro)
+        discovery = declare(self, 'discovery_period', 0.2, 'wall seconds between topic '
+                            'discovery rounds', (0.01, 60.0), **ro)
+        config_file = declare(self, 'config_file', '', 'experiment config file (YAML) stored '
+                              'in the bag', **ro)
+        revision = declare(self, 'revision', '', 'code revision stored in the bag', **ro)
+        if not output:
+            raise ValueError('parameter output (the bag directory) is required')
+        config = ''
+        if config_file:
+            try:
+                config = Path(config_file).read_text()
+            except OSError as e:
+                raise ValueError(f'config_file {config_file}: {e}') from None
+        self.ts = typestore()
+        custom = {'revision': revision, 'config': config, 'recorder': 'hexapod_bringup'}
+        self.writer = BagWriter(output, flush_period, custom, self.ts)
+        self.subs: Dict[str, object] = {}
+        self.types: Dict[str, str] = {}
+        self._stamp = {}
+        for item in topic_types:
+            topic, _, msgtype = item.partition(':')
+            self._subscribe(topic, msgtype)
+        steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self.create_timer(discovery, self._discover, clock=steady)
+        self.create_timer(min(flush_period, 0.25), self.writer.flush_if_due, clock=steady)
+        self._discover()
+        self.get_logger().info(f'recording to {output}')
+
+    def _wanted(self, topic: str) -> bool:
+        if topic in self.exclude:
+            return False
+        return not self.selected or topic in self.selected
+
+    def _discover(self) -> None:
+        for topic, types in self.get_topic_names_and_types():
+            if topic in self.subs or not self._wanted(topic):
+                continue
+            if len(types) != 1:
+                self.get_logger().warning(f'{topic} has several types {types}: not recorded',
+                                          throttle_duration_sec=10.0)
+                continue
+            self._subscribe(topic, types[0])
+
+    def _subscribe(self, topic: str, msgtype: str) -> None:
+        if topic in self.subs or not self._wanted(topic):
+            return
+        try:
+            cls = import_message(msgtype)
+            self.ts.fielddefs[msgtype]
+        except (ValueError, ImportError, KeyError) as e:
+            self.get_logger().warning(f'{topic}: type {msgtype} unavailable ({e}): '
+                                      'not recorded')
+            return
+        self.types[topic] = msgtype
+        self._stamp[topic] = stamp_reader(self.ts, msgtype)
+        self.subs[topic] = self.create_subscription(
+            cls, topic, lambda data, topic=topic: self._on_message(topic, data), RECORD_QOS,
+            raw=True)
+
+    def _on_message(self, topic: str, data: bytes) -> None:
+        if topic not in self.writer.topics:
+            qos = [qos_dict(i.qos_profile) for i in self.get_publishers_info_by_topic(topic)]
+            self.writer.add_topic(topic, self.types[topic], qos)
+        read = self._stamp[topic]
+        log_time = read(data) if read else self.get_clock().now().nanoseconds
+        self.writer.write(topic, log_time, data, time.time_ns())
+        self.writer.flush_if_due()
+
+    def close(self) -> None:
+        self.writer.close()
+        counts = ', '.join(f'{t.name}={t.count}' for t in self.writer.topics.values())
+        self.get_logger().info(f'bag closed: {self.writer.message_count} messages ({counts})')
+
+
+def main(args=None) -> int:
+    # SIGINT/SIGTERM end the spin loop here (not inside rclpy), so that the node can still
+    # take what DDS already delivered before it finishes the bag
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    stop = []
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda *_: stop.append(True))
+    node = None
+    code = 0
+    try:
+        node = Recorder()
+        while not stop and rclpy.ok():
+            rclpy.spin_once(node, timeout_sec=0.1)
+        end = time.monotonic() + 0.3
+        while time.monotonic() < end and rclpy.ok():
+            rclpy.spin_once(node, timeout_sec=0.05)
+    except ExternalShutdownException:
+        pass
+    except (ValueError, FileExistsError) as e:
+        print(f'recorder: error: {e}', flush=True)
+        code = 2
+    finally:
+        if node is not None:
+            node.close()
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return code
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())

@@ -1,0 +1,205 @@
+"""Replay of a bag, and the sensor re-drive that checks controllers against recorded runs.
+
+replay(): publishes a bag's topics (raw CDR, no deserialisation) with their recorded relative
+timing scaled by 1/rate, /clock included as recorded; topic selection; loop.
+
+redrive(): starts a fresh planner and six leg controllers with the bag's own experiment config,
+feeds them the recorded sensor topics one tick at a time (lockstep: the next tick only once
+all 18 joint commands of this one arrived) and compares their /joint_commands with the
+recorded ones. In lockstep they must be identical: this is how a controller change is checked
+against old data.
+"""
+from __future__ import annotations
+
+from collections import defaultdict
+from dataclasses import dataclass, field
+import os
+from pathlib import Path
+import sys
+import time
+from typing import Dict, List, Optional, Sequence, Tuple
+
+import yaml
+
+from .bag import bag_info, read_messages, typestore
+from .experiment import parse_experiment
+from .msg_echo import import_message
+
+SENSOR_TOPICS = ('/clock', '/joint_states', '/body/pose', '/imu') + tuple(
+    f'/feet/{leg}/wrench' for leg in ('lf', 'lm', 'lr', 'rf', 'rm', 'rr'))
+
+
+def replay(node, executor, bag: Path, rate: float = 1.0, topics: Optional[Sequence[str]] = None,
+           loop: bool = False, wait_subscribers: int = 0, wait_timeout: float = 30.0,
+           max_loops: int = 0) -> Dict[str, int]:
+    """Publish the bag's messages; returns the count published per topic."""
+    from hexapod_description.ros_interface import INTERFACE_QOS
+    if not rate > 0:
+        raise ValueError('rate must be > 0')
+    info = bag_info(bag)
+    selected = [t for t in info['topics'] if topics is None or t in topics]
+    unknown = set(topics or ()) - set(info['topics'])
+    if unknown:
+        raise ValueError(f'topics not in the bag: {", ".join(sorted(unknown))}')
+    pubs = {t: node.create_publisher(import_message(info['topics'][t]['type']), t,
+                                     INTERFACE_QOS) for t in selected}
+    deadline = time.monotonic() + wait_timeout
+    while wait_subscribers and time.monotonic() < deadline and not all(
+            p.get_subscription_count() >= wait_subscribers for p in pubs.values()):
+        executor.spin_once(timeout_sec=0.05)
+    counts: Dict[str, int] = defaultdict(int)
+    loops = 0
+    while True:
+        t0_bag, t0_wall = None, time.monotonic()
+        for m in read_messages(bag, selected):
+            if t0_bag is None:
+                t0_bag = m.log_time
+            due = t0_wall + (m.log_time - t0_bag) * 1e-9 / rate
+            while True:
+                wait = due - time.monotonic()
+                if wait <= 0:
+                    break
+                executor.spin_once(timeout_sec=min(wait, 0.05))
+            pubs[m.topic].publish(m.data)
+            counts[m.topic] += 1
+        loops += 1
+        if not loop or (max_loops and loops >= max_loops):
+            break
+    return dict(counts)
+
+
+@dataclass
+class RedriveResult:
+    ticks: int = 0
+    compared: int = 0
+    identical: int = 0
+    differences: List[str] = field(default_factory=list)
+    timeouts: int = 0
+
+    @property
+    def ok(self) -> bool:
+        return self.ticks > 0 and not self.differences and self.timeouts == 0 and \
+            self.identical == self.compared
+
+
+def _recorded_commands(bag: Path, ts) -> Dict[int, Dict[str, float]]:
+    out: Dict[int, Dict[str, float]] = defaultdict(dict)
+    for m in read_messages(bag, ['/joint_commands']):
+        msg = ts.deserialize_cdr(m.data, m.msgtype)
+        stamp = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+        for name, pos in zip(msg.name, msg.position):
+            out[stamp][name] = float(pos)
+    return out
+
+
+def redrive(bag: Path, logs: Path, timeout: float = 5.0, legs_config: Optional[dict] = None
+            ) -> RedriveResult:
+    """Drive fresh controllers with the bag's sensors and compare their commands."""
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+    from sensor_msgs.msg import JointState
+    from hexapod_description.robot import JOINT_NAMES, LEGS
+    from hexapod_description.ros_interface import INTERFACE_QOS
+
+    from .graph import graph_commands
+    from .orchestrator import DomainLock
+    from .process_group import ProcessGroup
+
+    info = bag_info(bag)
+    config = (info['custom_data'] or {}).get('config')
+    if not config:
+        raise ValueError(f'{bag}: no experiment config stored in the bag')
+    exp = parse_experiment(yaml.safe_load(config))
+    if legs_config:
+        exp.legs.update(legs_config)
+    missing = [t for t in SENSOR_TOPICS + ('/joint_commands',) if t not in info['topics']]
+    if missing:
+        raise ValueError(f'{bag}: the bag lacks {", ".join(missing)}')
+    ts = typestore()
+    recorded = _recorded_commands(bag, ts)
+    # group the sensor messages by tick (their stamp)
+    ticks: Dict[int, List[Tuple[str, bytes]]] = defaultdict(list)
+    for m in read_messages(bag, SENSOR_TOPICS):
+        ticks[m.log_time].append((m.topic, m.data))
+    lock = DomainLock()
+    env = dict(os.environ, ROS_DOMAIN_ID=str(lock.domain),
+               ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
+    group = ProcessGroup(logs, env)
+    context = rclpy.Context()
+    rclpy.init(context=context, domain_id=lock.domain)
+    node = rclpy.create_node('redrive', context=context)
+    executor = SingleThreadedExecutor(context=context)
+    executor.add_node(node)
+    got: Dict[int, Dict[str, float]] = defaultdict(dict)
+
+    def on_cmd(msg):
+        stamp = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+        for name, pos in zip(msg.name, msg.position):
+            got[stamp][name] = float(pos)
+
+    node.create_subscription(JointState, '/joint_commands', on_cmd, INTERFACE_QOS)
+    pubs = {t: node.create_publisher(import_message(info['topics'][t]['type']), t,
+                                     INTERFACE_QOS) for t in SENSOR_TOPICS}
+    res = RedriveResult()
+    try:
+        for name, argv in graph_commands(exp).items():
+            if name != 'sim_bridge':
+                group.start(name, argv)
+        deadline = time.monotonic() + 60
+        ready = False
+        while time.monotonic() < deadline and not ready:
+            executor.spin_once(timeout_sec=0.05)
+            ready = pubs['/joint_states'].get_subscription_count() >= len(LEGS) + 1 and all(
+                pubs[f'/feet/{leg}/wrench'].get_subscription_count() >= 1 for leg in LEGS)
+            dead = group.dead()
+            if dead:
+                raise RuntimeError(f'{dead[0]} died: {group.log_text(dead[0])[-1000:]}')
+        if not ready:
+            raise RuntimeError('the controllers did not connect within 60 s')
+        for stamp in sorted(ticks):
+            for topic, data in ticks[stamp]:
+                pubs[topic].publish(data)
+            res.ticks += 1
+            end = time.monotonic() + timeout
+            while len(got.get(stamp, {})) < len(JOINT_NAMES) and time.monotonic() < end:
+                executor.spin_once(timeout_sec=0.05)
+            if len(got.get(stamp, {})) < len(JOINT_NAMES):
+                res.timeouts += 1
+            if stamp in recorded:
+                res.compared += 1
+                if got.get(stamp) == recorded[stamp]:
+                    res.identical += 1
+                elif len(res.differences) < 10:
+                    diff = {j: (recorded[stamp].get(j), got.get(stamp, {}).get(j))
+                            for j in JOINT_NAMES
+                            if recorded[stamp].get(j) != got.get(stamp, {}).get(j)}
+                    res.differences.append(f't = {stamp * 1e-9:.3f} s: {diff}')
+    finally:
+        group.stop()
+        executor.shutdown()
+        node.destroy_node()
+        rclpy.shutdown(context=context)
+        lock.release()
+    return res
+
+
+def main_replay(bag: str, rate: float, topics: Optional[List[str]], loop: bool) -> int:
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+    rclpy.init()
+    node = rclpy.create_node('replay')
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    try:
+        counts = replay(node, executor, Path(bag), rate, topics, loop)
+        print(f'replayed {sum(counts.values())} messages on {len(counts)} topics')
+        return 0
+    except KeyboardInterrupt:
+        return 130
+    except ValueError as e:
+        print(f'replay: error: {e}', file=sys.stderr)
+        return 2
+    finally:
+        executor.shutdown()
+        node.destroy_node()
+        rclpy.try_shutdown()

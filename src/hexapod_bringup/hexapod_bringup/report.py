@@ -1,0 +1,195 @@
+"""Bags -> the paper's results: Fig. 4 (roll, pitch, torso height over time), Fig. 5 (a middle
+leg's foot trajectory, case 4 vs case 1) and a table per run (Markdown), as PNG + SVG.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+import math
+from pathlib import Path
+from typing import List, Optional, Sequence
+
+import numpy as np
+import yaml
+
+from .bag import bag_info, decode_topics, typestore
+from .metrics import quat_to_rpy, run_metrics, RunMetrics
+
+LEGS = ('lf', 'lm', 'lr', 'rf', 'rm', 'rr')
+
+
+@dataclass
+class RunData:
+    name: str
+    bag: Path
+    config: dict
+    t: np.ndarray
+    base_pos: np.ndarray
+    base_quat: np.ndarray
+    feet_t: np.ndarray
+    foot_world: np.ndarray      # (T, 6, 3)
+    foot_contact: np.ndarray    # (T, 6)
+    touchdowns: int
+    metrics: Optional[RunMetrics] = None
+
+
+def _ns(stamp) -> int:
+    return stamp.sec * 1_000_000_000 + stamp.nanosec
+
+
+def load_run(bag: Path, settle: float = 0.5, ts=None) -> RunData:
+    """Arrays of one run from its bag (ground-truth pose and feet, leg states)."""
+    ts = ts or typestore()
+    info = bag_info(bag)
+    config = yaml.safe_load((info['custom_data'] or {}).get('config') or '{}') or {}
+    topics = ['/body/pose', '/sim/feet'] + [f'/legs/{leg}/state' for leg in LEGS]
+    data = decode_topics(bag, [t for t in topics if t in info['topics']], ts)
+    poses = data.get('/body/pose', [])
+    if not poses:
+        raise ValueError(f'{bag}: no /body/pose messages')
+    t = np.array([_ns(m.header.stamp) * 1e-9 for _, m in poses])
+    pos = np.array([[m.pose.position.x, m.pose.position.y, m.pose.position.z]
+                    for _, m in poses])
+    quat = np.array([[m.pose.orientation.w, m.pose.orientation.x, m.pose.orientation.y,
+                      m.pose.orientation.z] for _, m in poses])
+    feet = data.get('/sim/feet', [])
+    ft = np.array([_ns(m.header.stamp) * 1e-9 for _, m in feet])
+    fw = np.array([[[p.x, p.y, p.z] for p in m.positions] for _, m in feet]).reshape(-1, 6, 3)
+    fc = np.array([list(m.contact) for _, m in feet], bool).reshape(-1, 6)
+    touchdowns = sum(int(m.touchdown_event) for leg in LEGS
+                     for _, m in data.get(f'/legs/{leg}/state', []))
+    run = RunData(config.get('name', bag.name), bag, config, t, pos, quat, ft, fw, fc,
+                  touchdowns)
+    # align the feet with the poses (both published every tick)
+    common = np.intersect1d(np.round(t, 6), np.round(ft, 6)) if len(ft) else np.array([])
+    if len(common):
+        ip = np.isin(np.round(t, 6), common)
+        jf = np.isin(np.round(ft, 6), common)
+        run.metrics = run_metrics(t[ip], pos[ip], quat[ip], fw[jf], fc[jf], touchdowns,
+                                  settle)
+    else:
+        run.metrics = run_metrics(t, pos, quat, touchdowns=touchdowns, settle=settle)
+    return run
+
+
+def _case_label(run: RunData) -> str:
+    legs = run.config.get('legs', {})
+    if legs.get('adaptive') is False:
+        return f'{run.name} (non-adaptive)'
+    if 'omega_n' in legs:
+        return f'{run.name} (wn={legs["omega_n"]:g}, zeta={legs.get("zeta", 0):g})'
+    return run.name
+
+
+def figure_posture(runs: Sequence[RunData], out: Path) -> List[Path]:
+    """Fig. 4: roll, pitch and torso height over time, one line per run."""
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(3, 1, figsize=(8, 8), sharex=True)
+    for run in runs:
+        rpy = np.degrees(quat_to_rpy(run.base_quat))
+        label = _case_label(run)
+        axes[0].plot(run.t, rpy[:, 0], label=label, lw=1)
+        axes[1].plot(run.t, rpy[:, 1], label=label, lw=1)
+        axes[2].plot(run.t, run.base_pos[:, 2] * 1e3, label=label, lw=1)
+    axes[0].set_ylabel('roll (deg)')
+    axes[1].set_ylabel('pitch (deg)')
+    axes[2].set_ylabel('torso height (mm)')
+    axes[2].set_xlabel('sim time (s)')
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+    axes[0].legend(fontsize=7, loc='upper right')
+    axes[0].set_title('Torso posture (cf. the paper\'s Fig. 4)')
+    fig.tight_layout()
+    return _save(fig, out / 'fig4_posture')
+
+
+def figure_foot(runs: Sequence[RunData], out: Path, leg: str = 'lm') -> List[Path]:
+    """Fig. 5: a middle leg's foot trajectory (ground truth), forward position vs height."""
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    i = LEGS.index(leg)
+    fig, axes = plt.subplots(2, 1, figsize=(8, 6))
+    for run in runs:
+        if not len(run.foot_world):
+            continue
+        label = _case_label(run)
+        axes[0].plot(run.foot_world[:, i, 0], run.foot_world[:, i, 2] * 1e3, label=label,
+                     lw=1)
+        axes[1].plot(run.feet_t, run.foot_world[:, i, 1] * 1e3, label=label, lw=1)
+    axes[0].set_xlabel(f'{leg} foot x, world (m)')
+    axes[0].set_ylabel('foot height (mm)')
+    axes[1].set_xlabel('sim time (s)')
+    axes[1].set_ylabel(f'{leg} foot y, world (mm)')
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+    axes[0].legend(fontsize=7)
+    axes[0].set_title(f'Middle leg ({leg}) foot trajectory (cf. the paper\'s Fig. 5)')
+    fig.tight_layout()
+    return _save(fig, out / f'fig5_foot_{leg}')
+
+
+def _save(fig, stem: Path) -> List[Path]:
+    import matplotlib.pyplot as plt
+    paths = [stem.with_suffix('.png'), stem.with_suffix('.svg')]
+    fig.savefig(paths[0], dpi=110)
+    fig.savefig(paths[1])
+    plt.close(fig)
+    return paths
+
+
+COLUMNS = [('roll_rms_deg', 'roll RMS (deg)', 2), ('roll_p2p_deg', 'roll p-p (deg)', 2),
+           ('pitch_rms_deg', 'pitch RMS (deg)', 2), ('pitch_p2p_deg', 'pitch p-p (deg)', 2),
+           ('height_rms_mm', 'height RMS (mm)', 2), ('height_p2p_mm', 'height p-p (mm)', 2),
+           ('slippage_mm', 'stance slippage (mm)', 1), ('distance', 'distance (m)', 3),
+           ('early_touchdowns', 'early touchdowns', 0),
+           ('min_stability_margin_mm', 'min stability margin (mm)', 1)]
+
+
+def table_markdown(runs: Sequence[RunData]) -> str:
+    head = '| run | ' + ' | '.join(c[1] for c in COLUMNS) + ' |'
+    sep = '| --- |' + ' ---: |' * len(COLUMNS)
+    rows = [head, sep]
+    for run in runs:
+        m = run.metrics.as_dict()
+        cells = []
+        for key, _, digits in COLUMNS:
+            v = m[key]
+            cells.append('-' if isinstance(v, float) and math.isnan(v) else
+                         (f'{v:.{digits}f}' if digits else str(int(v))))
+        rows.append(f'| {_case_label(run)} | ' + ' | '.join(cells) + ' |')
+    return '\n'.join(rows)
+
+
+def write_report(bags: Sequence[Path], out: Path, settle: float = 0.5) -> Path:
+    """Figures and report.md for the given bags; returns the report path."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    ts = typestore()
+    runs = [load_run(Path(b), settle, ts) for b in bags]
+    fig4 = figure_posture(runs, out)
+    chosen = [r for r in runs if r.config.get('legs', {}).get('adaptive') is False or (
+        r.config.get('legs', {}).get('omega_n') == 300.0 and
+        r.config.get('legs', {}).get('zeta') == 0.7)] or runs
+    fig5 = figure_foot(chosen, out)
+    lines = ['# Hexapod reactive locomotion: results', '',
+             f'Runs: {len(runs)}. Metrics from t = {settle:g} s (after the stand-up transient); '
+             'RMS about the mean, p-p = peak to peak; slippage = horizontal travel of feet '
+             'while MuJoCo reports them in contact, summed over the six feet; stability '
+             'margin = distance of the torso CoM projection to the support polygon edge.', '',
+             table_markdown(runs), '',
+             '## Torso posture (Fig. 4)', '', f'![posture]({fig4[0].name})', '',
+             '## Middle-leg foot trajectory (Fig. 5)', '', f'![foot]({fig5[0].name})', '',
+             '## Bags', '']
+    for run in runs:
+        info = bag_info(run.bag)
+        rev = (info['custom_data'] or {}).get('revision', '')
+        lines.append(f'- `{run.bag}`: {info["message_count"]} messages, '
+                     f'{info["duration"]:.2f} s, code {rev}')
+    report = out / 'report.md'
+    report.write_text('\n'.join(lines) + '\n')
+    (out / 'metrics.yaml').write_text(yaml.safe_dump(
+        {r.name: {k: (None if isinstance(v, float) and math.isnan(v) else v)
+                  for k, v in r.metrics.as_dict().items()} for r in runs}, sort_keys=False))
+    return report
