@@ -95,7 +95,7 @@ def cmd_sweep(args) -> int:
 
 def cmd_replay(args) -> int:
     from .replay import main_replay
-    return main_replay(args.bag, args.rate, args.topics, args.loop)
+    return main_replay(args.bag, args.rate, args.topics, args.loop, args.wait_subscribers)
 
 
 def cmd_redrive(args) -> int:
@@ -164,6 +164,8 @@ def main(argv: Optional[List[str]] = None) -> int:
     p.add_argument('--rate', type=float, default=1.0)
     p.add_argument('--topics', nargs='+')
     p.add_argument('--loop', action='store_true')
+    p.add_argument('--wait-subscribers', type=int, default=0, metavar='N',
+                   help='start once every topic has N subscribers (30 s at most)')
     p.set_defaults(func=cmd_replay)
     p = sub.add_parser('redrive', help='recorded sensors into fresh controllers; compare')
     p.add_argument('bag')

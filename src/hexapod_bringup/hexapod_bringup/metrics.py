@@ -46,14 +46,14 @@ def stance_slippage(foot_world: np.ndarray, in_contact: np.ndarray) -> np.ndarra
 
 def support_polygon_margin(points: np.ndarray, com: np.ndarray) -> float:
     """Static stability margin: signed distance from the CoM's ground projection to the
-    nearest edge of the convex hull of the contact points (m); negative outside; -inf with
-    fewer than 3 points."""
+    nearest edge of the convex hull of the contact points (m); negative outside; NaN with
+    fewer than 3 points (no support polygon)."""
     pts = np.asarray(points, float)[:, :2]
     if len(pts) < 3:
-        return float('-inf')
+        return float('nan')
     hull = _convex_hull(pts)
     if len(hull) < 3:
-        return float('-inf')
+        return float('nan')
     c = np.asarray(com, float)[:2]
     margin = float('inf')
     for i in range(len(hull)):
@@ -119,7 +119,8 @@ def run_metrics(t: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray,
         fc = np.asarray(foot_contact, bool)[sel]
         slip = float(stance_slippage(fw, fc).sum() * 1e3)
         margins = [support_polygon_margin(fw[k][fc[k]], pos[k]) for k in range(len(fw))]
-        margin = float(np.min(margins) * 1e3) if margins else float('nan')
+        valid = [m for m in margins if not np.isnan(m)]
+        margin = float(np.min(valid) * 1e3) if valid else float('nan')
     return RunMetrics(
         duration=float(t[-1] - t[0]) if len(t) else 0.0,
         distance=float(np.linalg.norm(pos[-1, :2] - pos[0, :2])) if len(pos) else 0.0,

@@ -47,13 +47,18 @@ def replay(node, executor, bag: Path, rate: float = 1.0, topics: Optional[Sequen
     while wait_subscribers and time.monotonic() < deadline and not all(
             p.get_subscription_count() >= wait_subscribers for p in pubs.values()):
         executor.spin_once(timeout_sec=0.05)
+    if wait_subscribers:
+        # matched here does not mean matched there yet: give the subscribers' side a moment
+        end = time.monotonic() + 0.5
+        while time.monotonic() < end:
+            executor.spin_once(timeout_sec=0.05)
     counts: Dict[str, int] = defaultdict(int)
     loops = 0
     while True:
-        t0_bag, t0_wall = None, time.monotonic()
+        t0_bag = t0_wall = None
         for m in read_messages(bag, selected):
-            if t0_bag is None:
-                t0_bag = m.log_time
+            if t0_bag is None:   # the clock starts with the first message, not the file open
+                t0_bag, t0_wall = m.log_time, time.monotonic()
             due = t0_wall + (m.log_time - t0_bag) * 1e-9 / rate
             while True:
                 wait = due - time.monotonic()
@@ -183,7 +188,8 @@ def redrive(bag: Path, logs: Path, timeout: float = 5.0, legs_config: Optional[d
     return res
 
 
-def main_replay(bag: str, rate: float, topics: Optional[List[str]], loop: bool) -> int:
+def main_replay(bag: str, rate: float, topics: Optional[List[str]], loop: bool,
+                wait_subscribers: int = 0) -> int:
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
     rclpy.init()
@@ -191,7 +197,7 @@ def main_replay(bag: str, rate: float, topics: Optional[List[str]], loop: bool) 
     executor = SingleThreadedExecutor()
     executor.add_node(node)
     try:
-        counts = replay(node, executor, Path(bag), rate, topics, loop)
+        counts = replay(node, executor, Path(bag), rate, topics, loop, wait_subscribers)
         print(f'replayed {sum(counts.values())} messages on {len(counts)} topics')
         return 0
     except KeyboardInterrupt:

@@ -3,7 +3,8 @@ the reactive contact behaviour, the impedance model of eq. (6) and the IK of eqs
 No ROS: the node feeds it one tick at a time.
 
 Reactive offset. The commanded foot is p = p_nom + o + (0, 0, z), with o the reactive offset
-and z the impedance offset. After an early touchdown the foot holds the touchdown point and
+and z the impedance offset. After an early touchdown the foot holds the touchdown point (its
+measured position, FK of the joint states, on the tick the load crossed the threshold) and
 moves with the stance feet (the planner's stance velocity), so it does not slide; o is then
 whatever separates it from the nominal swing. A planned stance keeps the offset it starts
 with (the foot stays at the height where it touched, e.g. on a block); a swing blends the
@@ -94,7 +95,9 @@ class LegController:
         self._index: Optional[int] = None
         self._offset_start = np.zeros(3)
         self._prev: Optional[np.ndarray] = None      # reactive point of the previous tick
-        self._prev_velocity = np.zeros(3)
+        self._prev_offset = np.zeros(3)              # its offset from that tick's nominal
+        self._prev_early = False                     # it was an early-touchdown stance
+        self._stance_velocity = np.zeros(3)
         self._prev_time: Optional[float] = None
         self._searching = False
         self._search_floor = 0.0
@@ -120,16 +123,20 @@ class LegController:
             react, z = nominal, 0.0
         else:
             if tick.index != self._index:
-                # a new planned phase: the offset is what separates the continued reactive
-                # trajectory from the new nominal one
+                # a new planned phase starts with the offset the last one ended with; after an
+                # early touchdown, with the touched-down foot carried on at stance velocity
                 self._index = tick.index
-                if self._prev is not None:
-                    self._offset_start = self._prev + self._prev_velocity * dt - nominal
+                if self._prev_early:
+                    self._offset_start = self._prev + self._stance_velocity * dt - nominal
+                else:
+                    self._offset_start = self._prev_offset.copy()
                 self._searching = (tick.phase == STANCE and self.params.ground_search_depth > 0
                                    and not ev.contact)
                 self._search_floor = self._offset_start[2] - self.params.ground_search_depth
             if ev.touchdown_event:
-                react = self._prev if self._prev is not None else nominal
+                # stop where the foot touched: its measured position (FK of the joints); the
+                # last command is already past it by the servo's lag
+                react = self.kin.fk(joints)
             elif ev.early_touchdown:
                 react = self._prev + np.asarray(tick.stance_velocity, float) * dt
             elif tick.phase == SWING:
@@ -145,9 +152,10 @@ class LegController:
                 react = nominal + self._offset_start
             loaded = ev.phase == STANCE and ev.contact
             z = self.impedance.step(-normal if loaded else 0.0)
-        if self._prev is not None:
-            self._prev_velocity = (react - self._prev) / dt
         self._prev, self._prev_time = react.copy(), tick.time
+        self._prev_offset = react - nominal
+        self._prev_early = bool(self.params.adaptive and ev.early_touchdown)
+        self._stance_velocity = np.asarray(tick.stance_velocity, float)
         cmd = react + np.array([0.0, 0.0, z])
         ik = self.kin.ik(cmd)
         return LegOutput(tick.phase, ev.phase, ev.contact, normal, ev.early_touchdown,

@@ -65,14 +65,20 @@ def test_early_touchdown_holds_the_touchdown_height_and_moves_with_stance():
     home = ROBOT.standing_foot('lm')
     v = np.array([-0.015, 0.0, 0.0])
     # 20 ticks of a planned swing whose foot descends linearly from 0.04 to 0 above home
+    kin = LegKinematics(ROBOT, 'lm')
     outs = []
     for k in range(20):
         pos = home + np.array([0.0, 0.0, 0.04 * (1 - k / 19)])
         force = [0, 0, 3.0] if k == 0 else ([0, 0, 0.2] if k < 12 else [0, 0, 4.0])
-        outs.append(leg.step(LegTick(k * 0.05, SWING, k / 20, 1, pos, v), force, [0, 0, -1.5]))
+        # the measured foot lags 5 mm above the command (servo lag)
+        joints = kin.ik(pos + [0, 0, 0.005]).angles
+        outs.append(leg.step(LegTick(k * 0.05, SWING, k / 20, 1, pos, v), force, joints))
     td = [o.touchdown_event for o in outs].index(True)
     assert td == 12
-    z_td = outs[11].commanded_position[2] - outs[11].impedance_offset
+    # the foot stops at its measured touchdown point, not at the lagging command
+    z_td = home[2] + 0.04 * (1 - 12 / 19) + 0.005
+    np.testing.assert_allclose(outs[td].commanded_position - [0, 0, outs[td].impedance_offset],
+                               home + [0, 0, z_td - home[2]], atol=1e-9)
     for o in outs[td:]:
         assert o.phase == STANCE and o.early_touchdown
         assert o.commanded_position[2] - o.impedance_offset == pytest.approx(z_td, abs=1e-12)
@@ -82,7 +88,7 @@ def test_early_touchdown_holds_the_touchdown_height_and_moves_with_stance():
     k = 0.4491 * 300.0 ** 2
     assert outs[-1].impedance_offset == pytest.approx(4.0 / k, rel=1e-3)
     # the stance that follows keeps the touchdown height
-    o = leg.step(LegTick(1.0, STANCE, 0.0, 2, home, v), [0, 0, 4.0], [0, 0, -1.5])
+    o = leg.step(LegTick(1.0, STANCE, 0.0, 2, home, v), [0, 0, 4.0], joints)
     assert o.commanded_position[2] - o.impedance_offset == pytest.approx(z_td, abs=1e-9)
     assert not o.early_touchdown
 

@@ -1,0 +1,238 @@
+"""The orchestrator end to end: run, record, read back independently, replay, re-drive, and
+what happens when a node dies or the recorder is killed."""
+import os
+from pathlib import Path
+import signal
+import subprocess
+import sys
+import time
+
+from geometry_msgs.msg import PoseStamped
+from hexapod_bringup.bag import bag_info, recover, scan_mcap
+from hexapod_bringup.orchestrator import RECORDED_TYPES
+from hexapod_description.robot import LEGS
+from hexapod_description.ros_interface import INTERFACE_QOS
+from mcap_ros2.reader import read_ros2_messages
+import pytest
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import JointState
+import yaml
+
+pytestmark = pytest.mark.ros
+
+CLI = [sys.executable, '-m', 'hexapod_bringup.cli', '-q']
+
+
+def _config(tmp_path, **over):
+    cfg = dict(name='short', scene='flat', duration=3.0, gait=dict(start_time=0.5),
+               legs=dict(adaptive=True))
+    cfg.update(over)
+    path = tmp_path / f'{cfg["name"]}.yaml'
+    path.write_text(yaml.safe_dump(cfg))
+    return path
+
+
+def _run(tmp_path, ros_env, name='short', timeout=180, **over):
+    bag = tmp_path / f'bag_{name}'
+    out = subprocess.run([*CLI, 'run', str(_config(tmp_path, name=name, **over)), '--bag',
+                          str(bag)], env=ros_env, capture_output=True, text=True,
+                         timeout=timeout)
+    return out, bag
+
+
+@pytest.fixture(scope='module')
+def short_bag(tmp_path_factory):
+    """One short run shared by the read-back, replay and re-drive tests."""
+    tmp = tmp_path_factory.mktemp('run')
+    # no ROS_DOMAIN_ID: the orchestrator locks a free one itself
+    env = {k: v for k, v in os.environ.items() if k != 'ROS_DOMAIN_ID'}
+    env['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+    out, bag = _run(tmp, env)
+    assert out.returncode == 0, out.stdout + out.stderr
+    return bag
+
+
+def test_run_bag_decodes_completely_with_an_independent_reader(short_bag):
+    files = list(short_bag.glob('*.mcap'))
+    assert len(files) == 1 and (short_bag / 'metadata.yaml').exists()
+    counts, types = {}, {}
+    for m in read_ros2_messages(str(files[0])):
+        counts[m.channel.topic] = counts.get(m.channel.topic, 0) + 1
+        types[m.channel.topic] = m.schema.name
+        assert m.ros_msg is not None
+    ticks = int(round(3.0 * 20)) + 1
+    assert set(counts) == set(RECORDED_TYPES)
+    assert {t: types[t] for t in RECORDED_TYPES} == RECORDED_TYPES
+    for topic in ['/clock', '/joint_states', '/body/pose', '/imu', '/sim/feet'] + [
+            f'/feet/{leg}/wrench' for leg in LEGS] + [
+            f'/legs/{leg}/{k}' for leg in LEGS for k in ('target', 'state')]:
+        assert counts[topic] == ticks, topic
+    assert counts['/joint_commands'] == 6 * ticks
+    meta = yaml.safe_load((short_bag / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
+    assert meta['version'] == 9 and meta['storage_identifier'] == 'mcap'
+    assert meta['message_count'] == sum(counts.values())
+    assert yaml.safe_load(meta['custom_data']['config'])['name'] == 'short'
+    assert meta['custom_data']['revision']
+    qos = {t['topic_metadata']['name']: t['topic_metadata']['offered_qos_profiles']
+           for t in meta['topics_with_message_count']}
+    assert qos['/joint_states'][0]['reliability'] == 'reliable'
+
+
+def test_info_prints_the_summary(short_bag):
+    out = subprocess.run([*CLI, 'info', str(short_bag)], capture_output=True, text=True,
+                         timeout=60)
+    assert out.returncode == 0
+    assert '/joint_states' in out.stdout and 'sensor_msgs/msg/JointState' in out.stdout
+    assert 'name: short' in out.stdout and 'duration: 3.000 s' in out.stdout
+
+
+def test_replay_publishes_every_message_in_order_with_its_timing(short_bag, procs, ros_probe):
+    got = {'/joint_states': [], '/body/pose': [], '/clock': []}
+    node = ros_probe.node
+    for topic, cls in (('/joint_states', JointState), ('/body/pose', PoseStamped),
+                       ('/clock', Clock)):
+        node.create_subscription(cls, topic, lambda m, t=topic: got[t].append(
+            (time.monotonic(), m)), INTERFACE_QOS)
+    procs.start('replay', [*CLI, 'replay', str(short_bag), '--rate', '2.0', '--topics',
+                           '/joint_states', '/body/pose', '/clock', '--wait-subscribers', '1'])
+    ticks = 61
+    assert ros_probe.spin_until(lambda: all(len(v) >= ticks for v in got.values()), 60), \
+        (procs.log_text('replay'), {k: len(v) for k, v in got.items()})
+    ros_probe.spin_until(lambda: False, 0.3)
+    for topic, msgs in got.items():
+        assert len(msgs) == ticks, topic
+        stamps = [(m.clock if topic == '/clock' else m.header.stamp) for _, m in msgs]
+        ns = [s.sec * 10**9 + s.nanosec for s in stamps]
+        assert ns == sorted(ns) and ns[0] == 0 and ns[-1] == 3 * 10**9
+    # relative timing at rate 2: 50 ms of sim time every 25 ms of wall time
+    wall = [w for w, _ in got['/joint_states']]
+    span = wall[-1] - wall[0]
+    assert span == pytest.approx(3.0 / 2.0, abs=0.25)
+    errors = [abs((w - wall[0]) - k * 0.025) for k, w in enumerate(wall)]
+    assert sorted(errors)[len(errors) // 2] < 0.05
+
+
+def test_redrive_reproduces_the_recorded_commands(short_bag, ros_env):
+    out = subprocess.run([*CLI, 'redrive', str(short_bag)], env=ros_env, capture_output=True,
+                         text=True, timeout=180)
+    assert out.returncode == 0, out.stdout + out.stderr
+    assert '61 ticks, 61 recorded commands compared, 61 identical, 0 timeouts' in out.stdout
+
+
+def test_redrive_detects_a_changed_controller(short_bag, tmp_path):
+    from hexapod_bringup.replay import redrive
+    res = redrive(short_bag, tmp_path / 'logs', legs_config=dict(adaptive=False))
+    assert not res.ok and res.differences
+
+
+def test_report_from_a_bag(short_bag, tmp_path):
+    out = subprocess.run([*CLI, 'report', str(short_bag), '--out', str(tmp_path / 'rep')],
+                         capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    for f in ('report.md', 'fig4_posture.png', 'fig4_posture.svg', 'fig5_foot_lm.png',
+              'metrics.yaml'):
+        assert (tmp_path / 'rep' / f).stat().st_size > 0, f
+    text = (tmp_path / 'rep' / 'report.md').read_text()
+    assert '| short (wn=300, zeta=0.7) |' in text or '| short |' in text
+    metrics = yaml.safe_load((tmp_path / 'rep' / 'metrics.yaml').read_text())['short']
+    assert 0.02 < metrics['distance'] < 0.06     # 2.5 s of walking at 15 mm/s
+
+
+def _find_pid(pattern: str, domain: str) -> int:
+    for d in Path('/proc').iterdir():
+        if not d.name.isdigit():
+            continue
+        try:
+            cmd = (d / 'cmdline').read_bytes().replace(b'\0', b' ').decode()
+            env = (d / 'environ').read_bytes().split(b'\0')
+        except OSError:
+            continue
+        if pattern in cmd and f'ROS_DOMAIN_ID={domain}'.encode() in env:
+            return int(d.name)
+    return 0
+
+
+def test_a_dead_leg_stops_the_run_names_it_and_keeps_the_bag(tmp_path, ros_env, procs):
+    bag = tmp_path / 'bag_dead'
+    proc = procs.start('orchestrator', [*CLI, 'run', str(_config(tmp_path, name='dead',
+                                                                  duration=60.0)),
+                                        '--bag', str(bag)])
+    domain = ros_env['ROS_DOMAIN_ID']
+    deadline = time.monotonic() + 90
+    pid = 0
+    while time.monotonic() < deadline and proc.poll() is None:
+        pid = _find_pid('__node:=leg_rm', domain)
+        mcap = list(bag.glob('*.mcap'))
+        if pid and mcap and mcap[0].stat().st_size > 20000:
+            break
+        time.sleep(0.2)
+    assert pid, procs.log_text('orchestrator')
+    os.kill(pid, signal.SIGKILL)
+    assert proc.wait(timeout=60) != 0
+    log = procs.log_text('orchestrator')
+    assert 'leg_rm died' in log and 'failed: leg_rm' in log, log
+    info = bag_info(bag)
+    assert info['topics']['/joint_states']['count'] > 10
+    n = sum(1 for _ in read_ros2_messages(str(next(bag.glob('*.mcap')))))
+    assert n == info['message_count']
+
+
+def test_recorder_sigkill_leaves_a_recoverable_bag(tmp_path, procs, ros_probe):
+    bag = tmp_path / 'killed'
+    py = sys.executable
+    rec = procs.start('recorder', [py, '-m', 'hexapod_bringup.recorder_node', '--ros-args',
+                                   '-p', f'output:={bag}', '-p', 'use_sim_time:=true',
+                                   '-p', 'flush_period:=0.5'])
+    procs.start('hold', [py, '-m', 'hexapod_sim_bridge.posture_hold'])
+    procs.start('bridge', [py, '-m', 'hexapod_sim_bridge.bridge_node', '--ros-args',
+                           '-p', 'mode:=realtime'])
+    clock = []
+    ros_probe.node.create_subscription(Clock, '/clock', clock.append, INTERFACE_QOS)
+    assert ros_probe.spin_until(lambda: clock and clock[-1].clock.sec >= 4, 60), \
+        procs.log_text('bridge')
+    rec.send_signal(signal.SIGKILL)
+    rec.wait(timeout=10)
+    t_kill = clock[-1].clock.sec + clock[-1].clock.nanosec * 1e-9
+    assert not (bag / 'metadata.yaml').exists()
+    assert not scan_mcap(next(bag.glob('*.mcap'))).complete
+    _, n, what = recover(bag)
+    assert n > 0
+    info = bag_info(bag)
+    assert info['duration'] >= t_kill - 1.0 - 0.1, (info['duration'], t_kill)
+    assert sum(1 for _ in read_ros2_messages(str(next(bag.glob('*.mcap'))))) == n
+    out = subprocess.run([*CLI, 'info', str(bag)], capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0 and '/joint_states' in out.stdout
+
+
+def test_no_message_lost_at_500_hz(tmp_path, ros_env):
+    out, bag = _run(tmp_path, ros_env, name='fast', duration=2.0, control_rate=500.0)
+    assert out.returncode == 0, out.stdout + out.stderr
+    info = bag_info(bag)
+    ticks = 2 * 500 + 1
+    for topic in ('/joint_states', '/clock', '/legs/lf/state', '/legs/rr/target',
+                  '/feet/rm/wrench'):
+        assert info['topics'][topic]['count'] == ticks, topic
+    assert info['topics']['/joint_commands']['count'] == 6 * ticks
+
+
+@pytest.mark.parametrize('text,key', [
+    ('name: x\nduraton: 3\n', 'duraton'),
+    ('name: x\nlegs: {omega: 300}\n', 'legs.omega'),
+    ('name: x\nlegs: {zeta: fast}\n', 'legs.zeta'),
+    ('name: x\nduration: -1\n', 'duration'),
+    ('name: x\nmode: turbo\n', 'mode'),
+    ('scene: flat\n', 'name'),
+    ('name: [unclosed\n', 'not valid YAML'),
+])
+def test_malformed_config_names_the_bad_key(tmp_path, text, key):
+    path = tmp_path / 'bad.yaml'
+    path.write_text(text)
+    out = subprocess.run([*CLI, 'run', str(path)], capture_output=True, text=True, timeout=60)
+    assert out.returncode == 2
+    assert key in out.stderr and 'error' in out.stderr
+
+
+def test_missing_config_file(tmp_path):
+    out = subprocess.run([*CLI, 'run', str(tmp_path / 'nope.yaml')], capture_output=True,
+                         text=True, timeout=60)
+    assert out.returncode == 2 and 'not found' in out.stderr
