@@ -154,9 +154,8 @@ def _find_pid(pattern: str, domain: str) -> int:
 
 def test_a_dead_leg_stops_the_run_names_it_and_keeps_the_bag(tmp_path, ros_env, procs):
     bag = tmp_path / 'bag_dead'
-    proc = procs.start('orchestrator', [*CLI, 'run', str(_config(tmp_path, name='dead',
-                                                                  duration=60.0)),
-                                        '--bag', str(bag)])
+    config = _config(tmp_path, name='dead', duration=60.0)
+    proc = procs.start('orchestrator', [*CLI, 'run', str(config), '--bag', str(bag)])
     domain = ros_env['ROS_DOMAIN_ID']
     deadline = time.monotonic() + 90
     pid = 0

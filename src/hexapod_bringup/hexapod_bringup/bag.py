@@ -59,6 +59,18 @@ def stamp_reader(ts: Any, msgtype: str):
     return read
 
 
+_INFINITE = {'sec': 9223372036, 'nsec': 854775807}
+QOS_DEFAULTS: Dict[str, Any] = {
+    'history': 'keep_last', 'depth': 10, 'reliability': 'reliable', 'durability': 'volatile',
+    'deadline': _INFINITE, 'lifespan': _INFINITE, 'liveliness': 'automatic',
+    'liveliness_lease_duration': _INFINITE, 'avoid_ros_namespace_conventions': False}
+
+
+def complete_qos(profiles: Sequence[Dict[str, Any]]) -> List[Dict[str, Any]]:
+    """Offered QoS profiles with every key rosbag2 v9 readers expect (ROS defaults filled)."""
+    return [{**QOS_DEFAULTS, **p} for p in profiles]
+
+
 def qos_yaml(profiles: Sequence[Dict[str, Any]]) -> str:
     return yaml.safe_dump(list(profiles), default_flow_style=False, sort_keys=False).strip()
 
@@ -111,6 +123,7 @@ class BagWriter:
             self._schemas[msgtype] = self._mcap.register_schema(
                 name=msgtype, encoding='ros2msg', data=msgdef.encode())
         digest = self.ts.hash_rihs01(msgtype)
+        qos = complete_qos(qos)
         cid = self._mcap.register_channel(
             topic=name, message_encoding='cdr', schema_id=self._schemas[msgtype],
             metadata={'offered_qos_profiles': qos_yaml(qos), 'topic_type_hash': digest})

@@ -51,6 +51,7 @@ class RunResult:
     startup_time: float = 0.0
     real_time_factor: float = 0.0
     logs: Path = field(default_factory=Path)
+    peak_memory: Dict[str, int] = field(default_factory=dict)   # bytes per process
 
 
 def code_revision() -> str:
@@ -208,8 +209,12 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
         result.startup_time = time.monotonic() - t_start
         t_run = time.monotonic()
         bridge = 'composed' if composed else 'sim_bridge'
+        next_sample = 0.0
         while True:
             executor.spin_once(timeout_sec=0.05)
+            if time.monotonic() >= next_sample:
+                next_sample = time.monotonic() + 1.0
+                result.peak_memory.update(group.peak_memory())
             if bar:
                 bar.update(clock['t'])
             rc = group.procs[bridge].poll()
@@ -244,6 +249,7 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
     finally:
         if bar and not result.ok:
             sys.stderr.write('\n')
+        result.peak_memory.update(group.peak_memory())
         others = [n for n in group.procs if n != 'recorder']
         group.stop(others)
         # let the recorder take the last messages, then let it finish the bag

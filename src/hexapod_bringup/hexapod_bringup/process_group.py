@@ -43,6 +43,20 @@ class ProcessGroup:
         path = self.log_dir / f'{name}.log'
         return path.read_text(errors='replace') if path.exists() else ''
 
+    def peak_memory(self) -> Dict[str, int]:
+        """Peak resident memory (VmHWM, bytes) of each live process."""
+        out = {}
+        for n, p in self.procs.items():
+            if p.poll() is not None:
+                continue
+            try:
+                for line in Path(f'/proc/{p.pid}/status').read_text().splitlines():
+                    if line.startswith('VmHWM:'):
+                        out[n] = int(line.split()[1]) * 1024
+            except OSError:
+                pass
+        return out
+
     def dead(self) -> List[str]:
         """Names of processes that have exited, in start order."""
         return [n for n, p in self.procs.items() if p.poll() is not None]
