@@ -7,15 +7,14 @@ process, and the ratio; the tick-period jitter in realtime mode (median, p99, ma
     source scripts/env.sh && python benchmarks/bench_bridge.py [--sim-time 30]
 """
 import argparse
-import os
 from pathlib import Path
-import random
 import re
 import sys
 import tempfile
 import time
 
 from hexapod_bringup.process_group import ProcessGroup
+from hexapod_bringup.session import DomainLock
 from hexapod_sim_bridge.sim_core import make_sim
 
 
@@ -30,15 +29,15 @@ def bare_mujoco_rtf(sim_time: float) -> float:
 
 
 def bridge_stats(mode: str, sim_time: float, log_dir: Path) -> dict:
-    env = dict(os.environ, ROS_DOMAIN_ID=str(random.randint(150, 200) % 101 + 1),
-               ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
-    with ProcessGroup(log_dir / mode, env) as group:
+    lock = DomainLock(use_env=False)
+    with ProcessGroup(log_dir / mode, lock.env()) as group:
         group.start('posture_hold', [sys.executable, '-m', 'hexapod_sim_bridge.posture_hold'])
         bridge = group.start('bridge', [sys.executable, '-m', 'hexapod_sim_bridge.bridge_node',
                                         '--ros-args', '-p', f'mode:={mode}',
                                         '-p', f'max_sim_time:={sim_time}'])
         bridge.wait(timeout=sim_time * 5 + 60)
         log = group.log_text('bridge')
+    lock.release()
     m = re.search(r'stats: (.*)', log)
     if not m:
         raise RuntimeError(f'no stats from the bridge:\n{log}')

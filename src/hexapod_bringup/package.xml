@@ -9,6 +9,15 @@
 
   <exec_depend>rclpy</exec_depend>
   <exec_depend>hexapod_msgs</exec_depend>
+  <exec_depend>hexapod_description</exec_depend>
+  <exec_depend>hexapod_sim_bridge</exec_depend>
+  <exec_depend>hexapod_gait_planner</exec_depend>
+  <exec_depend>hexapod_leg_controller</exec_depend>
+  <exec_depend>std_srvs</exec_depend>
+  <exec_depend>rosgraph_msgs</exec_depend>
+  <exec_depend>ament_index_python</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <!-- rosbags, mcap, mcap-ros2-support come from pip (requirements/python.txt) -->
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>

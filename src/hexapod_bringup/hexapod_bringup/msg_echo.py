@@ -5,8 +5,7 @@ Used to check interfaces across processes and as the trivial command source of b
 """
 import importlib
 
-import rclpy
-from rclpy.executors import ExternalShutdownException
+from hexapod_description.ros_interface import run_node
 from rclpy.node import Node
 
 
@@ -36,19 +35,9 @@ class MsgEcho(Node):
                                  self._pub.publish, 10, raw=True)
 
 
-def main(args=None) -> None:
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = MsgEcho()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
+def main(args=None) -> int:
+    return run_node(MsgEcho, 'msg_echo', args)
 
 
 if __name__ == '__main__':
-    main()
+    raise SystemExit(main())

@@ -7,10 +7,8 @@ the bag is closed (kept), the culprit is named and the run fails. Ctrl-C does th
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-import fcntl
 import os
 from pathlib import Path
-import random
 import subprocess
 import sys
 import tempfile
@@ -23,6 +21,7 @@ import yaml
 from .experiment import Experiment
 from .graph import expected_endpoints, graph_commands, resume_bridge, wait_for_graph
 from .process_group import ProcessGroup
+from .session import DomainLock, RosSession
 
 RECORDED_TYPES = {
     '/clock': 'rosgraph_msgs/msg/Clock', '/joint_states': 'sensor_msgs/msg/JointState',
@@ -67,35 +66,6 @@ def code_revision() -> str:
     return 'unknown'
 
 
-class DomainLock:
-    """A ROS_DOMAIN_ID for this run: the caller's, or a free one locked against other runs on
-    this machine (the same lock files the tests use)."""
-
-    def __init__(self) -> None:
-        self._file = None
-        if os.environ.get('ROS_DOMAIN_ID'):
-            self.domain = int(os.environ['ROS_DOMAIN_ID'])
-            return
-        ids = list(range(1, 101))
-        random.shuffle(ids)
-        for d in ids:
-            f = open(f'/tmp/hexapod-ros-domain-{d}.lock', 'w')
-            try:
-                fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
-            except OSError:
-                f.close()
-                continue
-            self._file, self.domain = f, d
-            return
-        raise RuntimeError('no free ROS_DOMAIN_ID')
-
-    def release(self) -> None:
-        if self._file is not None:
-            fcntl.flock(self._file, fcntl.LOCK_UN)
-            self._file.close()
-            self._file = None
-
-
 class Progress:
     """One line of sim time and real-time factor; a line every 5 s when not on a terminal."""
 
@@ -129,8 +99,6 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
                    hang_timeout: float = 10.0, startup_timeout: float = 90.0,
                    progress: bool = True) -> RunResult:
     """Run one experiment into the bag directory `bag` (must not exist)."""
-    import rclpy
-    from rclpy.executors import SingleThreadedExecutor
     from rosgraph_msgs.msg import Clock
     from hexapod_description.ros_interface import INTERFACE_QOS
     from hexapod_msgs.msg import LegState, LegTarget
@@ -141,10 +109,8 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
     bag.parent.mkdir(parents=True, exist_ok=True)
     logs = bag.parent / f'{bag.name}.logs'
     lock = DomainLock()
-    env = dict(os.environ, ROS_DOMAIN_ID=str(lock.domain),
-               ROS_AUTOMATIC_DISCOVERY_RANGE=os.environ.get('ROS_AUTOMATIC_DISCOVERY_RANGE',
-                                                            'LOCALHOST'),
-               ROS_LOG_DIR=str(logs / 'ros'))
+    env = lock.env()
+    env['ROS_LOG_DIR'] = str(logs / 'ros')
     cfg = tempfile.NamedTemporaryFile('w', suffix='.yaml', delete=False)
     yaml.safe_dump(exp.to_dict(), cfg, sort_keys=False)
     cfg.close()
@@ -159,11 +125,8 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
     if exp.record_topics:
         recorder_argv += ['-p', 'topics:=[' + ','.join(f"'{t}'" for t in topics) + ']']
     group = ProcessGroup(logs, env)
-    context = rclpy.Context()
-    rclpy.init(context=context, domain_id=lock.domain)
-    node = rclpy.create_node('orchestrator', context=context)
-    executor = SingleThreadedExecutor(context=context)
-    executor.add_node(node)
+    session = RosSession('orchestrator', lock.domain)
+    node, executor = session.node, session.executor
     seen: Dict[str, float] = {}
     clock = {'t': 0.0, 'wall': time.monotonic()}
 
@@ -262,9 +225,7 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
             result.ok = False
             result.message = f'recorder failed; see {logs / "recorder.log"}'
             result.culprit = 'recorder'
-        executor.shutdown()
-        node.destroy_node()
-        rclpy.shutdown(context=context)
+        session.close()
         os.unlink(cfg.name)
         lock.release()
     if not (bag / 'metadata.yaml').exists() and bag.exists():

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 from collections import defaultdict
 from dataclasses import dataclass, field
-import os
 from pathlib import Path
 import sys
 import time
@@ -100,15 +99,13 @@ def _recorded_commands(bag: Path, ts) -> Dict[int, Dict[str, float]]:
 def redrive(bag: Path, logs: Path, timeout: float = 5.0, legs_config: Optional[dict] = None
             ) -> RedriveResult:
     """Drive fresh controllers with the bag's sensors and compare their commands."""
-    import rclpy
-    from rclpy.executors import SingleThreadedExecutor
     from sensor_msgs.msg import JointState
     from hexapod_description.robot import JOINT_NAMES, LEGS
     from hexapod_description.ros_interface import INTERFACE_QOS
 
     from .graph import graph_commands
-    from .orchestrator import DomainLock
     from .process_group import ProcessGroup
+    from .session import DomainLock, RosSession
 
     info = bag_info(bag)
     config = (info['custom_data'] or {}).get('config')
@@ -127,14 +124,9 @@ def redrive(bag: Path, logs: Path, timeout: float = 5.0, legs_config: Optional[d
     for m in read_messages(bag, SENSOR_TOPICS):
         ticks[m.log_time].append((m.topic, m.data))
     lock = DomainLock()
-    env = dict(os.environ, ROS_DOMAIN_ID=str(lock.domain),
-               ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
-    group = ProcessGroup(logs, env)
-    context = rclpy.Context()
-    rclpy.init(context=context, domain_id=lock.domain)
-    node = rclpy.create_node('redrive', context=context)
-    executor = SingleThreadedExecutor(context=context)
-    executor.add_node(node)
+    group = ProcessGroup(logs, lock.env())
+    session = RosSession('redrive', lock.domain)
+    node, executor = session.node, session.executor
     got: Dict[int, Dict[str, float]] = defaultdict(dict)
 
     def on_cmd(msg):
@@ -181,9 +173,7 @@ def redrive(bag: Path, logs: Path, timeout: float = 5.0, legs_config: Optional[d
                     res.differences.append(f't = {stamp * 1e-9:.3f} s: {diff}')
     finally:
         group.stop()
-        executor.shutdown()
-        node.destroy_node()
-        rclpy.shutdown(context=context)
+        session.close()
         lock.release()
     return res
 

@@ -8,7 +8,7 @@ rcl_interfaces only).
 from __future__ import annotations
 
 import math
-from typing import Any, Iterable, Optional, Tuple
+from typing import Any, Callable, Iterable, Optional, Tuple
 
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -42,3 +42,27 @@ def reject_non_finite(params: Iterable[Any]) -> SetParametersResult:
         if isinstance(v, float) and not math.isfinite(v):
             return SetParametersResult(successful=False, reason=f'{p.name} must be finite')
     return SetParametersResult(successful=True)
+
+
+def run_node(factory: Callable[[], Any], label: str, args: Optional[list] = None) -> int:
+    """The main() of a spinning node, as in ros2/demos: init, spin, and on Ctrl-C or external
+    shutdown destroy the node and try_shutdown. A ValueError from the constructor (invalid
+    parameters) prints '<label>: error: ...' and returns 2."""
+    import rclpy
+    from rclpy.executors import ExternalShutdownException
+    rclpy.init(args=args)
+    node = None
+    code = 0
+    try:
+        node = factory()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except ValueError as e:
+        print(f'{label}: error: {e}', flush=True)
+        code = 2
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return code

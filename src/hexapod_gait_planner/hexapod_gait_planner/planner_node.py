@@ -10,12 +10,10 @@ from __future__ import annotations
 
 from geometry_msgs.msg import Twist
 from hexapod_description.ros_interface import declare, INTERFACE_QOS as QOS
-from hexapod_description.ros_interface import reject_non_finite
+from hexapod_description.ros_interface import reject_non_finite, run_node
 from hexapod_description.robot import LEGS, load_robot
 from hexapod_msgs.msg import LegTarget
-import rclpy
 from rclpy.clock import Clock, ClockType
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
@@ -129,22 +127,7 @@ class GaitPlannerNode(Node):
 
 
 def main(args=None) -> int:
-    rclpy.init(args=args)
-    node = None
-    code = 0
-    try:
-        node = GaitPlannerNode()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except ValueError as e:
-        print(f'gait_planner: error: {e}', flush=True)
-        code = 2
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return code
+    return run_node(GaitPlannerNode, 'gait_planner', args)
 
 
 if __name__ == '__main__':

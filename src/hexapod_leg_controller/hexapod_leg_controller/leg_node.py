@@ -18,11 +18,11 @@ from geometry_msgs.msg import WrenchStamped
 from hexapod_description.kinematics import LegKinematics
 from hexapod_description.robot import check_leg, leg_joint_names, load_robot
 from hexapod_description.ros_interface import declare, INTERFACE_QOS, reject_non_finite
+from hexapod_description.ros_interface import run_node
 from hexapod_msgs.msg import LegState, LegTarget
 import numpy as np
 import rclpy
 from rclpy.clock import Clock, ClockType
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rcl_interfaces.msg import SetParametersResult
 from sensor_msgs.msg import JointState
@@ -260,22 +260,7 @@ class LegControllerNode(Node):
 
 
 def main(args=None) -> int:
-    rclpy.init(args=args)
-    node = None
-    code = 0
-    try:
-        node = LegControllerNode()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except ValueError as e:
-        print(f'leg_controller: error: {e}', flush=True)
-        code = 2
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return code
+    return run_node(LegControllerNode, 'leg_controller', args)
 
 
 if __name__ == '__main__':

@@ -1,9 +1,7 @@
 """Trivial lockstep controller: answers every /joint_states with /joint_commands that hold a
 posture (the first joint state it received, or the `positions` parameter), stamped with the
 state's time. Used by benchmarks and tests as the cheapest possible graph."""
-from hexapod_description.ros_interface import INTERFACE_QOS
-import rclpy
-from rclpy.executors import ExternalShutdownException
+from hexapod_description.ros_interface import INTERFACE_QOS, run_node
 from rclpy.node import Node
 from rcl_interfaces.msg import ParameterDescriptor
 from sensor_msgs.msg import JointState
@@ -33,19 +31,9 @@ class PostureHold(Node):
         self.pub.publish(cmd)
 
 
-def main(args=None) -> None:
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = PostureHold()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
+def main(args=None) -> int:
+    return run_node(PostureHold, 'posture_hold', args)
 
 
 if __name__ == '__main__':
-    main()
+    raise SystemExit(main())
