@@ -1,5 +1,6 @@
 """The orchestrator end to end: run, record, read back independently, replay, re-drive, and
 what happens when a node dies or the recorder is killed."""
+import contextlib
 import os
 from pathlib import Path
 import signal
@@ -174,6 +175,30 @@ def test_a_dead_leg_stops_the_run_names_it_and_keeps_the_bag(tmp_path, ros_env, 
     assert info['topics']['/joint_states']['count'] > 10
     n = sum(1 for _ in read_ros2_messages(str(next(bag.glob('*.mcap')))))
     assert n == info['message_count']
+
+
+def test_a_hung_leg_is_named(tmp_path, ros_env, procs):
+    bag = tmp_path / 'bag_hung'
+    config = _config(tmp_path, name='hung', duration=60.0)
+    proc = procs.start('orchestrator', [*CLI, 'run', str(config), '--bag', str(bag)])
+    deadline = time.monotonic() + 90
+    pid = 0
+    while time.monotonic() < deadline and proc.poll() is None:
+        pid = _find_pid('__node:=leg_lr', ros_env['ROS_DOMAIN_ID'])
+        mcap = list(bag.glob('*.mcap'))
+        if pid and mcap and mcap[0].stat().st_size > 20000:
+            break
+        time.sleep(0.2)
+    assert pid, procs.log_text('orchestrator')
+    os.kill(pid, signal.SIGSTOP)
+    try:
+        assert proc.wait(timeout=90) != 0
+    finally:
+        with contextlib.suppress(ProcessLookupError):   # the orchestrator ended it already
+            os.kill(pid, signal.SIGCONT)
+    log = procs.log_text('orchestrator')
+    assert 'leg_lr hangs' in log and 'failed: leg_lr' in log, log
+    assert bag_info(bag)['message_count'] > 0
 
 
 def test_recorder_sigkill_leaves_a_recoverable_bag(tmp_path, procs, ros_probe):

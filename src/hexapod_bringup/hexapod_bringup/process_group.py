@@ -67,6 +67,12 @@ class ProcessGroup:
         Returns the exit code of each stopped process.
         """
         targets = [n for n in (names or list(self.procs)) if n in self.procs]
+        for n in targets:     # a stopped (SIGSTOP) process would not see SIGINT
+            if self.procs[n].poll() is None:
+                try:
+                    os.killpg(self.procs[n].pid, signal.SIGCONT)
+                except ProcessLookupError:
+                    pass
         for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
             alive = [n for n in targets if self.procs[n].poll() is None]
             if not alive:
