@@ -8,6 +8,7 @@
     hexapod report BAG [BAG ...] [--out DIR]            figures + report.md
     hexapod info BAG                                    topics, types, counts, duration, config
     hexapod recover BAG                                 complete a bag whose recorder was killed
+    hexapod conformance [--driver sim|dynamixel | -- ARGV]  driver vs the robot interface
 
 Experiment configs: see hexapod_bringup/experiment.py; the shipped ones are in
 share/hexapod_bringup/config/experiments (case1..case5, flat_demo). Runs use their own
@@ -142,6 +143,18 @@ def cmd_recover(args) -> int:
     return 0
 
 
+def cmd_conformance(args) -> int:
+    from .conformance import driver_commands, report, run_suite
+    with tempfile.TemporaryDirectory() as tmp:
+        if args.argv:
+            setup, driver = [], args.argv
+        else:
+            setup, driver = driver_commands(args.driver, tmp, args.scene)
+        checks = run_suite(driver, setup, rate=args.rate, tolerance=args.tolerance,
+                           command_timeout=args.command_timeout, log_dir=f'{tmp}/logs')
+    return report(checks)
+
+
 def main(argv: Optional[List[str]] = None) -> int:
     parser = argparse.ArgumentParser(prog='hexapod', description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -174,11 +187,21 @@ def main(argv: Optional[List[str]] = None) -> int:
     p.add_argument('bags', nargs='+')
     p.add_argument('--out')
     p.set_defaults(func=cmd_report)
+    p = sub.add_parser('conformance', help='check a driver against the robot interface')
+    p.add_argument('--driver', default='sim', help='sim or dynamixel (on the emulator)')
+    p.add_argument('--scene', default='flat')
+    p.add_argument('--rate', type=float, default=20.0, help='expected tick rate (Hz)')
+    p.add_argument('--tolerance', type=float, default=0.05, help='rad')
+    p.add_argument('--command-timeout', type=float, default=0.5, help="the driver's (s)")
+    p.add_argument('argv', nargs=argparse.REMAINDER, help='-- then a driver command line')
+    p.set_defaults(func=cmd_conformance)
     for name, func in (('info', cmd_info), ('recover', cmd_recover)):
         p = sub.add_parser(name)
         p.add_argument('bag')
         p.set_defaults(func=func)
     args = parser.parse_args(argv)
+    if getattr(args, 'argv', None) and args.argv[0] == '--':
+        args.argv = args.argv[1:]
     try:
         return args.func(args)
     except (ConfigError, FileNotFoundError, FileExistsError, ValueError,

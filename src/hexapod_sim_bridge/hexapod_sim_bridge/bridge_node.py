@@ -17,6 +17,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Point, PoseStamped, WrenchStamped
 from hexapod_description.ros_interface import declare as declare_parameter
 from hexapod_description.ros_interface import INTERFACE_QOS, reject_non_finite
+from hexapod_description.command_filter import CommandFilter
 from hexapod_description.robot import JOINT_NAMES, LEGS
 from hexapod_msgs.msg import FeetGroundTruth
 import numpy as np
@@ -28,7 +29,6 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState
 from std_srvs.srv import SetBool, Trigger
 
-from .command_filter import CommandFilter
 from .sim_core import INTERPOLATIONS, make_sim
 
 MODES = ('lockstep', 'realtime')

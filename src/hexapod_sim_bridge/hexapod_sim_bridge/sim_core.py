@@ -107,6 +107,20 @@ class SimCore:
         self.physics_resets = 0
         self.reset()
 
+    def set_torque(self, joint: int, enabled: bool) -> None:
+        """Servo torque on/off (index in JOINT_NAMES): off zeroes the actuator's gains, so
+        the joint is driven by nothing but gravity, contacts and its passive damping."""
+        a = self._act[joint]
+        m = self.model
+        if not hasattr(self, '_gains'):
+            self._gains = (m.actuator_gainprm.copy(), m.actuator_biasprm.copy())
+        if enabled:
+            m.actuator_gainprm[a] = self._gains[0][a]
+            m.actuator_biasprm[a] = self._gains[1][a]
+        else:
+            m.actuator_gainprm[a, 0] = 0.0
+            m.actuator_biasprm[a, :3] = 0.0
+
     def reset(self) -> None:
         """Back to the standing keyframe (the sim clock keeps running)."""
         t = self.data.time

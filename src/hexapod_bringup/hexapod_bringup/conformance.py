@@ -1,0 +1,228 @@
+"""Driver conformance suite: checks a driver node against the robot interface contract
+(docs/robot_interface.md), with the driver in real-time mode.
+
+    hexapod conformance --driver sim            # the MuJoCo bridge
+    hexapod conformance --driver dynamixel      # the Dynamixel driver on the emulator
+    hexapod conformance -- <argv of any driver> # yours
+
+Checks, in order: every topic present with its type; frames; /joint_states at the expected
+rate with all 18 joints, finite; commands obeyed within a tolerance; malformed commands
+rejected and counted in /diagnostics; out-of-range commands clamped (counted, never reached);
+the command watchdog trips when commands stop (and the driver holds or disables torque, both
+reported); clean shutdown on SIGINT. Each result says why it failed.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+import math
+import signal
+import sys
+import time
+from typing import Callable, Dict, List, Optional, Sequence
+
+from hexapod_description.robot import JOINT_NAMES, LEGS, load_robot
+
+from .process_group import ProcessGroup
+from .session import DomainLock, RosSession
+
+EXPECTED_TYPES = {
+    '/joint_states': 'sensor_msgs/msg/JointState', '/body/pose': 'geometry_msgs/msg/PoseStamped',
+    '/imu': 'sensor_msgs/msg/Imu', '/diagnostics': 'diagnostic_msgs/msg/DiagnosticArray',
+    **{f'/feet/{leg}/wrench': 'geometry_msgs/msg/WrenchStamped' for leg in LEGS},
+}
+
+
+@dataclass
+class Check:
+    name: str
+    ok: bool
+    detail: str = ''
+
+
+class Probe:
+    """What the suite sees of the driver."""
+
+    def __init__(self, session: RosSession) -> None:
+        from diagnostic_msgs.msg import DiagnosticArray
+        from geometry_msgs.msg import PoseStamped, WrenchStamped
+        from hexapod_description.ros_interface import INTERFACE_QOS
+        from sensor_msgs.msg import Imu, JointState
+        self.s = session
+        node = session.node
+        self.states: List = []
+        self.last: Dict[str, object] = {}
+        self.diag: Dict[str, str] = {}
+        node.create_subscription(JointState, '/joint_states', self._on_state, INTERFACE_QOS)
+        for topic, cls in [('/body/pose', PoseStamped), ('/imu', Imu)] + [
+                (f'/feet/{leg}/wrench', WrenchStamped) for leg in LEGS]:
+            node.create_subscription(cls, topic, lambda m, t=topic: self.last.__setitem__(t, m),
+                                     INTERFACE_QOS)
+        node.create_subscription(DiagnosticArray, '/diagnostics', self._on_diag, 10)
+        self.pub = node.create_publisher(JointState, '/joint_commands', INTERFACE_QOS)
+        self.JointState = JointState
+
+    def _on_state(self, msg) -> None:
+        self.states.append((time.monotonic(), msg))
+        del self.states[:-400]
+
+    def _on_diag(self, msg) -> None:
+        for st in msg.status:
+            self.diag.update({kv.key: kv.value for kv in st.values})
+
+    def counter(self, key: str) -> int:
+        try:
+            return int(float(self.diag.get(key, '0')))
+        except ValueError:
+            return 0
+
+    def spin(self, seconds: float, each: Optional[Callable[[], None]] = None) -> None:
+        end = time.monotonic() + seconds
+        next_cmd = 0.0
+        while time.monotonic() < end:
+            if each is not None and time.monotonic() >= next_cmd:
+                each()
+                next_cmd = time.monotonic() + 0.05
+            self.s.executor.spin_once(timeout_sec=0.02)
+
+    def send(self, names: Sequence[str], positions: Sequence[float], velocity=()) -> None:
+        msg = self.JointState(name=list(names), position=[float(p) for p in positions],
+                              velocity=list(velocity))
+        msg.header.stamp = self.s.node.get_clock().now().to_msg()
+        self.pub.publish(msg)
+
+    def positions(self) -> List[float]:
+        return list(self.states[-1][1].position) if self.states else []
+
+
+def run_suite(driver: Sequence[str], setup: Sequence[Sequence[str]] = (), rate: float = 20.0,
+              tolerance: float = 0.05, command_timeout: float = 0.5,
+              log_dir: str = '/tmp/hexapod-conformance', start_timeout: float = 30.0
+              ) -> List[Check]:
+    """Start setup processes and the driver on a fresh domain, run the checks, stop them."""
+    lock = DomainLock(use_env=False)
+    group = ProcessGroup(log_dir, lock.env())
+    session = RosSession('conformance', lock.domain)
+    checks: List[Check] = []
+
+    def check(name: str, ok: bool, detail: str = '') -> bool:
+        checks.append(Check(name, bool(ok), detail))
+        return bool(ok)
+
+    try:
+        for k, argv in enumerate(setup):
+            group.start(f'setup{k}', argv)
+        if setup:
+            time.sleep(1.0)
+        drv = group.start('driver', driver)
+        probe = Probe(session)
+        probe.spin(0.1)
+        deadline = time.monotonic() + start_timeout
+        while time.monotonic() < deadline and len(probe.states) < 5 and drv.poll() is None:
+            probe.spin(0.1)
+        if not check('driver starts and publishes /joint_states', len(probe.states) >= 5,
+                     f'exit code {drv.poll()}; log: {group.log_text("driver")[-800:]}'):
+            return checks
+        probe.spin(1.5)
+        types = dict(session.node.get_topic_names_and_types())
+        missing = [t for t, ty in EXPECTED_TYPES.items() if types.get(t) != [ty]]
+        check('every topic present with its type', not missing,
+              'missing or wrong: ' + ', '.join(f'{t} ({types.get(t)})' for t in missing))
+        check('/joint_commands is subscribed', session.node.count_subscribers(
+            '/joint_commands') >= 1, 'no subscriber on /joint_commands')
+        frames = {t: getattr(getattr(probe.last.get(t), 'header', None), 'frame_id', None)
+                  for t in ['/body/pose', '/imu'] + [f'/feet/{leg}/wrench' for leg in LEGS]}
+        want = {'/body/pose': 'world', '/imu': 'base_link',
+                **{f'/feet/{leg}/wrench': f'{leg}_foot' for leg in LEGS}}
+        bad = [f'{t}: {frames[t]!r} != {w!r}' for t, w in want.items() if frames[t] != w]
+        check('frames', not bad, '; '.join(bad))
+        n0, t0 = len(probe.states), time.monotonic()
+        probe.spin(2.0)
+        measured = (len(probe.states) - n0) / (time.monotonic() - t0)
+        check(f'/joint_states at {rate:g} Hz (+-15%)', abs(measured - rate) <= 0.15 * rate,
+              f'measured {measured:.1f} Hz')
+        js = probe.states[-1][1]
+        check('all 18 joints, finite', list(js.name) == list(JOINT_NAMES) and
+              len(js.position) == len(js.velocity) == len(js.effort) == 18 and
+              all(math.isfinite(x) for x in list(js.position) + list(js.velocity)),
+              f'names {list(js.name)[:3]}..., lengths {len(js.position)}/{len(js.velocity)}/'
+              f'{len(js.effort)}')
+        # commands obeyed: hold the current posture, lift one joint by 0.2 rad
+        hold = probe.positions()
+        goal = list(hold)
+        j = JOINT_NAMES.index('lm_ctr')
+        goal[j] += 0.2
+        probe.spin(2.5, lambda: probe.send(JOINT_NAMES, goal))
+        err = max(abs(a - b) for a, b in zip(probe.positions(), goal))
+        check(f'commands obeyed within {tolerance:g} rad', err <= tolerance,
+              f'max error {err:.3f} rad')
+        # malformed commands: rejected and counted, nothing reaches the joints
+        r0 = probe.counter('rejected_commands')
+        for names, pos, vel in [(['lf_tc'], [float('nan')], ()), (['lf_knee'], [0.0], ()),
+                                (['lf_tc', 'lf_ctr'], [0.0], ()),
+                                (['lf_tc'], [0.0], [1.0, 2.0])]:
+            probe.send(names, pos, vel)
+        probe.spin(2.5, lambda: probe.send(JOINT_NAMES, goal))
+        r1 = probe.counter('rejected_commands')
+        finite = all(math.isfinite(x) for x in probe.positions())
+        check('malformed commands rejected and counted', r1 - r0 >= 4 and finite and
+              drv.poll() is None, f'rejected_commands {r0} -> {r1}, state finite {finite}, '
+              f'alive {drv.poll() is None}')
+        # out of range: clamped, counted, never reached
+        limits = load_robot().limits['tc']
+        c0 = probe.counter('clamped_joints')
+        beyond = list(goal)
+        k = JOINT_NAMES.index('rr_tc')
+        beyond[k] = limits.upper + 1.0
+        probe.spin(2.5, lambda: probe.send(JOINT_NAMES, beyond))
+        c1 = probe.counter('clamped_joints')
+        pos = probe.positions()[k]
+        check('out-of-range commands clamped and counted', c1 > c0 and
+              pos <= limits.upper + tolerance, f'clamped_joints {c0} -> {c1}, rr_tc at '
+              f'{pos:.3f} rad (limit {limits.upper:.3f})')
+        # watchdog: commands stop
+        w0 = probe.counter('watchdog_trips')
+        probe.spin(command_timeout + 2.0)
+        w1 = probe.counter('watchdog_trips')
+        torque = probe.diag.get('torque_enabled')
+        last = list(beyond)
+        last[k] = limits.upper          # the posture last commanded, as clamped
+        drift = max(abs(a - b) for a, b in zip(probe.positions(), last))
+        held = torque == 'False' or drift <= 0.1 + tolerance
+        check('watchdog trips when commands stop, and the driver holds or disables torque',
+              w1 > w0 and held, f'watchdog_trips {w0} -> {w1}, torque_enabled {torque}, '
+              f'drift from the last posture {drift:.3f} rad')
+        # clean shutdown
+        drv.send_signal(signal.SIGINT)
+        try:
+            code = drv.wait(timeout=10)
+        except Exception:  # noqa: BLE001 - subprocess.TimeoutExpired
+            code = None
+        check('clean shutdown on SIGINT', code == 0, f'exit code {code}')
+    finally:
+        group.stop()
+        session.close()
+        lock.release()
+    return checks
+
+
+def driver_commands(kind: str, links_dir: str, scene: str = 'flat') -> tuple:
+    """(setup argv list, driver argv) for the shipped drivers in real-time mode."""
+    py = sys.executable
+    if kind == 'sim':
+        return [], [py, '-m', 'hexapod_sim_bridge.bridge_node', '--ros-args',
+                    '-p', 'mode:=realtime', '-p', f'scene:={scene}']
+    if kind == 'dynamixel':
+        servo, board = f'{links_dir}/dxl', f'{links_dir}/board'
+        return ([[py, '-m', 'hexapod_sim_bridge.dynamixel_emulator', '--servo-link', servo,
+                  '--sensor-link', board, '--scene', scene]],
+                [py, '-m', 'hexapod_dynamixel.driver_node', '--ros-args', '-p',
+                 f'port:={servo}', '-p', f'sensor_port:={board}'])
+    raise ValueError(f'unknown driver {kind!r}; use sim, dynamixel or -- <argv>')
+
+
+def report(checks: List[Check]) -> int:
+    for c in checks:
+        print(f'{"PASS" if c.ok else "FAIL"}  {c.name}' + ('' if c.ok else f': {c.detail}'))
+    passed = sum(c.ok for c in checks)
+    print(f'{passed} passed, {len(checks) - passed} failed')
+    return 0 if checks and passed == len(checks) else 1

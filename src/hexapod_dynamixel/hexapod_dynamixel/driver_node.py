@@ -1,0 +1,331 @@
+"""Real-robot driver: the robot interface (docs/robot_interface.md) over 18 Dynamixel X-series
+servos (Protocol 2.0, official dynamixel-sdk) and the foot-force/IMU board (sensor_board.py).
+
+Every tick (wall clock, control_rate): one SYNC_READ of present current, velocity and position
+of all servos, one sample from the board, publish /joint_states, /feet/<leg>/wrench, /imu,
+/body/pose (when the board has a pose input); then one SYNC_WRITE of the goal positions. Joint
+limits (robot.yaml) are enforced before anything is written (commands beyond them are
+clamped, malformed ones rejected: the policy of the sim bridge). Safety: torque is switched
+off on shutdown, when the command watchdog expires (commands resume -> torque back on,
+holding where the joints are), and when a servo reports a hardware error (overload,
+overheating, ...; the run is then faulted until restart) or when max_failed_ticks ticks in a
+row failed on the bus (CRC errors, timeouts; each failed read is retried once).
+"""
+from __future__ import annotations
+
+from collections import Counter
+from importlib import resources
+from pathlib import Path
+import struct
+import time
+from typing import Dict, List, Optional
+
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import PoseStamped, WrenchStamped
+from hexapod_description.command_filter import CommandFilter
+from hexapod_description.robot import JOINT_NAMES, LEGS, load_robot
+from hexapod_description.ros_interface import declare, INTERFACE_QOS
+import numpy as np
+import rclpy
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.node import Node
+from sensor_msgs.msg import Imu, JointState
+
+from . import protocol as P
+from .sensor_board import FLAG_POSE, frame, FrameParser, REQUEST, SAMPLE, Sample
+from .units import AMP_PER_UNIT, load_servo_config
+
+READ_ADDR, READ_LEN = P.PRESENT_CURRENT, 10    # current (2) + velocity (4) + position (4)
+HW_NAMES = {P.HW_INPUT_VOLTAGE: 'input voltage', P.HW_OVERHEATING: 'overheating',
+            P.HW_ENCODER: 'motor encoder', P.HW_ELECTRICAL_SHOCK: 'electrical shock',
+            P.HW_OVERLOAD: 'overload'}
+
+
+def default_servo_config() -> Path:
+    """The packaged servos.yaml."""
+    return Path(str(resources.files('hexapod_dynamixel') / 'data' / 'servos.yaml'))
+
+
+class DynamixelDriver(Node):
+
+    def __init__(self, **node_kwargs) -> None:
+        super().__init__(node_kwargs.pop('node_name', 'dynamixel_driver'), **node_kwargs)
+        ro = dict(read_only=True)
+        self.port_name = declare(self, 'port', '/dev/ttyUSB0', 'servo bus serial port', **ro)
+        self.sensor_port = declare(self, 'sensor_port', '/dev/ttyACM0', 'sensor board port',
+                                   **ro)
+        servo_config = declare(self, 'servo_config', '', 'servos.yaml; empty: packaged', **ro)
+        rate = declare(self, 'control_rate', 20.0, 'ticks per second (Hz)', (1.0, 200.0),
+                       **ro)
+        self.command_timeout = declare(self, 'command_timeout', 0.5, 'seconds without a '
+                                       'command before torque goes off', (0.01, 60.0))
+        self.max_failed_ticks = declare(self, 'max_failed_ticks', 5, 'consecutive failed bus '
+                                        'ticks before going safe (torque off)', **ro)
+        self.max_time = declare(self, 'max_time', 0.0, 'exit cleanly after this many seconds '
+                                '(0: run until shut down)', (0.0, 1e9))
+        robot_file = declare(self, 'robot_file', '', 'robot parameter YAML; empty: packaged',
+                             **ro)
+        self.period = 1.0 / rate
+        self.config = load_servo_config(servo_config or default_servo_config())
+        missing = [j for j in JOINT_NAMES if j not in self.config.servos]
+        if missing:
+            raise ValueError(f'servo config lacks joints {missing}')
+        robot = load_robot(robot_file or None)
+        self.limits = {f'{leg}_{j}': (robot.limits[j].lower, robot.limits[j].upper)
+                       for leg in LEGS for j in ('tc', 'ctr', 'fti')}
+        self.filter = CommandFilter(self.limits)
+        self.servos = [self.config.servos[j] for j in JOINT_NAMES]
+        self.ids = [s.dxl_id for s in self.servos]
+        self.stats = Counter()
+        self.hw_errors: Dict[str, str] = {}
+        self.faulted = ''
+        self.torque_on = False
+        self.targets: Optional[List[float]] = None
+        self._last_cmd: Optional[float] = None
+        self._failed_in_row = 0
+        self._seq = 0
+        self._open_ports()
+        qos = INTERFACE_QOS
+        self.pub_joints = self.create_publisher(JointState, '/joint_states', qos)
+        self.pub_wrench = {leg: self.create_publisher(WrenchStamped, f'/feet/{leg}/wrench', qos)
+                           for leg in LEGS}
+        self.pub_imu = self.create_publisher(Imu, '/imu', qos)
+        self.pub_pose = self.create_publisher(PoseStamped, '/body/pose', qos)
+        self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
+        self.create_subscription(JointState, '/joint_commands', self._on_command, qos)
+        self._torque(True)
+        self.get_logger().info(f'{len(self.ids)} servos on {self.port_name}, sensor board on '
+                               f'{self.sensor_port}, {rate:g} Hz')
+
+    # ---------------------------------------------------------------------------- the bus
+    def _open_ports(self) -> None:
+        import dynamixel_sdk as dxl
+        import serial
+        self.dxl = dxl
+        if not Path(self.port_name).exists():
+            raise ValueError(f'servo port {self.port_name} does not exist')
+        self.port = dxl.PortHandler(self.port_name)
+        if not self.port.openPort() or not self.port.setBaudRate(self.config.baudrate):
+            raise ValueError(f'cannot open {self.port_name} at {self.config.baudrate} baud')
+        self.ph = dxl.PacketHandler(2.0)
+        absent = [i for i in self.ids if self.ph.ping(self.port, i)[1] != dxl.COMM_SUCCESS]
+        if absent:
+            self.port.closePort()
+            raise ValueError(f'servos not answering on {self.port_name}: ids {absent}')
+        if not Path(self.sensor_port).exists():
+            raise ValueError(f'sensor board port {self.sensor_port} does not exist')
+        self.board = serial.Serial(self.sensor_port, 115200, timeout=0.02)
+        self.frames = FrameParser()
+        self.writer = dxl.GroupSyncWrite(self.port, self.ph, P.GOAL_POSITION, 4)
+
+    def _torque(self, on: bool) -> None:
+        for i in self.ids:
+            res, err = self.ph.write1ByteTxRx(self.port, i, P.TORQUE_ENABLE, 1 if on else 0)
+            if res != self.dxl.COMM_SUCCESS or err & 0x7F:
+                self.stats['torque_write_errors'] += 1
+        self.torque_on = on
+        self.get_logger().info(f'torque {"on" if on else "off"}')
+
+    def _sync_read(self):
+        """One SYNC_READ of all servos; per id (data, error byte) or None if it failed."""
+        param = bytes(self.ids)
+        if self.ph.syncReadTx(self.port, READ_ADDR, READ_LEN, list(param), len(param),
+                              False) != self.dxl.COMM_SUCCESS:
+            return None
+        out = {}
+        for i in self.ids:
+            data, res, err = self.ph.readRx(self.port, i, READ_LEN)
+            if res != self.dxl.COMM_SUCCESS or len(data) != READ_LEN:
+                self.stats['bus_read_errors'] += 1
+                return None
+            out[i] = (bytes(data), err)
+        return out
+
+    def _read_hw_error(self, dxl_id: int) -> int:
+        value, res, _ = self.ph.read1ByteTxRx(self.port, dxl_id, P.HARDWARE_ERROR_STATUS)
+        return value if res == self.dxl.COMM_SUCCESS else -1
+
+    def _read_board(self) -> Optional[Sample]:
+        self._seq = (self._seq + 1) & 0xFF
+        self.board.reset_input_buffer()
+        self.board.write(frame(REQUEST, self._seq))
+        deadline = time.monotonic() + 0.03
+        while time.monotonic() < deadline:
+            data = self.board.read(512)
+            for f in self.frames.feed(data):
+                if f.ftype == SAMPLE and f.seq == self._seq:
+                    try:
+                        s = Sample.decode(f.payload)
+                    except ValueError:
+                        continue
+                    if np.all(np.isfinite(s.force)):
+                        return s
+        self.stats['board_timeouts'] += 1
+        return None
+
+    # ------------------------------------------------------------------------ commands
+    def _on_command(self, msg: JointState) -> None:
+        res = self.filter.check(msg.name, msg.position, msg.velocity, msg.effort)
+        if not res.ok:
+            self.get_logger().warning(f'rejected command: {res.reason}',
+                                      throttle_duration_sec=2.0)
+            return
+        if self.targets is None:
+            return
+        for name, value in res.targets.items():
+            self.targets[JOINT_NAMES.index(name)] = value
+        self._last_cmd = time.monotonic()
+
+    # ---------------------------------------------------------------------------- ticks
+    def tick(self) -> None:
+        now = time.monotonic()
+        read = self._sync_read() or self._sync_read()       # one retry
+        if read is None:
+            self._failed_in_row += 1
+            self.stats['failed_ticks'] += 1
+            if self._failed_in_row >= self.max_failed_ticks and not self.faulted:
+                self._go_safe(f'{self._failed_in_row} bus ticks in a row failed')
+            return
+        self._failed_in_row = 0
+        q, dq, tau = [], [], []
+        for s in self.servos:
+            data, err = read[s.dxl_id]
+            if err & P.ERR_ALERT and s.joint not in self.hw_errors:
+                bits = self._read_hw_error(s.dxl_id)
+                names = [n for b, n in HW_NAMES.items() if bits >= 0 and bits & (1 << b)]
+                self.hw_errors[s.joint] = ', '.join(names) or f'status {bits}'
+                self._go_safe(f'servo {s.dxl_id} ({s.joint}) reports '
+                              f'{self.hw_errors[s.joint]}')
+            cur, vel, pos = struct.unpack('<hii', data)
+            q.append(s.to_angle(pos))
+            dq.append(s.velocity(vel))
+            tau.append(s.direction * cur * AMP_PER_UNIT * self.config.torque_per_amp)
+        if self.targets is None:
+            self.targets = list(q)      # hold the posture found at start
+        stamp = self.get_clock().now().to_msg()
+        js = JointState(name=list(JOINT_NAMES), position=q, velocity=dq, effort=tau)
+        js.header.stamp = stamp
+        self.pub_joints.publish(js)
+        sample = self._read_board()
+        if sample is not None:
+            for k, leg in enumerate(LEGS):
+                w = WrenchStamped()
+                w.header.stamp, w.header.frame_id = stamp, f'{leg}_foot'
+                w.wrench.force.x, w.wrench.force.y, w.wrench.force.z = sample.force[k].tolist()
+                t = w.wrench.torque
+                t.x, t.y, t.z = sample.torque[k].tolist()
+                self.pub_wrench[leg].publish(w)
+            imu = Imu()
+            imu.header.stamp, imu.header.frame_id = stamp, 'base_link'
+            o = imu.orientation
+            o.w, o.x, o.y, o.z = sample.imu_quat.tolist()
+            g, a = imu.angular_velocity, imu.linear_acceleration
+            g.x, g.y, g.z = sample.gyro.tolist()
+            a.x, a.y, a.z = sample.accel.tolist()
+            self.pub_imu.publish(imu)
+            if sample.flags & FLAG_POSE:
+                pose = PoseStamped()
+                pose.header.stamp, pose.header.frame_id = stamp, 'world'
+                p, r = pose.pose.position, pose.pose.orientation
+                p.x, p.y, p.z = sample.pose[:3].tolist()
+                r.w, r.x, r.y, r.z = sample.pose[3:].tolist()
+                self.pub_pose.publish(pose)
+        self._watchdog(now, q)
+        if self.torque_on and not self.faulted:
+            self._write_goals()
+        self.stats['ticks'] += 1
+
+    def _watchdog(self, now: float, q: List[float]) -> None:
+        if self._last_cmd is None or self.faulted:
+            return
+        stale = now - self._last_cmd > self.command_timeout
+        if stale and self.torque_on:
+            self.stats['watchdog_trips'] += 1
+            self.get_logger().warning(f'no command for {now - self._last_cmd:.2f} s: torque '
+                                      'off')
+            self._torque(False)
+        elif not stale and not self.torque_on:
+            self.targets = list(q)
+            self._torque(True)
+
+    def _write_goals(self) -> None:
+        self.writer.clearParam()
+        for s, target in zip(self.servos, self.targets):
+            lo, hi = self.limits[s.joint]
+            ticks = s.to_ticks(min(max(target, lo), hi))     # limits before the wire
+            self.writer.addParam(s.dxl_id, list(struct.pack('<i', ticks)))
+        if self.writer.txPacket() != self.dxl.COMM_SUCCESS:
+            self.stats['bus_write_errors'] += 1
+
+    def _go_safe(self, why: str) -> None:
+        self.faulted = why
+        self.stats['faults'] += 1
+        self.get_logger().error(f'going safe (torque off): {why}')
+        self._torque(False)
+
+    def publish_stats(self) -> None:
+        st = DiagnosticStatus(name='dynamixel_driver', hardware_id=self.port_name)
+        st.level = DiagnosticStatus.ERROR if self.faulted else DiagnosticStatus.OK
+        st.message = self.faulted or 'ok'
+        values = dict(self.stats)
+        values.update(rejected_commands=self.filter.rejected_total,
+                      clamped_joints=self.filter.clamped, torque_enabled=self.torque_on,
+                      **{f'rejected_{k}': v for k, v in self.filter.rejected.items()},
+                      **{f'hardware_error_{k}': v for k, v in self.hw_errors.items()})
+        st.values = [KeyValue(key=k, value=str(v)) for k, v in values.items()]
+        self.pub_diag.publish(DiagnosticArray(status=[st]))
+
+    def run(self, executor: SingleThreadedExecutor) -> None:
+        start = next_tick = time.monotonic()
+        next_stats = start + 1.0
+        while rclpy.ok(context=self.context):
+            now = time.monotonic()
+            if self.max_time and now - start >= self.max_time:
+                break
+            if now >= next_stats:
+                next_stats = now + 1.0
+                self.publish_stats()
+            if now < next_tick:
+                executor.spin_once(timeout_sec=next_tick - now)
+                continue
+            if now - next_tick > self.period:
+                self.stats['late_ticks'] += 1
+                next_tick = now
+            self.tick()
+            next_tick += self.period
+        self.publish_stats()
+
+    def close(self) -> None:
+        try:
+            self._torque(False)
+        finally:
+            self.port.closePort()
+            self.board.close()
+        self.get_logger().info('stats: ' + ', '.join(f'{k}={v}' for k, v in
+                                                     sorted(self.stats.items())))
+
+
+def main(args=None) -> int:
+    rclpy.init(args=args)
+    node = None
+    code = 0
+    try:
+        node = DynamixelDriver()
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        node.run(executor)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except ValueError as e:
+        print(f'dynamixel_driver: error: {e}', flush=True)
+        code = 2
+    finally:
+        if node is not None:
+            node.close()
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return code
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())

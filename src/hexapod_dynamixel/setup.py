@@ -1,0 +1,27 @@
+from setuptools import find_packages, setup
+
+package_name = 'hexapod_dynamixel'
+
+setup(
+    name=package_name,
+    version='0.1.0',
+    packages=find_packages(exclude=['test']),
+    package_data={package_name: ['data/*.yaml']},
+    data_files=[
+        ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
+        ('share/' + package_name, ['package.xml']),
+        ('share/' + package_name + '/config', ['hexapod_dynamixel/data/servos.yaml']),
+    ],
+    install_requires=['setuptools'],
+    zip_safe=False,
+    maintainer='Hexapod reactive locomotion maintainers',
+    maintainer_email='maintainers@hexapod-reactive.org',
+    description='Dynamixel + sensor-board driver of the hexapod robot interface.',
+    license='Apache-2.0',
+    entry_points={
+        'console_scripts': [
+            'dynamixel_driver = hexapod_dynamixel.driver_node:main',
+            'conformance = hexapod_dynamixel.conformance:main',
+        ],
+    },
+)
