@@ -123,10 +123,14 @@ def run_suite(driver: Sequence[str], setup: Sequence[Sequence[str]] = (), rate: 
                      f'exit code {drv.poll()}; log: {group.log_text("driver")[-800:]}'):
             return checks
         probe.spin(1.5)
-        types = dict(session.node.get_topic_names_and_types())
-        missing = [t for t, ty in EXPECTED_TYPES.items() if types.get(t) != [ty]]
+        # published by someone (the probe's own subscriptions make the topics exist anyway)
+        pubs = {t: sorted({i.topic_type for i in
+                           session.node.get_publishers_info_by_topic(t)})
+                for t in EXPECTED_TYPES}
+        missing = [t for t, ty in EXPECTED_TYPES.items() if pubs[t] != [ty]]
         check('every topic present with its type', not missing,
-              'missing or wrong: ' + ', '.join(f'{t} ({types.get(t)})' for t in missing))
+              'missing or wrong: ' + ', '.join(f'{t} (published as {pubs[t] or "nothing"})'
+                                               for t in missing))
         check('/joint_commands is subscribed', session.node.count_subscribers(
             '/joint_commands') >= 1, 'no subscriber on /joint_commands')
         frames = {t: getattr(getattr(probe.last.get(t), 'header', None), 'frame_id', None)

@@ -1,0 +1,41 @@
+"""The driver conformance suite passes against the sim bridge and the Dynamixel driver on the
+emulator, and fails, saying why, against drivers that are wrong."""
+from pathlib import Path
+import sys
+
+from hexapod_bringup.conformance import driver_commands, report, run_suite
+import pytest
+
+pytestmark = pytest.mark.ros
+HERE = Path(__file__).resolve().parent
+
+
+def _by_name(checks):
+    return {c.name: c for c in checks}
+
+
+@pytest.mark.parametrize('kind', ['sim', 'dynamixel'])
+def test_shipped_drivers_conform(kind, tmp_path, capsys):
+    setup, driver = driver_commands(kind, str(tmp_path))
+    checks = run_suite(driver, setup, log_dir=str(tmp_path / 'logs'))
+    assert report(checks) == 0, capsys.readouterr().out
+    assert len(checks) == 11
+
+
+def test_suite_fails_a_driver_missing_topics(tmp_path):
+    checks = _by_name(run_suite([sys.executable, str(HERE / 'broken_driver.py')],
+                                log_dir=str(tmp_path / 'logs')))
+    topics = checks['every topic present with its type']
+    assert not topics.ok and '/feet/lf/wrench' in topics.detail and '/imu' in topics.detail
+    assert not checks['malformed commands rejected and counted'].ok
+    assert not checks['watchdog trips when commands stop, and the driver holds or disables '
+                      'torque'].ok
+
+
+def test_suite_fails_a_driver_ignoring_the_watchdog(tmp_path):
+    _, driver = driver_commands('sim', str(tmp_path))
+    driver = driver + ['-p', 'command_timeout:=3600.0']
+    checks = _by_name(run_suite(driver, log_dir=str(tmp_path / 'logs')))
+    wd = checks['watchdog trips when commands stop, and the driver holds or disables torque']
+    assert not wd.ok and 'watchdog_trips 0 -> 0' in wd.detail
+    assert checks['commands obeyed within 0.05 rad'].ok
