@@ -19,6 +19,9 @@ def _node_class(module: str):
     if module.endswith('bridge_node'):
         from hexapod_sim_bridge.bridge_node import SimBridge
         return SimBridge
+    if module.endswith('driver_node'):
+        from hexapod_dynamixel.driver_node import DynamixelDriver
+        return DynamixelDriver
     if module.endswith('planner_node'):
         from hexapod_gait_planner.planner_node import GaitPlannerNode
         return GaitPlannerNode
@@ -50,8 +53,9 @@ def main(argv=None) -> int:
         code = 2
     finally:
         for node in nodes:
-            if hasattr(node, 'log_stats'):
-                node.log_stats()
+            for final in ('log_stats', 'close'):     # the bridge's stats, the driver's torque
+                if hasattr(node, final):
+                    getattr(node, final)()
             node.destroy_node()
         rclpy.try_shutdown()
     return code

@@ -5,7 +5,7 @@ key; no ROS.
     scene: paper_blocks          # scene spec of hexapod_description.scenes, or an .xml path
     duration: 30.0               # sim seconds
     seed: 0                      # for random scenes (rough) unless the scene spec sets it
-    driver: sim                  # sim (the MuJoCo bridge)
+    driver: sim                  # sim (the MuJoCo bridge) | dynamixel (real robot driver)
     mode: lockstep               # lockstep | realtime
     control_rate: 20.0           # Hz
     physics_dt: 0.001            # s
@@ -13,6 +13,7 @@ key; no ROS.
            stroke: 0.015, start_time: 0.5}
     legs: {adaptive: true, omega_n: 300.0, zeta: 0.7, force_threshold: 1.0}
     bridge: {lockstep_timeout: 1.0}            # extra sim_bridge parameters
+    dynamixel: {port: /dev/ttyUSB0, sensor_port: /dev/ttyACM0}   # or {emulate: true}
     record: {topics: all}                      # or a list of topic names
 """
 from __future__ import annotations
@@ -33,9 +34,10 @@ LEG_KEYS = {'adaptive': bool, 'omega_n': float, 'zeta': float, 'virtual_mass': f
 BRIDGE_KEYS = {'lockstep_timeout': float, 'command_timeout': float,
                'command_interpolation': str, 'publish_ground_truth': bool,
                'stats_period': float}
+DYNAMIXEL_KEYS = {'port': str, 'sensor_port': str, 'emulate': bool, 'servo_config': str}
 TOP_KEYS = {'name', 'scene', 'duration', 'seed', 'driver', 'mode', 'control_rate',
-            'physics_dt', 'gait', 'legs', 'bridge', 'record', 'description'}
-DRIVERS = ('sim',)
+            'physics_dt', 'gait', 'legs', 'bridge', 'dynamixel', 'record', 'description'}
+DRIVERS = ('sim', 'dynamixel')
 MODES = ('lockstep', 'realtime')
 
 
@@ -56,6 +58,7 @@ class Experiment:
     gait: Dict[str, Any] = field(default_factory=dict)
     legs: Dict[str, Any] = field(default_factory=dict)
     bridge: Dict[str, Any] = field(default_factory=dict)
+    dynamixel: Dict[str, Any] = field(default_factory=dict)
     record_topics: Optional[List[str]] = None     # None: all
     description: str = ''
     source: Optional[str] = None
@@ -71,7 +74,7 @@ class Experiment:
         return dict(name=self.name, scene=self.scene, duration=self.duration, seed=self.seed,
                     driver=self.driver, mode=self.mode, control_rate=self.control_rate,
                     physics_dt=self.physics_dt, gait=dict(self.gait), legs=dict(self.legs),
-                    bridge=dict(self.bridge),
+                    bridge=dict(self.bridge), dynamixel=dict(self.dynamixel),
                     record=dict(topics=self.record_topics or 'all'),
                     description=self.description)
 
@@ -136,6 +139,12 @@ def parse_experiment(data: Any, source: Optional[str] = None) -> Experiment:
     exp.gait = _section(data, 'gait', GAIT_KEYS)
     exp.legs = _section(data, 'legs', LEG_KEYS)
     exp.bridge = _section(data, 'bridge', BRIDGE_KEYS)
+    exp.dynamixel = _section(data, 'dynamixel', DYNAMIXEL_KEYS)
+    if exp.driver == 'dynamixel':
+        if exp.mode != 'realtime':
+            raise ConfigError('mode: the dynamixel driver runs in real time; set mode: realtime')
+        if not exp.dynamixel.get('emulate') and not exp.dynamixel.get('port'):
+            raise ConfigError('dynamixel.port: required unless dynamixel.emulate is true')
     record = data.get('record') or {}
     if not isinstance(record, Mapping) or set(record) - {'topics'}:
         raise ConfigError('record: must be a mapping with the key topics')

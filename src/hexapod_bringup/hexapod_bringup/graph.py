@@ -20,7 +20,8 @@ def _param(key: str, value: Any) -> List[str]:
     elif isinstance(value, int):
         text = str(value)
     else:
-        text = str(value)
+        # a YAML-quoted string, so that '', 'true' or '1.5' stay strings
+        text = "'" + str(value).replace("'", "''") + "'"
     return ['-p', f'{key}:={text}']
 
 
@@ -32,6 +33,7 @@ def _ros_args(node_name: str, params: Mapping[str, Any]) -> List[str]:
 
 
 NODE_MODULES = {'sim_bridge': 'hexapod_sim_bridge.bridge_node',
+                'driver': 'hexapod_dynamixel.driver_node',
                 'gait_planner': 'hexapod_gait_planner.planner_node',
                 'leg': 'hexapod_leg_controller.leg_node'}
 
@@ -45,18 +47,26 @@ def graph_parameters(exp: Experiment, start_paused: bool = True, extra_subscribe
     all of them (and extra_subscribers more, e.g. a recorder) listen to /joint_states.
     """
     nodes: Dict[str, Tuple[str, Dict[str, Any]]] = {}
+    sim_time = exp.driver == 'sim'
+    if exp.driver == 'dynamixel':
+        d = exp.dynamixel
+        nodes['driver'] = (NODE_MODULES['driver'], dict(
+            port=d.get('port', ''), sensor_port=d.get('sensor_port', ''),
+            servo_config=d.get('servo_config', ''), control_rate=exp.control_rate,
+            max_time=exp.duration))
     bridge = dict(scene=exp.scene_spec(), mode=exp.mode, control_rate=exp.control_rate,
                   physics_dt=exp.physics_dt, max_sim_time=exp.duration,
                   start_paused=start_paused, use_sim_time=False,
                   wait_for_subscribers=len(LEGS) + 1 + extra_subscribers,
                   wait_for_wrench_subscribers=1 + extra_subscribers)
     bridge.update(exp.bridge)
-    nodes['sim_bridge'] = (NODE_MODULES['sim_bridge'], bridge)
-    planner = dict(use_sim_time=True)
+    if sim_time:
+        nodes['sim_bridge'] = (NODE_MODULES['sim_bridge'], bridge)
+    planner = dict(use_sim_time=sim_time)
     planner.update(exp.gait)
     nodes['gait_planner'] = (NODE_MODULES['gait_planner'], planner)
     for leg in LEGS:
-        params = dict(leg=leg, control_rate=exp.control_rate, use_sim_time=True)
+        params = dict(leg=leg, control_rate=exp.control_rate, use_sim_time=sim_time)
         params.update(exp.legs)
         nodes[f'leg_{leg}'] = (NODE_MODULES['leg'], params)
     return nodes
@@ -70,17 +80,20 @@ def graph_commands(exp: Experiment, python: str = sys.executable, start_paused: 
             graph_parameters(exp, start_paused, extra_subscribers).items()}
 
 
-def expected_endpoints(extra_subscribers: int = 0) -> Dict[str, Tuple[int, int]]:
+def expected_endpoints(extra_subscribers: int = 0, sim: bool = True
+                       ) -> Dict[str, Tuple[int, int]]:
     """topic -> (publishers, subscriptions) the graph needs before the first tick.
 
-    extra_subscribers: subscriptions every topic has on top (e.g. a recorder).
+    extra_subscribers: subscriptions every topic has on top (e.g. a recorder); sim: the
+    driver is the simulator (it also publishes /clock).
     """
     n = len(LEGS)
     e = {
         '/joint_states': (1, n + 1 + extra_subscribers),
         '/joint_commands': (n, 1 + extra_subscribers),
-        '/clock': (1, 0),
     }
+    if sim:
+        e['/clock'] = (1, 0)
     for leg in LEGS:
         e[f'/feet/{leg}/wrench'] = (1, 1 + extra_subscribers)
         e[f'/legs/{leg}/target'] = (1, 1 + extra_subscribers)

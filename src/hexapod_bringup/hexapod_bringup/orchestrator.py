@@ -99,9 +99,9 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
                    hang_timeout: float = 10.0, startup_timeout: float = 90.0,
                    progress: bool = True) -> RunResult:
     """Run one experiment into the bag directory `bag` (must not exist)."""
-    from rosgraph_msgs.msg import Clock
     from hexapod_description.ros_interface import INTERFACE_QOS
     from hexapod_msgs.msg import LegState, LegTarget
+    from sensor_msgs.msg import JointState
 
     bag = Path(bag)
     if bag.exists():
@@ -111,6 +111,11 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
     lock = DomainLock()
     env = lock.env()
     env['ROS_LOG_DIR'] = str(logs / 'ros')
+    sim = exp.driver == 'sim'
+    if not sim and exp.dynamixel.get('emulate'):
+        logs.mkdir(parents=True, exist_ok=True)
+        exp.dynamixel.setdefault('port', str(logs / 'dxl'))
+        exp.dynamixel.setdefault('sensor_port', str(logs / 'board'))
     cfg = tempfile.NamedTemporaryFile('w', suffix='.yaml', delete=False)
     yaml.safe_dump(exp.to_dict(), cfg, sort_keys=False)
     cfg.close()
@@ -128,14 +133,17 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
     session = RosSession('orchestrator', lock.domain)
     node, executor = session.node, session.executor
     seen: Dict[str, float] = {}
-    clock = {'t': 0.0, 'wall': time.monotonic()}
+    clock = {'t': 0.0, 'wall': time.monotonic(), 't0': None}
 
-    def on_clock(msg):
-        t = msg.clock.sec + msg.clock.nanosec * 1e-9
-        if t > clock['t']:
-            clock['t'], clock['wall'] = t, time.monotonic()
+    def on_tick(msg):
+        # run time from the driver's tick stamps (sim time, or a robot's wall clock)
+        t = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
+        if clock['t0'] is None:
+            clock['t0'] = t
+        if t - clock['t0'] > clock['t']:
+            clock['t'], clock['wall'] = t - clock['t0'], time.monotonic()
 
-    node.create_subscription(Clock, '/clock', on_clock, INTERFACE_QOS)
+    node.create_subscription(JointState, '/joint_states', on_tick, INTERFACE_QOS)
     for leg in LEGS:
         node.create_subscription(LegState, f'/legs/{leg}/state',
                                  lambda m, n=f'leg_{leg}': seen.__setitem__(n, time.monotonic()),
@@ -148,6 +156,16 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
     bar = Progress(exp.duration, exp.name) if progress else None
     try:
         group.start('recorder', recorder_argv)
+        if not sim and exp.dynamixel.get('emulate'):
+            group.start('emulator', [sys.executable, '-m',
+                                     'hexapod_sim_bridge.dynamixel_emulator', '--servo-link',
+                                     exp.dynamixel['port'], '--sensor-link',
+                                     exp.dynamixel['sensor_port'], '--scene',
+                                     exp.scene_spec()])
+            deadline = time.monotonic() + 30
+            while not Path(exp.dynamixel['sensor_port']).exists() and \
+                    time.monotonic() < deadline and group.procs['emulator'].poll() is None:
+                time.sleep(0.05)
         if composed:
             group.start('composed', [sys.executable, '-m', 'hexapod_bringup.composed',
                                      cfg.name])
@@ -162,16 +180,17 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
                 raise RunFailed(f'node {name} died during start-up (exit code '
                                 f'{group.procs[name].returncode}); see {logs / (name + ".log")}',
                                 name)
-        missing = wait_for_graph(node, executor, expected_endpoints(1), startup_timeout,
+        missing = wait_for_graph(node, executor, expected_endpoints(1, sim), startup_timeout,
                                  alive)
         if missing:
             raise RunFailed('the graph did not connect within '
                             f'{startup_timeout:g} s: missing ' + '; '.join(missing[:5]),
                             'startup')
-        resume_bridge(node, executor)
+        if sim:
+            resume_bridge(node, executor)
         result.startup_time = time.monotonic() - t_start
         t_run = time.monotonic()
-        bridge = 'composed' if composed else 'sim_bridge'
+        bridge = 'composed' if composed else ('sim_bridge' if sim else 'driver')
         next_sample = 0.0
         while True:
             executor.spin_once(timeout_sec=0.05)
@@ -213,8 +232,9 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
         if bar and not result.ok:
             sys.stderr.write('\n')
         result.peak_memory.update(group.peak_memory())
-        others = [n for n in group.procs if n != 'recorder']
+        others = [n for n in group.procs if n not in ('recorder', 'emulator')]
         group.stop(others)
+        group.stop(['emulator'])
         # let the recorder take the last messages, then let it finish the bag
         end = time.monotonic() + 0.5
         while time.monotonic() < end:

@@ -26,7 +26,7 @@ def test_graph_parameters_carry_the_config():
     assert params['leg_rm'][1]['omega_n'] == 240.0 and params['leg_rm'][1]['leg'] == 'rm'
     assert params['gait_planner'][1]['gait'] == 'wave'
     argv = graph_commands(exp)['leg_lf']
-    assert '__node:=leg_lf' in argv and 'omega_n:=240.0' in argv
+    assert '__node:=leg_lf' in argv and 'omega_n:=240.0' in argv and "leg:='lf'" in argv
 
 
 @pytest.mark.parametrize('data,key', [

@@ -273,7 +273,9 @@ class DynamixelDriver(Node):
                       **{f'rejected_{k}': v for k, v in self.filter.rejected.items()},
                       **{f'hardware_error_{k}': v for k, v in self.hw_errors.items()})
         st.values = [KeyValue(key=k, value=str(v)) for k, v in values.items()]
-        self.pub_diag.publish(DiagnosticArray(status=[st]))
+        arr = DiagnosticArray(status=[st])
+        arr.header.stamp = self.get_clock().now().to_msg()
+        self.pub_diag.publish(arr)
 
     def run(self, executor: SingleThreadedExecutor) -> None:
         start = next_tick = time.monotonic()
@@ -293,6 +295,10 @@ class DynamixelDriver(Node):
                 next_tick = now
             self.tick()
             next_tick += self.period
+            # take the commands that came during the tick even when the next one is due
+            # already (a slow bus must not starve the subscriptions, nor trip the watchdog)
+            for _ in range(3 * len(LEGS)):
+                executor.spin_once(timeout_sec=0.0)
         self.publish_stats()
 
     def close(self) -> None:

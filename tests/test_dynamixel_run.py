@@ -1,0 +1,36 @@
+"""An experiment through the orchestrator with driver: dynamixel on the MuJoCo-backed emulator:
+the real driver walks the simulated robot through the real wire protocol, and the run is
+recorded like a sim run."""
+import subprocess
+import sys
+
+from hexapod_bringup.bag import bag_info
+from hexapod_bringup.report import load_run
+from hexapod_description.robot import LEGS
+import pytest
+import yaml
+
+pytestmark = pytest.mark.ros
+
+
+def test_dynamixel_driver_on_the_emulator_walks_and_records(tmp_path, ros_env):
+    cfg = dict(name='dxl', scene='flat', duration=8.0, driver='dynamixel', mode='realtime',
+               dynamixel=dict(emulate=True), gait=dict(start_time=0.5),
+               legs=dict(adaptive=True))
+    path = tmp_path / 'dxl.yaml'
+    path.write_text(yaml.safe_dump(cfg))
+    bag = tmp_path / 'bag'
+    out = subprocess.run([sys.executable, '-m', 'hexapod_bringup.cli', '-q', 'run', str(path),
+                          '--bag', str(bag)], env=ros_env, capture_output=True, text=True,
+                         timeout=180)
+    assert out.returncode == 0, out.stdout + out.stderr
+    info = bag_info(bag)
+    for topic in ['/joint_states', '/joint_commands', '/imu', '/body/pose'] + [
+            f'/feet/{leg}/wrench' for leg in LEGS] + [f'/legs/{leg}/state' for leg in LEGS]:
+        assert info['topics'][topic]['count'] > 60, topic
+    assert '/clock' not in info['topics'] and '/sim/feet' not in info['topics']
+    run = load_run(bag)
+    assert run.metrics.distance > 0.04            # it walked (about 15 mm/s)
+    assert not run.metrics.fell
+    log = (bag.parent / 'bag.logs' / 'driver.log').read_text()
+    assert 'torque off' in log and 'failed_ticks' not in log
