@@ -21,9 +21,10 @@ def run_graph(procs, probe, **config):
     node = probe.node
     rec = dict(pose=[], feet=[], state={leg: [] for leg in LEGS},
                target={leg: [] for leg in LEGS})
-    # the probe listens to /joint_states and the wrenches too, so that the bridge (told of one
-    # extra subscriber) starts only once the probe is matched
+    # the probe listens to every topic of the chain, so that the graph (told of one extra
+    # subscriber) starts only once the probe is matched
     node.create_subscription(JointState, '/joint_states', lambda m: None, INTERFACE_QOS)
+    node.create_subscription(JointState, '/joint_commands', lambda m: None, INTERFACE_QOS)
     for leg in LEGS:
         node.create_subscription(WrenchStamped, f'/feet/{leg}/wrench', lambda m: None,
                                  INTERFACE_QOS)

@@ -43,8 +43,9 @@ def graph_parameters(exp: Experiment, start_paused: bool = True, extra_subscribe
     """Node name -> (module, parameters) for the bridge, the planner and the six legs.
 
     The chain readiness: each leg subscribes /joint_states once its commands reach the
-    bridge, the planner once every leg hears it; the bridge publishes its first tick once
-    all of them (and extra_subscribers more, e.g. a recorder) listen to /joint_states.
+    bridge (and its commands and state the extra_subscribers, e.g. a recorder), the planner
+    once every leg (and the extra subscribers) hears it; the bridge publishes its first tick
+    once all of them (and the extra subscribers) listen to /joint_states and the wrenches.
     """
     nodes: Dict[str, Tuple[str, Dict[str, Any]]] = {}
     sim_time = exp.driver == 'sim'
@@ -62,11 +63,13 @@ def graph_parameters(exp: Experiment, start_paused: bool = True, extra_subscribe
     bridge.update(exp.bridge)
     if sim_time:
         nodes['sim_bridge'] = (NODE_MODULES['sim_bridge'], bridge)
-    planner = dict(use_sim_time=sim_time)
+    planner = dict(use_sim_time=sim_time, target_subscribers=1 + extra_subscribers)
     planner.update(exp.gait)
     nodes['gait_planner'] = (NODE_MODULES['gait_planner'], planner)
     for leg in LEGS:
-        params = dict(leg=leg, control_rate=exp.control_rate, use_sim_time=sim_time)
+        params = dict(leg=leg, control_rate=exp.control_rate, use_sim_time=sim_time,
+                      command_subscribers=1 + extra_subscribers,
+                      state_subscribers=extra_subscribers)
         params.update(exp.legs)
         nodes[f'leg_{leg}'] = (NODE_MODULES['leg'], params)
     return nodes

@@ -46,6 +46,9 @@ class GaitPlannerNode(Node):
                                 'start answering ticks) only once every leg target publisher '
                                 'is matched: a lockstep driver then knows the chain is ready',
                                 **ro)
+        self.target_subscribers = declare(self, 'target_subscribers', 1, 'with wait_for_legs: '
+                                          'matched subscriptions each target topic needs (the '
+                                          'leg, plus e.g. a recorder)', **ro)
         self.add_on_set_parameters_callback(self._on_set_parameters)
         robot = load_robot(robot_file or None)
         self.planner = GaitPlanner(params, {leg: robot.standing_foot(leg) for leg in LEGS})
@@ -68,7 +71,8 @@ class GaitPlannerNode(Node):
             f'{params.stroke:g} m, start at {params.start_time:g} s')
 
     def _subscribe_when_ready(self) -> None:
-        if all(pub.get_subscription_count() > 0 for pub in self.pubs.values()):
+        if all(pub.get_subscription_count() >= self.target_subscribers
+               for pub in self.pubs.values()):
             self._ready_timer.cancel()
             self.destroy_timer(self._ready_timer)
             self._subscribe_ticks()

@@ -72,6 +72,12 @@ class LegControllerNode(Node):
         wait_for_driver = declare(self, 'wait_for_driver', True, 'subscribe /joint_states only '
                                   'once /joint_commands is matched to the driver, so that a '
                                   'lockstep driver knows this leg is ready', **ro)
+        self.command_subscribers = declare(self, 'command_subscribers', 1, 'with '
+                                           'wait_for_driver: matched subscriptions '
+                                           '/joint_commands needs (the driver, plus e.g. a '
+                                           'recorder)', **ro)
+        self.state_subscribers = declare(self, 'state_subscribers', 0, 'with wait_for_driver: '
+                                         'and the state topic', **ro)
         if self.normal_axis not in NORMAL_AXES:
             raise ValueError(f'parameter normal_axis must be one of {NORMAL_AXES}')
         self.dt = 1.0 / rate
@@ -107,7 +113,8 @@ class LegControllerNode(Node):
             f'{self.zeta:g}, threshold {self.force_threshold:g} N, {rate:g} Hz')
 
     def _subscribe_when_ready(self) -> None:
-        if self.pub_cmd.get_subscription_count() > 0:
+        if self.pub_cmd.get_subscription_count() >= self.command_subscribers and \
+                self.pub_state.get_subscription_count() >= self.state_subscribers:
             self._ready_timer.cancel()
             self.destroy_timer(self._ready_timer)
             self.create_subscription(JointState, '/joint_states', self._on_joints,
