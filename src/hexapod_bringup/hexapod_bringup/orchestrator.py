@@ -13,7 +13,7 @@ import subprocess
 import sys
 import tempfile
 import time
-from typing import Dict, List
+from typing import Dict
 
 from hexapod_description.robot import LEGS
 import yaml
@@ -253,10 +253,6 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
         recover(bag)
         result.message += ' (bag recovered)'
     return result
-
-
-def list_logs(result: RunResult) -> List[Path]:
-    return sorted(result.logs.glob('*.log')) if result.logs.exists() else []
 
 
 def default_bag_path(root: Path, name: str) -> Path:
