@@ -7,6 +7,7 @@ lockstep loop spins the shared executor, so every callback of every node runs on
 """
 import sys
 
+from hexapod_description.ros_interface import finish_node
 import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.parameter import Parameter
@@ -53,9 +54,7 @@ def main(argv=None) -> int:
         code = 2
     finally:
         for node in nodes:
-            for final in ('log_stats', 'close'):     # the bridge's stats, the driver's torque
-                if hasattr(node, final):
-                    getattr(node, final)()
+            finish_node(node)
             node.destroy_node()
         rclpy.try_shutdown()
     return code

@@ -44,25 +44,40 @@ def reject_non_finite(params: Iterable[Any]) -> SetParametersResult:
     return SetParametersResult(successful=True)
 
 
+def finish_node(node: Any) -> None:
+    """Last words of a node before destroy_node(): a driver's close() (torque off, ports) and
+    a bridge's log_stats(), where it has them."""
+    for final in ('close', 'log_stats'):
+        if hasattr(node, final):
+            getattr(node, final)()
+
+
 def run_node(factory: Callable[[], Any], label: str, args: Optional[list] = None) -> int:
-    """The main() of a spinning node, as in ros2/demos: init, spin, and on Ctrl-C or external
-    shutdown destroy the node and try_shutdown. A ValueError from the constructor (invalid
-    parameters) prints '<label>: error: ...' and returns 2."""
+    """The main() of a node, as in ros2/demos: init, spin (or the node's own run(executor)
+    loop, for drivers that pace themselves), and on Ctrl-C or external shutdown
+    finish_node(), destroy_node() and try_shutdown(). A ValueError or FileNotFoundError from
+    the constructor (invalid parameters) prints '<label>: error: ...' and returns 2."""
     import rclpy
-    from rclpy.executors import ExternalShutdownException
+    from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
     rclpy.init(args=args)
     node = None
     code = 0
     try:
         node = factory()
-        rclpy.spin(node)
+        if hasattr(node, 'run'):
+            executor = SingleThreadedExecutor()
+            executor.add_node(node)
+            node.run(executor)
+        else:
+            rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
-    except ValueError as e:
+    except (ValueError, FileNotFoundError) as e:
         print(f'{label}: error: {e}', flush=True)
         code = 2
     finally:
         if node is not None:
+            finish_node(node)
             node.destroy_node()
         rclpy.try_shutdown()
     return code

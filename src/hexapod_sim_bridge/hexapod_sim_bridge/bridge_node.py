@@ -16,13 +16,13 @@ from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Point, PoseStamped, WrenchStamped
 from hexapod_description.ros_interface import declare as declare_parameter
-from hexapod_description.ros_interface import INTERFACE_QOS, reject_non_finite
+from hexapod_description.ros_interface import INTERFACE_QOS, reject_non_finite, run_node
 from hexapod_description.command_filter import CommandFilter
 from hexapod_description.robot import JOINT_NAMES, LEGS
 from hexapod_msgs.msg import FeetGroundTruth
 import numpy as np
 import rclpy
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rcl_interfaces.msg import SetParametersResult
 from rosgraph_msgs.msg import Clock
@@ -342,26 +342,7 @@ class SimBridge(Node):
 
 
 def main(args=None) -> int:
-    rclpy.init(args=args)
-    node = None
-    code = 0
-    try:
-        node = SimBridge()
-        executor = SingleThreadedExecutor()
-        executor.add_node(node)
-        node.run(executor)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except (ValueError, FileNotFoundError) as e:
-        # invalid parameters: a clear message and a non-zero exit
-        print(f'sim_bridge: error: {e}', flush=True)
-        code = 2
-    finally:
-        if node is not None:
-            node.log_stats()
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return code
+    return run_node(SimBridge, 'sim_bridge', args)
 
 
 if __name__ == '__main__':
