@@ -35,7 +35,8 @@ def test_period_must_be_a_multiple_of_dt(period, dt):
         make_sim('flat', period, timestep=dt)
 
 
-def test_diverged_physics_is_reset_not_propagated():
+def test_diverged_physics_is_reset_not_propagated(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)     # MuJoCo writes its warning to ./MUJOCO_LOG.TXT
     sim = make_sim('flat', 0.05)
     sim.data.qvel[:] = 1e30   # a state no physics survives
     ok = sim.advance()
