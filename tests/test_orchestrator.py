@@ -153,20 +153,26 @@ def _find_pid(pattern: str, domain: str) -> int:
     return 0
 
 
-def test_a_dead_leg_stops_the_run_names_it_and_keeps_the_bag(tmp_path, ros_env, procs):
-    bag = tmp_path / 'bag_dead'
-    config = _config(tmp_path, name='dead', duration=60.0)
+def _run_until_recording(tmp_path, ros_env, procs, name, node):
+    """Start a long run; return (orchestrator process, bag, pid of `node`) once the bag holds
+    data."""
+    bag = tmp_path / f'bag_{name}'
+    config = _config(tmp_path, name=name, duration=60.0)
     proc = procs.start('orchestrator', [*CLI, 'run', str(config), '--bag', str(bag)])
-    domain = ros_env['ROS_DOMAIN_ID']
     deadline = time.monotonic() + 90
     pid = 0
     while time.monotonic() < deadline and proc.poll() is None:
-        pid = _find_pid('__node:=leg_rm', domain)
+        pid = _find_pid(f'__node:={node}', ros_env['ROS_DOMAIN_ID'])
         mcap = list(bag.glob('*.mcap'))
         if pid and mcap and mcap[0].stat().st_size > 20000:
             break
         time.sleep(0.2)
     assert pid, procs.log_text('orchestrator')
+    return proc, bag, pid
+
+
+def test_a_dead_leg_stops_the_run_names_it_and_keeps_the_bag(tmp_path, ros_env, procs):
+    proc, bag, pid = _run_until_recording(tmp_path, ros_env, procs, 'dead', 'leg_rm')
     os.kill(pid, signal.SIGKILL)
     assert proc.wait(timeout=60) != 0
     log = procs.log_text('orchestrator')
@@ -178,18 +184,7 @@ def test_a_dead_leg_stops_the_run_names_it_and_keeps_the_bag(tmp_path, ros_env, 
 
 
 def test_a_hung_leg_is_named(tmp_path, ros_env, procs):
-    bag = tmp_path / 'bag_hung'
-    config = _config(tmp_path, name='hung', duration=60.0)
-    proc = procs.start('orchestrator', [*CLI, 'run', str(config), '--bag', str(bag)])
-    deadline = time.monotonic() + 90
-    pid = 0
-    while time.monotonic() < deadline and proc.poll() is None:
-        pid = _find_pid('__node:=leg_lr', ros_env['ROS_DOMAIN_ID'])
-        mcap = list(bag.glob('*.mcap'))
-        if pid and mcap and mcap[0].stat().st_size > 20000:
-            break
-        time.sleep(0.2)
-    assert pid, procs.log_text('orchestrator')
+    proc, bag, pid = _run_until_recording(tmp_path, ros_env, procs, 'hung', 'leg_lr')
     os.kill(pid, signal.SIGSTOP)
     try:
         assert proc.wait(timeout=90) != 0

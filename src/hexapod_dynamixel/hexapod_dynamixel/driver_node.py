@@ -21,15 +21,15 @@ import time
 from typing import Dict, List, Optional
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import PoseStamped, WrenchStamped
 from hexapod_description.command_filter import CommandFilter
 from hexapod_description.robot import JOINT_NAMES, LEGS, load_robot
-from hexapod_description.ros_interface import declare, INTERFACE_QOS, run_node
+from hexapod_description.ros_interface import declare, INTERFACE_QOS, InterfacePublishers
+from hexapod_description.ros_interface import run_node
 import numpy as np
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
-from sensor_msgs.msg import Imu, JointState
+from sensor_msgs.msg import JointState
 
 from . import protocol as P
 from .sensor_board import FLAG_POSE, frame, FrameParser, REQUEST, SAMPLE, Sample
@@ -85,14 +85,9 @@ class DynamixelDriver(Node):
         self._failed_in_row = 0
         self._seq = 0
         self._open_ports()
-        qos = INTERFACE_QOS
-        self.pub_joints = self.create_publisher(JointState, '/joint_states', qos)
-        self.pub_wrench = {leg: self.create_publisher(WrenchStamped, f'/feet/{leg}/wrench', qos)
-                           for leg in LEGS}
-        self.pub_imu = self.create_publisher(Imu, '/imu', qos)
-        self.pub_pose = self.create_publisher(PoseStamped, '/body/pose', qos)
-        self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
-        self.create_subscription(JointState, '/joint_commands', self._on_command, qos)
+        self.out = InterfacePublishers(self, LEGS, JOINT_NAMES)
+        self.create_subscription(JointState, '/joint_commands', self._on_command,
+                                 INTERFACE_QOS)
         self._torque(True)
         self.get_logger().info(f'{len(self.ids)} servos on {self.port_name}, sensor board on '
                                f'{self.sensor_port}, {rate:g} Hz')
@@ -203,33 +198,13 @@ class DynamixelDriver(Node):
         if self.targets is None:
             self.targets = list(q)      # hold the posture found at start
         stamp = self.get_clock().now().to_msg()
-        js = JointState(name=list(JOINT_NAMES), position=q, velocity=dq, effort=tau)
-        js.header.stamp = stamp
-        self.pub_joints.publish(js)
+        self.out.publish_joints(stamp, q, dq, tau)
         sample = self._read_board()
         if sample is not None:
-            for k, leg in enumerate(LEGS):
-                w = WrenchStamped()
-                w.header.stamp, w.header.frame_id = stamp, f'{leg}_foot'
-                w.wrench.force.x, w.wrench.force.y, w.wrench.force.z = sample.force[k].tolist()
-                t = w.wrench.torque
-                t.x, t.y, t.z = sample.torque[k].tolist()
-                self.pub_wrench[leg].publish(w)
-            imu = Imu()
-            imu.header.stamp, imu.header.frame_id = stamp, 'base_link'
-            o = imu.orientation
-            o.w, o.x, o.y, o.z = sample.imu_quat.tolist()
-            g, a = imu.angular_velocity, imu.linear_acceleration
-            g.x, g.y, g.z = sample.gyro.tolist()
-            a.x, a.y, a.z = sample.accel.tolist()
-            self.pub_imu.publish(imu)
+            self.out.publish_feet(stamp, sample.force, sample.torque)
+            self.out.publish_imu(stamp, sample.imu_quat, sample.gyro, sample.accel)
             if sample.flags & FLAG_POSE:
-                pose = PoseStamped()
-                pose.header.stamp, pose.header.frame_id = stamp, 'world'
-                p, r = pose.pose.position, pose.pose.orientation
-                p.x, p.y, p.z = sample.pose[:3].tolist()
-                r.w, r.x, r.y, r.z = sample.pose[3:].tolist()
-                self.pub_pose.publish(pose)
+                self.out.publish_pose(stamp, sample.pose[:3], sample.pose[3:])
         self._watchdog(now, q)
         if self.torque_on and not self.faulted:
             self._write_goals()
@@ -275,7 +250,7 @@ class DynamixelDriver(Node):
         st.values = [KeyValue(key=k, value=str(v)) for k, v in values.items()]
         arr = DiagnosticArray(status=[st])
         arr.header.stamp = self.get_clock().now().to_msg()
-        self.pub_diag.publish(arr)
+        self.out.diagnostics.publish(arr)
 
     def run(self, executor: SingleThreadedExecutor) -> None:
         start = next_tick = time.monotonic()

@@ -14,9 +14,10 @@ from typing import Dict, Optional
 
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import Point, PoseStamped, WrenchStamped
+from geometry_msgs.msg import Point
 from hexapod_description.ros_interface import declare as declare_parameter
-from hexapod_description.ros_interface import INTERFACE_QOS, reject_non_finite, run_node
+from hexapod_description.ros_interface import INTERFACE_QOS, InterfacePublishers
+from hexapod_description.ros_interface import reject_non_finite, run_node
 from hexapod_description.command_filter import CommandFilter
 from hexapod_description.robot import JOINT_NAMES, LEGS
 from hexapod_msgs.msg import FeetGroundTruth
@@ -26,7 +27,7 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rcl_interfaces.msg import SetParametersResult
 from rosgraph_msgs.msg import Clock
-from sensor_msgs.msg import Imu, JointState
+from sensor_msgs.msg import JointState
 from std_srvs.srv import SetBool, Trigger
 
 from .sim_core import INTERPOLATIONS, make_sim
@@ -107,14 +108,9 @@ class SimBridge(Node):
         self._tick_wall: deque = deque(maxlen=100_000)   # wall time of each tick, for jitter
 
         qos = INTERFACE_QOS
+        self.out = InterfacePublishers(self, LEGS, JOINT_NAMES)
         self.pub_clock = self.create_publisher(Clock, '/clock', qos)
-        self.pub_joints = self.create_publisher(JointState, '/joint_states', qos)
-        self.pub_wrench = {leg: self.create_publisher(WrenchStamped, f'/feet/{leg}/wrench', qos)
-                           for leg in LEGS}
-        self.pub_pose = self.create_publisher(PoseStamped, '/body/pose', qos)
-        self.pub_imu = self.create_publisher(Imu, '/imu', qos)
         self.pub_feet = self.create_publisher(FeetGroundTruth, '/sim/feet', qos)
-        self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
         self.create_subscription(JointState, '/joint_commands', self._on_command, qos)
         self.create_service(Trigger, '/sim/reset', self._on_reset)
         self.create_service(SetBool, '/sim/pause', self._on_pause)
@@ -196,32 +192,11 @@ class SimBridge(Node):
         s = self.sim.snapshot()
         stamp = _stamp(self.tick * self.period_ns)
         self.pub_clock.publish(Clock(clock=stamp))
-        js = JointState()
-        js.header.stamp = stamp
-        js.name = list(JOINT_NAMES)
-        js.position, js.velocity, js.effort = (s.position.tolist(), s.velocity.tolist(),
-                                               s.effort.tolist())
-        self.pub_joints.publish(js)
-        for i, leg in enumerate(LEGS):
-            w = WrenchStamped()
-            w.header.stamp, w.header.frame_id = stamp, f'{leg}_foot'
-            w.wrench.force.x, w.wrench.force.y, w.wrench.force.z = s.foot_force[i].tolist()
-            w.wrench.torque.x, w.wrench.torque.y, w.wrench.torque.z = s.foot_torque[i].tolist()
-            self.pub_wrench[leg].publish(w)
-        pose = PoseStamped()
-        pose.header.stamp, pose.header.frame_id = stamp, 'world'
-        p, q = pose.pose.position, pose.pose.orientation
-        p.x, p.y, p.z = s.base_position.tolist()
-        q.w, q.x, q.y, q.z = s.base_quat.tolist()
-        self.pub_pose.publish(pose)
-        imu = Imu()
-        imu.header.stamp, imu.header.frame_id = stamp, 'base_link'
-        o = imu.orientation
-        o.w, o.x, o.y, o.z = s.imu_quat.tolist()
-        g, a = imu.angular_velocity, imu.linear_acceleration
-        g.x, g.y, g.z = s.imu_gyro.tolist()
-        a.x, a.y, a.z = s.imu_accel.tolist()
-        self.pub_imu.publish(imu)
+        self.out.publish_joints(stamp, s.position.tolist(), s.velocity.tolist(),
+                                s.effort.tolist())
+        self.out.publish_feet(stamp, s.foot_force, s.foot_torque)
+        self.out.publish_pose(stamp, s.base_position, s.base_quat)
+        self.out.publish_imu(stamp, s.imu_quat, s.imu_gyro, s.imu_accel)
         if self.ground_truth:
             f = FeetGroundTruth()
             f.header.stamp, f.header.frame_id = stamp, 'world'
@@ -260,16 +235,16 @@ class SimBridge(Node):
         status.values = [KeyValue(key=k, value=v) for k, v in self.stats_items().items()]
         arr = DiagnosticArray(status=[status])
         arr.header.stamp = _stamp(self.tick * self.period_ns)
-        self.pub_diag.publish(arr)
+        self.out.diagnostics.publish(arr)
 
     def _done(self) -> bool:
         return self.max_sim_time > 0 and self.tick * self.period_ns >= self.max_sim_time * 1e9
 
     def _ready(self) -> bool:
         return self.mode != 'lockstep' or (
-            self.pub_joints.get_subscription_count() >= self.wait_for_subscribers and all(
+            self.out.joint_states.get_subscription_count() >= self.wait_for_subscribers and all(
                 p.get_subscription_count() >= self.wait_for_wrench_subscribers
-                for p in self.pub_wrench.values()))
+                for p in self.out.wrench.values()))
 
     def run(self, executor: SingleThreadedExecutor) -> None:
         """Main loop (lockstep or realtime) until shutdown or max_sim_time."""
