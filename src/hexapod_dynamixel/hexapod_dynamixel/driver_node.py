@@ -103,7 +103,9 @@ class DynamixelDriver(Node):
         if not self.port.openPort() or not self.port.setBaudRate(self.config.baudrate):
             raise ValueError(f'cannot open {self.port_name} at {self.config.baudrate} baud')
         self.ph = dxl.PacketHandler(2.0)
-        absent = [i for i in self.ids if self.ph.ping(self.port, i)[1] != dxl.COMM_SUCCESS]
+        # a busy bus (or a busy host) can let one status packet time out: three tries each
+        absent = [i for i in self.ids if all(
+            self.ph.ping(self.port, i)[1] != dxl.COMM_SUCCESS for _ in range(3))]
         if absent:
             self.port.closePort()
             raise ValueError(f'servos not answering on {self.port_name}: ids {absent}')
