@@ -3,7 +3,8 @@ import time
 
 from geometry_msgs.msg import PoseStamped, WrenchStamped
 from hexapod_bringup.experiment import parse_experiment
-from hexapod_bringup.graph import expected_endpoints, resume_bridge, start_graph, wait_for_graph
+from hexapod_bringup.graph import expected_endpoints, ready_nodes, resume_bridge, start_graph
+from hexapod_bringup.graph import wait_for_graph
 from hexapod_bringup.metrics import quat_to_rpy, tripod_alternation
 from hexapod_description.robot import LEGS, TRIPODS
 from hexapod_description.ros_interface import INTERFACE_QOS
@@ -11,7 +12,7 @@ from hexapod_gait_planner.gait import GaitParams, GaitPlanner
 from hexapod_msgs.msg import FeetGroundTruth, LegState, LegTarget
 import numpy as np
 import pytest
-from sensor_msgs.msg import JointState
+from sensor_msgs.msg import Imu, JointState
 
 pytestmark = pytest.mark.ros
 
@@ -23,24 +24,30 @@ def run_graph(procs, probe, **config):
                target={leg: [] for leg in LEGS})
     # the probe listens to every topic of the chain, so that the graph (told of one extra
     # subscriber) starts only once the probe is matched
-    node.create_subscription(JointState, '/joint_states', lambda m: None, INTERFACE_QOS)
-    node.create_subscription(JointState, '/joint_commands', lambda m: None, INTERFACE_QOS)
+    subs = [node.create_subscription(JointState, '/joint_states', lambda m: None,
+                                     INTERFACE_QOS),
+            node.create_subscription(JointState, '/joint_commands', lambda m: None,
+                                     INTERFACE_QOS),
+            node.create_subscription(PoseStamped, '/body/pose', rec['pose'].append,
+                                     INTERFACE_QOS),
+            node.create_subscription(FeetGroundTruth, '/sim/feet', rec['feet'].append,
+                                     INTERFACE_QOS),
+            node.create_subscription(Imu, '/imu', lambda m: None, INTERFACE_QOS)]
     for leg in LEGS:
-        node.create_subscription(WrenchStamped, f'/feet/{leg}/wrench', lambda m: None,
-                                 INTERFACE_QOS)
-    node.create_subscription(PoseStamped, '/body/pose', rec['pose'].append, INTERFACE_QOS)
-    node.create_subscription(FeetGroundTruth, '/sim/feet', rec['feet'].append, INTERFACE_QOS)
-    for leg in LEGS:
-        node.create_subscription(LegState, f'/legs/{leg}/state', rec['state'][leg].append,
-                                 INTERFACE_QOS)
-        node.create_subscription(LegTarget, f'/legs/{leg}/target', rec['target'][leg].append,
-                                 INTERFACE_QOS)
+        subs.append(node.create_subscription(WrenchStamped, f'/feet/{leg}/wrench',
+                                             lambda m: None, INTERFACE_QOS))
+        subs.append(node.create_subscription(LegState, f'/legs/{leg}/state',
+                                             rec['state'][leg].append, INTERFACE_QOS))
+        subs.append(node.create_subscription(LegTarget, f'/legs/{leg}/target',
+                                             rec['target'][leg].append, INTERFACE_QOS))
     start_graph(procs, exp, extra_subscribers=1)
 
     def alive():
         dead = procs.dead()
         assert not dead, {n: procs.log_text(n)[-2000:] for n in dead}
-    missing = wait_for_graph(node, probe.executor, expected_endpoints(), 60, alive)
+    own = [(s, 6 if s.topic_name == '/joint_commands' else 1) for s in subs]
+    missing = wait_for_graph(node, probe.executor, expected_endpoints(1), 60, alive,
+                             ready_nodes(exp), own)
     assert not missing, missing
     resume_bridge(node, probe.executor)
     bridge = procs.procs['sim_bridge']

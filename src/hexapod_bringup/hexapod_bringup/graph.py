@@ -1,11 +1,15 @@
 """The node graph of one experiment: the command line of every node, and the check that the
 graph is connected before the first tick. Used by the orchestrator and the integration tests.
+
+Connected means matched at both ends of every pair: each graph node checks its own ends and
+says so on /graph/ready (ros_interface.ReadinessGate); the lockstep bridge checks its own
+before its first tick; wait_for_graph waits for both the endpoints and the announcements.
 """
 from __future__ import annotations
 
 import sys
 import time
-from typing import Any, Dict, List, Mapping, Sequence, Tuple
+from typing import Any, Collection, Dict, List, Mapping, Sequence, Tuple
 
 from hexapod_description.robot import LEGS
 
@@ -43,9 +47,10 @@ def graph_parameters(exp: Experiment, start_paused: bool = True, extra_subscribe
     """Node name -> (module, parameters) for the bridge, the planner and the six legs.
 
     The chain readiness: each leg subscribes /joint_states once its commands reach the
-    bridge (and its commands and state the extra_subscribers, e.g. a recorder), the planner
-    once every leg (and the extra subscribers) hears it; the bridge publishes its first tick
-    once all of them (and the extra subscribers) listen to /joint_states and the wrenches.
+    bridge (and its commands and state the extra_subscribers, e.g. a recorder) and it hears
+    its target and wrench, the planner once every leg (and the extra subscribers) hears it;
+    the bridge publishes its first tick once all of them (and the extra subscribers) listen
+    to /joint_states and the sensors, and it hears the six legs' commands.
     """
     nodes: Dict[str, Tuple[str, Dict[str, Any]]] = {}
     sim_time = exp.driver == 'sim'
@@ -59,7 +64,9 @@ def graph_parameters(exp: Experiment, start_paused: bool = True, extra_subscribe
                   physics_dt=exp.physics_dt, max_sim_time=exp.duration,
                   start_paused=start_paused, use_sim_time=False,
                   wait_for_subscribers=len(LEGS) + 1 + extra_subscribers,
-                  wait_for_wrench_subscribers=1 + extra_subscribers)
+                  wait_for_wrench_subscribers=1 + extra_subscribers,
+                  wait_for_sensor_subscribers=extra_subscribers,
+                  wait_for_command_publishers=len(LEGS))
     bridge.update(exp.bridge)
     if sim_time:
         nodes['sim_bridge'] = (NODE_MODULES['sim_bridge'], bridge)
@@ -73,6 +80,13 @@ def graph_parameters(exp: Experiment, start_paused: bool = True, extra_subscribe
         params.update(exp.legs)
         nodes[f'leg_{leg}'] = (NODE_MODULES['leg'], params)
     return nodes
+
+
+def ready_nodes(exp: Experiment) -> List[str]:
+    """Fully qualified names of the graph nodes that announce on /graph/ready (all but the
+    driver, which gates its own first tick)."""
+    return ['/' + name for name in graph_parameters(exp)
+            if name not in ('sim_bridge', 'driver')]
 
 
 def graph_commands(exp: Experiment, python: str = sys.executable, start_paused: bool = True,
@@ -97,6 +111,9 @@ def expected_endpoints(extra_subscribers: int = 0, sim: bool = True
     }
     if sim:
         e['/clock'] = (1, 0)
+        e['/sim/feet'] = (1, extra_subscribers)
+    e['/imu'] = (1, extra_subscribers)
+    e['/body/pose'] = (1, extra_subscribers)
     for leg in LEGS:
         e[f'/feet/{leg}/wrench'] = (1, 1 + extra_subscribers)
         e[f'/legs/{leg}/target'] = (1, 1 + extra_subscribers)
@@ -115,22 +132,38 @@ def missing_endpoints(node: Any, expected: Mapping[str, Tuple[int, int]]) -> Lis
 
 
 def wait_for_graph(node: Any, executor: Any, expected: Mapping[str, Tuple[int, int]],
-                   timeout: float, alive: Any = None, settle: float = 0.5) -> List[str]:
-    """Spin until every expected endpoint exists, then `settle` seconds more so that endpoint
-    matching completes. Returns what was still missing ([] on success). `alive()`, if given,
-    is called each round and may raise to abort (e.g. a node died)."""
-    deadline = time.monotonic() + timeout
-    missing = missing_endpoints(node, expected)
-    while missing and time.monotonic() < deadline:
-        if alive is not None:
-            alive()
-        executor.spin_once(timeout_sec=0.1)
-        missing = missing_endpoints(node, expected)
-    if not missing:
-        end = time.monotonic() + settle
-        while time.monotonic() < end:
-            executor.spin_once(timeout_sec=0.05)
-    return missing
+                   timeout: float, alive: Any = None, ready: Collection[str] = (),
+                   own: Sequence[Tuple[Any, int]] = (), settle: float = 0.0) -> List[str]:
+    """Spin until every expected endpoint exists, every node in `ready` (fully qualified
+    names) announced on /graph/ready and the caller's `own` endpoints are matched from its
+    side (ros_interface.matched), then `settle` seconds more. Returns what was still missing
+    ([] on success). `alive()`, if given, is called each round and may raise to abort (e.g. a
+    node died)."""
+    from hexapod_description.ros_interface import matched, READY_QOS, READY_TOPIC
+    from std_msgs.msg import String
+    heard = set()
+    sub = node.create_subscription(String, READY_TOPIC, lambda m: heard.add(m.data), READY_QOS)
+
+    def missing() -> List[str]:
+        return missing_endpoints(node, expected) + [
+            f'{name} not ready (no {READY_TOPIC})' for name in ready if name not in heard] + [
+            f'{e.topic_name} not matched from {node.get_name()}' for e, n in own
+            if not matched([(e, n)])]
+    try:
+        deadline = time.monotonic() + timeout
+        left = missing()
+        while left and time.monotonic() < deadline:
+            if alive is not None:
+                alive()
+            executor.spin_once(timeout_sec=0.1)
+            left = missing()
+        if not left:
+            end = time.monotonic() + settle
+            while time.monotonic() < end:
+                executor.spin_once(timeout_sec=0.05)
+        return left
+    finally:
+        node.destroy_subscription(sub)
 
 
 def resume_bridge(node: Any, executor: Any, timeout: float = 10.0) -> None:

@@ -19,7 +19,8 @@ from hexapod_description.robot import LEGS
 import yaml
 
 from .experiment import Experiment
-from .graph import expected_endpoints, graph_commands, resume_bridge, wait_for_graph
+from .graph import expected_endpoints, graph_commands, ready_nodes, resume_bridge
+from .graph import wait_for_graph
 from .process_group import ProcessGroup
 from .session import DomainLock, RosSession
 
@@ -120,13 +121,17 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
     yaml.safe_dump(exp.to_dict(), cfg, sort_keys=False)
     cfg.close()
     topics = exp.record_topics or list(RECORDED_TYPES)
+    expected = expected_endpoints(1, sim)
+    # the recorder is ready once it hears every publisher the graph will have on its topics
+    wait = [f"'{t}:{expected[t][0]}'" for t in topics if t in expected]
     recorder_argv = [sys.executable, '-m', 'hexapod_bringup.recorder_node', '--ros-args',
                      '-p', f'output:={bag}', '-p', 'use_sim_time:=true',
                      '-p', f'config_file:={cfg.name}',
                      '-p', f"revision:='{code_revision()}'",
                      '-p', 'topic_types:=[' + ','.join(
                          f"'{t}:{RECORDED_TYPES[t]}'" for t in topics if t in RECORDED_TYPES)
-                     + ']']
+                     + ']',
+                     '-p', 'wait_for_publishers:=[' + (','.join(wait) or "''") + ']']
     if exp.record_topics:
         recorder_argv += ['-p', 'topics:=[' + ','.join(f"'{t}'" for t in topics) + ']']
     group = ProcessGroup(logs, env)
@@ -180,8 +185,8 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
                 raise RunFailed(f'node {name} died during start-up (exit code '
                                 f'{group.procs[name].returncode}); see {logs / (name + ".log")}',
                                 name)
-        missing = wait_for_graph(node, executor, expected_endpoints(1, sim), startup_timeout,
-                                 alive)
+        missing = wait_for_graph(node, executor, expected, startup_timeout, alive,
+                                 ready=ready_nodes(exp) + ['/recorder'])
         if missing:
             raise RunFailed('the graph did not connect within '
                             f'{startup_timeout:g} s: missing ' + '; '.join(missing[:5]),

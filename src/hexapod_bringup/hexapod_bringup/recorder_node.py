@@ -9,6 +9,8 @@ loses at most that much; `hexapod recover` completes such a bag). Parameters:
 - output: bag directory to create.
 - topics: topic names to record; empty: every topic seen (but `exclude`).
 - topic_types: 'topic:pkg/msg/Type' entries to subscribe before any publisher appears.
+- wait_for_publishers: 'topic:n' entries; once each such subscription has n matched
+  publishers the recorder says so on /graph/ready (a lockstep run starts after that).
 - config_file, revision: stored in the bag (metadata.yaml custom_data and an MCAP metadata record).
 """
 from __future__ import annotations
@@ -18,7 +20,7 @@ import signal
 import time
 from typing import Dict, List
 
-from hexapod_description.ros_interface import declare
+from hexapod_description.ros_interface import declare, ReadinessGate, READY_TOPIC
 import rclpy
 from rclpy.clock import Clock, ClockType
 from rclpy.executors import ExternalShutdownException
@@ -32,7 +34,7 @@ from .msg_echo import import_message
 # deep reader history: DDS acknowledges into it, so a busy Python thread loses nothing
 RECORD_QOS = QoSProfile(depth=5000, history=HistoryPolicy.KEEP_LAST,
                         reliability=ReliabilityPolicy.RELIABLE)
-DEFAULT_EXCLUDE = ['/rosout', '/parameter_events']
+DEFAULT_EXCLUDE = ['/rosout', '/parameter_events', READY_TOPIC]
 
 
 def _duration(d) -> Dict[str, int]:
@@ -70,6 +72,9 @@ class Recorder(Node):
         config_file = declare(self, 'config_file', '', 'experiment config file (YAML) stored '
                               'in the bag', **ro)
         revision = declare(self, 'revision', '', 'code revision stored in the bag', **ro)
+        wait = [t for t in declare(self, 'wait_for_publishers', [''], "'topic:n': matched "
+                                   'publishers each subscription needs before /graph/ready',
+                                   **ro) if t]
         if not output:
             raise ValueError('parameter output (the bag directory) is required')
         config = ''
@@ -91,6 +96,13 @@ class Recorder(Node):
         self.create_timer(discovery, self._discover, clock=steady)
         self.create_timer(min(flush_period, 0.25), self.writer.flush_if_due, clock=steady)
         self._discover()
+        needs = []
+        for item in wait:
+            topic, _, n = item.rpartition(':')
+            if not topic or not n.isdigit():
+                raise ValueError(f"wait_for_publishers entry {item!r} is not 'topic:n'")
+            needs.append((topic, int(n)))
+        self.gate = ReadinessGate(self, lambda: [(self.subs.get(t), n) for t, n in needs])
         self.get_logger().info(f'recording to {output}')
 
     def _wanted(self, topic: str) -> bool:

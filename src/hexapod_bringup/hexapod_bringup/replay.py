@@ -103,7 +103,7 @@ def redrive(bag: Path, logs: Path, timeout: float = 5.0, legs_config: Optional[d
     from hexapod_description.robot import JOINT_NAMES, LEGS
     from hexapod_description.ros_interface import INTERFACE_QOS
 
-    from .graph import graph_commands
+    from .graph import graph_commands, ready_nodes, wait_for_graph
     from .process_group import ProcessGroup
     from .session import DomainLock, RosSession
 
@@ -134,7 +134,7 @@ def redrive(bag: Path, logs: Path, timeout: float = 5.0, legs_config: Optional[d
         for name, pos in zip(msg.name, msg.position):
             got[stamp][name] = float(pos)
 
-    node.create_subscription(JointState, '/joint_commands', on_cmd, INTERFACE_QOS)
+    sub_cmd = node.create_subscription(JointState, '/joint_commands', on_cmd, INTERFACE_QOS)
     pubs = {t: node.create_publisher(import_message(info['topics'][t]['type']), t,
                                      INTERFACE_QOS) for t in SENSOR_TOPICS}
     res = RedriveResult()
@@ -142,17 +142,20 @@ def redrive(bag: Path, logs: Path, timeout: float = 5.0, legs_config: Optional[d
         for name, argv in graph_commands(exp).items():
             if name != 'sim_bridge':
                 group.start(name, argv)
-        deadline = time.monotonic() + 60
-        ready = False
-        while time.monotonic() < deadline and not ready:
-            executor.spin_once(timeout_sec=0.05)
-            ready = pubs['/joint_states'].get_subscription_count() >= len(LEGS) + 1 and all(
-                pubs[f'/feet/{leg}/wrench'].get_subscription_count() >= 1 for leg in LEGS)
+
+        def alive():
             dead = group.dead()
             if dead:
                 raise RuntimeError(f'{dead[0]} died: {group.log_text(dead[0])[-1000:]}')
-        if not ready:
-            raise RuntimeError('the controllers did not connect within 60 s')
+        # both ends of every pair: the controllers announce theirs, these are ours
+        n = len(LEGS) + 1   # the planner and the legs
+        own = [(pubs['/joint_states'], n), (sub_cmd, len(LEGS)),
+               (pubs['/clock'], n if exp.driver == 'sim' else 0)] + [
+            (pubs[f'/feet/{leg}/wrench'], 1) for leg in LEGS]
+        missing = wait_for_graph(node, executor, {}, 60.0, alive, ready_nodes(exp), own)
+        if missing:
+            raise RuntimeError('the controllers did not connect within 60 s: '
+                               + '; '.join(missing[:5]))
         for stamp in sorted(ticks):
             for topic, data in ticks[stamp]:
                 pubs[topic].publish(data)

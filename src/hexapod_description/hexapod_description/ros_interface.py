@@ -1,6 +1,7 @@
 """What the project's nodes share on the ROS side: the QoS of the robot interface and
 planner/leg topics, parameter declaration with ParameterDescriptor (description, range,
-read_only), and the finiteness check of their set-parameters callbacks.
+read_only), the finiteness check of their set-parameters callbacks, and the start-up gate
+that tells a lockstep run when every endpoint is matched (ReadinessGate, /graph/ready).
 
 The rest of hexapod_description never imports ROS; this module does (rclpy.qos and
 rcl_interfaces only).
@@ -16,6 +17,17 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 # Sensor, command, target and state topics: reliable, keep last 10 (lockstep loses nothing).
 INTERFACE_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
                            history=HistoryPolicy.KEEP_LAST, durability=DurabilityPolicy.VOLATILE)
+
+# Start-up announcements (std_msgs/String, the node's fully qualified name): latched, so a
+# listener that matches late still hears every node that is ready. Not part of the robot
+# interface: a driver never needs it.
+READY_TOPIC = '/graph/ready'
+READY_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                       history=HistoryPolicy.KEEP_LAST,
+                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+# (publisher or subscription, matched peers it needs); None: the endpoint does not exist yet
+Endpoints = Sequence[Tuple[Any, int]]
 
 
 def declare(node: Any, name: str, default: Any, description: str,
@@ -42,6 +54,72 @@ def reject_non_finite(params: Iterable[Any]) -> SetParametersResult:
         if isinstance(v, float) and not math.isfinite(v):
             return SetParametersResult(successful=False, reason=f'{p.name} must be finite')
     return SetParametersResult(successful=True)
+
+
+def matched(endpoints: Endpoints) -> bool:
+    """True when every endpoint is matched from this side: a publisher with at least n matched
+    subscriptions, a subscription with at least n matched publishers.
+
+    DDS matches the two ends of a pair independently: a publisher that sees a subscription
+    may still send into a reader that has not matched it yet, and a volatile sample sent then
+    is lost. So a node that starts a lockstep run checks its own ends of every pair, and each
+    node its own (ReadinessGate).
+    """
+    for endpoint, n in endpoints:
+        if endpoint is None:
+            return False
+        count = (endpoint.get_subscription_count() if hasattr(endpoint, 'get_subscription_count')
+                 else endpoint.get_publisher_count())
+        if count < n:
+            return False
+    return True
+
+
+class ReadinessGate:
+    """Start-up of a node in a lockstep graph, in two stages, checked every `period` s:
+
+    1. once the `first()` endpoints are matched (see matched()), `then()` is called: the node
+       subscribes the tick topic (/joint_states), which a lockstep driver counts before its
+       first tick; then() returns the endpoints it created;
+    2. once those are matched too, the node's fully qualified name is published on
+       READY_TOPIC (latched), and again every `repeat` s: a late-joining reader does not
+       always get the latched sample from Fast DDS (eProsima/Fast-DDS#3822). An orchestrator
+       resumes the driver only when every node said so (hexapod_bringup.graph.wait_for_graph).
+    """
+
+    def __init__(self, node: Any, first: Callable[[], Endpoints],
+                 then: Callable[[], Endpoints] = tuple, period: float = 0.05,
+                 repeat: float = 1.0) -> None:
+        from rclpy.clock import Clock, ClockType
+        from std_msgs.msg import String
+        self._node, self._first, self._open = node, first, then
+        self._then: Optional[Endpoints] = None
+        self.ready = False
+        self._pub = node.create_publisher(String, READY_TOPIC, READY_QOS)
+        self._msg = String(data=node.get_fully_qualified_name())
+        self._clock = Clock(clock_type=ClockType.STEADY_TIME)
+        self._repeat = repeat
+        self._timer = node.create_timer(period, self.check, clock=self._clock)
+        self.check()
+
+    def check(self) -> None:
+        if self.ready:
+            return
+        if self._then is None:
+            if not matched(self._first()):
+                return
+            self._then = tuple(self._open())
+        if matched(self._then):
+            self.ready = True
+            self._timer.cancel()
+            self._node.destroy_timer(self._timer)
+            self._timer = self._node.create_timer(self._repeat, self._announce,
+                                                  clock=self._clock)
+            self._announce()
+            self._node.get_logger().info('every endpoint matched: ready')
+
+    def _announce(self) -> None:
+        self._pub.publish(self._msg)
 
 
 def finish_node(node: Any) -> None:

@@ -5,15 +5,18 @@ for t_k on /legs/<leg>/target (hexapod_msgs/LegTarget). /cmd_vel (geometry_msgs/
 linear.x, linear.y, angular.z in base_link) sets the body velocity; without it the robot
 walks straight ahead with the configured stroke, the paper's experiment. A /cmd_vel older than
 cmd_vel_timeout (sim time) stops the walk (feet step in place).
+
+Start-up (wait_for_legs): /joint_states is subscribed only once every target publisher is
+matched to its subscribers; once /joint_states is matched too, the planner says so on
+/graph/ready (ros_interface.ReadinessGate).
 """
 from __future__ import annotations
 
 from geometry_msgs.msg import Twist
-from hexapod_description.ros_interface import declare, INTERFACE_QOS as QOS
-from hexapod_description.ros_interface import reject_non_finite, run_node
+from hexapod_description.ros_interface import declare, Endpoints, INTERFACE_QOS as QOS
+from hexapod_description.ros_interface import ReadinessGate, reject_non_finite, run_node
 from hexapod_description.robot import LEGS, load_robot
 from hexapod_msgs.msg import LegTarget
-from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
@@ -59,28 +62,18 @@ class GaitPlannerNode(Node):
                      for leg in LEGS}
         self.create_subscription(Twist, '/cmd_vel', self._on_cmd_vel, 10)
         self._tick_sub = None
-        self._ready_timer = None
-        if wait_for_legs:
-            self._ready_timer = self.create_timer(
-                0.05, self._subscribe_when_ready, clock=Clock(clock_type=ClockType.STEADY_TIME))
-        else:
-            self._subscribe_ticks()
+        first = tuple((pub, self.target_subscribers) for pub in self.pubs.values())
+        self.gate = ReadinessGate(self, lambda: first if wait_for_legs else (),
+                                  self._subscribe_ticks)
         self.get_logger().info(
             f'{params.gait} gait: swing {params.swing_period:g} s, stance '
             f'{params.validate().stance:g} s, step height {params.step_height:g} m, stroke '
             f'{params.stroke:g} m, start at {params.start_time:g} s')
 
-    def _subscribe_when_ready(self) -> None:
-        if all(pub.get_subscription_count() >= self.target_subscribers
-               for pub in self.pubs.values()):
-            self._ready_timer.cancel()
-            self.destroy_timer(self._ready_timer)
-            self._subscribe_ticks()
-            self.get_logger().info('every leg is listening: answering ticks')
-
-    def _subscribe_ticks(self) -> None:
+    def _subscribe_ticks(self) -> Endpoints:
         self._tick_sub = self.create_subscription(JointState, '/joint_states', self._on_tick,
                                                   QOS)
+        return ((self._tick_sub, 1),)
 
     def _on_set_parameters(self, params):
         result = reject_non_finite(params)

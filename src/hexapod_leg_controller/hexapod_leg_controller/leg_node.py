@@ -7,6 +7,11 @@ targets on /joint_commands and its state on /legs/<leg>/state, both stamped t_k.
 of a tick is still missing input_timeout wall seconds after the first one arrived (or is
 invalid: NaN, wrong names), it answers that tick with its last command and
 inputs_missing: true, so that a lockstep simulation never waits on a leg.
+
+Start-up (wait_for_driver): /joint_states is subscribed only once this leg's commands and
+state are matched to their subscribers and its target and wrench subscriptions to their
+publishers, each from this side; once /joint_states is matched too, the leg says so on
+/graph/ready (ros_interface.ReadinessGate).
 """
 from __future__ import annotations
 
@@ -17,8 +22,8 @@ from typing import Dict, Optional
 from geometry_msgs.msg import WrenchStamped
 from hexapod_description.kinematics import LegKinematics
 from hexapod_description.robot import check_leg, leg_joint_names, load_robot
-from hexapod_description.ros_interface import declare, INTERFACE_QOS, reject_non_finite
-from hexapod_description.ros_interface import run_node
+from hexapod_description.ros_interface import declare, Endpoints, INTERFACE_QOS, ReadinessGate
+from hexapod_description.ros_interface import reject_non_finite, run_node
 from hexapod_msgs.msg import LegState, LegTarget
 import numpy as np
 import rclpy
@@ -70,8 +75,8 @@ class LegControllerNode(Node):
         robot_file = declare(self, 'robot_file', '', 'robot parameter YAML; empty: packaged',
                              **ro)
         wait_for_driver = declare(self, 'wait_for_driver', True, 'subscribe /joint_states only '
-                                  'once /joint_commands is matched to the driver, so that a '
-                                  'lockstep driver knows this leg is ready', **ro)
+                                  'once every other endpoint of this leg is matched, so that '
+                                  'a lockstep driver knows this leg is ready', **ro)
         self.command_subscribers = declare(self, 'command_subscribers', 1, 'with '
                                            'wait_for_driver: matched subscriptions '
                                            '/joint_commands needs (the driver, plus e.g. a '
@@ -98,28 +103,24 @@ class LegControllerNode(Node):
         qos = INTERFACE_QOS
         self.pub_cmd = self.create_publisher(JointState, '/joint_commands', qos)
         self.pub_state = self.create_publisher(LegState, f'/legs/{self.leg}/state', qos)
-        self.create_subscription(LegTarget, f'/legs/{self.leg}/target', self._on_target, qos)
-        self.create_subscription(WrenchStamped, f'/feet/{self.leg}/wrench', self._on_wrench,
-                                 qos)
+        sub_target = self.create_subscription(LegTarget, f'/legs/{self.leg}/target',
+                                              self._on_target, qos)
+        sub_wrench = self.create_subscription(WrenchStamped, f'/feet/{self.leg}/wrench',
+                                              self._on_wrench, qos)
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(0.02, self._check_timeouts, clock=steady)
-        self._ready_timer = None
-        if wait_for_driver:
-            self._ready_timer = self.create_timer(0.05, self._subscribe_when_ready, clock=steady)
-        else:
-            self.create_subscription(JointState, '/joint_states', self._on_joints, qos)
+        first = ((self.pub_cmd, self.command_subscribers),
+                 (self.pub_state, self.state_subscribers), (sub_target, 1), (sub_wrench, 1))
+        self.gate = ReadinessGate(self, lambda: first if wait_for_driver else (),
+                                  self._subscribe_joints)
         self.get_logger().info(
             f'leg {self.leg}: adaptive {self.adaptive}, omega_n {self.omega_n:g}, zeta '
             f'{self.zeta:g}, threshold {self.force_threshold:g} N, {rate:g} Hz')
 
-    def _subscribe_when_ready(self) -> None:
-        if self.pub_cmd.get_subscription_count() >= self.command_subscribers and \
-                self.pub_state.get_subscription_count() >= self.state_subscribers:
-            self._ready_timer.cancel()
-            self.destroy_timer(self._ready_timer)
-            self.create_subscription(JointState, '/joint_states', self._on_joints,
-                                     INTERFACE_QOS)
-            self.get_logger().info('the driver is listening: answering ticks')
+    def _subscribe_joints(self) -> Endpoints:
+        sub = self.create_subscription(JointState, '/joint_states', self._on_joints,
+                                       INTERFACE_QOS)
+        return ((sub, 1),)
 
     # ------------------------------------------------------------------------ parameters
     def _leg_params(self, **override) -> LegParams:

@@ -16,7 +16,7 @@ from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Point
 from hexapod_description.ros_interface import declare as declare_parameter
-from hexapod_description.ros_interface import INTERFACE_QOS, InterfacePublishers
+from hexapod_description.ros_interface import INTERFACE_QOS, InterfacePublishers, matched
 from hexapod_description.ros_interface import reject_non_finite, run_node
 from hexapod_description.command_filter import CommandFilter
 from hexapod_description.robot import JOINT_NAMES, LEGS
@@ -79,6 +79,12 @@ class SimBridge(Node):
         self.wait_for_wrench_subscribers = declare(
             'wait_for_wrench_subscribers', 0, 'lockstep: and every /feet/<leg>/wrench this many',
             **ro)
+        self.wait_for_sensor_subscribers = declare(
+            'wait_for_sensor_subscribers', 0, 'lockstep: and /clock, /imu, /body/pose, '
+            '/sim/feet this many (e.g. a recorder)', **ro)
+        self.wait_for_command_publishers = declare(
+            'wait_for_command_publishers', 0, 'lockstep: and the /joint_commands subscription '
+            'this many matched publishers (a tick sent earlier could lose its commands)', **ro)
         self.ground_truth = declare('publish_ground_truth', True, 'publish /sim/feet', **ro)
         self.stats_period = declare('stats_period', 1.0, 'wall seconds between /diagnostics '
                                     'messages', (0.05, 3600.0), **ro)
@@ -111,7 +117,8 @@ class SimBridge(Node):
         self.out = InterfacePublishers(self, LEGS, JOINT_NAMES)
         self.pub_clock = self.create_publisher(Clock, '/clock', qos)
         self.pub_feet = self.create_publisher(FeetGroundTruth, '/sim/feet', qos)
-        self.create_subscription(JointState, '/joint_commands', self._on_command, qos)
+        self.sub_cmd = self.create_subscription(JointState, '/joint_commands',
+                                                self._on_command, qos)
         self.create_service(Trigger, '/sim/reset', self._on_reset)
         self.create_service(SetBool, '/sim/pause', self._on_pause)
         self._next_stats = time.monotonic() + self.stats_period
@@ -241,10 +248,14 @@ class SimBridge(Node):
         return self.max_sim_time > 0 and self.tick * self.period_ns >= self.max_sim_time * 1e9
 
     def _ready(self) -> bool:
-        return self.mode != 'lockstep' or (
-            self.out.joint_states.get_subscription_count() >= self.wait_for_subscribers and all(
-                p.get_subscription_count() >= self.wait_for_wrench_subscribers
-                for p in self.out.wrench.values()))
+        if self.mode != 'lockstep':
+            return True
+        sensors = self.wait_for_sensor_subscribers
+        return matched([(self.out.joint_states, self.wait_for_subscribers),
+                        *((p, self.wait_for_wrench_subscribers) for p in self.out.wrench.values()),
+                        *((p, sensors) for p in (self.pub_clock, self.out.imu, self.out.pose)),
+                        (self.pub_feet, sensors if self.ground_truth else 0),
+                        (self.sub_cmd, self.wait_for_command_publishers)])
 
     def run(self, executor: SingleThreadedExecutor) -> None:
         """Main loop (lockstep or realtime) until shutdown or max_sim_time."""
