@@ -10,6 +10,11 @@ sim_bridge:
     lockstep_timeout: 1.0
     command_timeout: 0.5
     start_paused: false
+    # lockstep: the first tick waits until these are matched from the bridge's side
+    wait_for_subscribers: 1           # /joint_states
+    wait_for_wrench_subscribers: 0    # each /feet/<leg>/wrench
+    wait_for_sensor_subscribers: 0    # /clock, /imu, /body/pose, /sim/feet
+    wait_for_command_publishers: 0    # /joint_commands (6: the legs)
     max_sim_time: 0.0
     publish_ground_truth: true
     stats_period: 1.0
