@@ -148,14 +148,15 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
         if t - clock['t0'] > clock['t']:
             clock['t'], clock['wall'] = t - clock['t0'], time.monotonic()
 
-    node.create_subscription(JointState, '/joint_states', on_tick, INTERFACE_QOS)
+    # the orchestrator's own listeners, matched before the first tick (the hang watch)
+    own = [node.create_subscription(JointState, '/joint_states', on_tick, INTERFACE_QOS)]
     for leg in LEGS:
-        node.create_subscription(LegState, f'/legs/{leg}/state',
-                                 lambda m, n=f'leg_{leg}': seen.__setitem__(n, time.monotonic()),
-                                 INTERFACE_QOS)
-    node.create_subscription(LegTarget, '/legs/lf/target',
-                             lambda m: seen.__setitem__('gait_planner', time.monotonic()),
-                             INTERFACE_QOS)
+        own.append(node.create_subscription(
+            LegState, f'/legs/{leg}/state',
+            lambda m, n=f'leg_{leg}': seen.__setitem__(n, time.monotonic()), INTERFACE_QOS))
+    own.append(node.create_subscription(
+        LegTarget, '/legs/lf/target',
+        lambda m: seen.__setitem__('gait_planner', time.monotonic()), INTERFACE_QOS))
     t_start = time.monotonic()
     result = RunResult(bag, False, '', logs=logs)
     bar = Progress(exp.duration, exp.name) if progress else None
@@ -186,7 +187,8 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
                                 f'{group.procs[name].returncode}); see {logs / (name + ".log")}',
                                 name)
         missing = wait_for_graph(node, executor, expected, startup_timeout, alive,
-                                 ready=ready_nodes(exp) + ['/recorder'])
+                                 ready=ready_nodes(exp) + ['/recorder'],
+                                 own=[(sub, 1) for sub in own])
         if missing:
             raise RunFailed('the graph did not connect within '
                             f'{startup_timeout:g} s: missing ' + '; '.join(missing[:5]),
@@ -195,6 +197,7 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
             resume_bridge(node, executor)
         result.startup_time = time.monotonic() - t_start
         t_run = time.monotonic()
+        clock['wall'] = t_run   # the hang watch counts from the first tick, not the launch
         bridge = 'composed' if composed else ('sim_bridge' if sim else 'driver')
         next_sample = 0.0
         while True:
