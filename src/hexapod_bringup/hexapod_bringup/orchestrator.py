@@ -198,6 +198,8 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
         result.startup_time = time.monotonic() - t_start
         t_run = time.monotonic()
         clock['wall'] = t_run   # the hang watch counts from the first tick, not the launch
+        if bar:
+            bar.start = t_run   # and so does the bar's real-time factor
         bridge = 'composed' if composed else ('sim_bridge' if sim else 'driver')
         next_sample = 0.0
         while True:
