@@ -133,12 +133,11 @@ def missing_endpoints(node: Any, expected: Mapping[str, Tuple[int, int]]) -> Lis
 
 def wait_for_graph(node: Any, executor: Any, expected: Mapping[str, Tuple[int, int]],
                    timeout: float, alive: Any = None, ready: Collection[str] = (),
-                   own: Sequence[Tuple[Any, int]] = (), settle: float = 0.0) -> List[str]:
+                   own: Sequence[Tuple[Any, int]] = ()) -> List[str]:
     """Spin until every expected endpoint exists, every node in `ready` (fully qualified
     names) announced on /graph/ready and the caller's `own` endpoints are matched from its
-    side (ros_interface.matched), then `settle` seconds more. Returns what was still missing
-    ([] on success). `alive()`, if given, is called each round and may raise to abort (e.g. a
-    node died)."""
+    side (ros_interface.matched). Returns what was still missing ([] on success). `alive()`,
+    if given, is called each round and may raise to abort (e.g. a node died)."""
     from hexapod_description.ros_interface import matched, READY_QOS, READY_TOPIC
     from std_msgs.msg import String
     heard = set()
@@ -157,10 +156,6 @@ def wait_for_graph(node: Any, executor: Any, expected: Mapping[str, Tuple[int, i
                 alive()
             executor.spin_once(timeout_sec=0.1)
             left = missing()
-        if not left:
-            end = time.monotonic() + settle
-            while time.monotonic() < end:
-                executor.spin_once(timeout_sec=0.05)
         return left
     finally:
         node.destroy_subscription(sub)

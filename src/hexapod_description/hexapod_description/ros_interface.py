@@ -3,8 +3,8 @@ planner/leg topics, parameter declaration with ParameterDescriptor (description,
 read_only), the finiteness check of their set-parameters callbacks, and the start-up gate
 that tells a lockstep run when every endpoint is matched (ReadinessGate, /graph/ready).
 
-The rest of hexapod_description never imports ROS; this module does (rclpy.qos and
-rcl_interfaces only).
+The rest of hexapod_description never imports ROS; this module does (rclpy, rcl_interfaces
+and, inside the functions that need them, the message packages).
 """
 from __future__ import annotations
 
@@ -92,8 +92,8 @@ class ReadinessGate:
                  repeat: float = 1.0) -> None:
         from rclpy.clock import Clock, ClockType
         from std_msgs.msg import String
-        self._node, self._first, self._open = node, first, then
-        self._then: Optional[Endpoints] = None
+        self._node, self._first, self._then = node, first, then
+        self._second: Optional[Endpoints] = None
         self.ready = False
         self._pub = node.create_publisher(String, READY_TOPIC, READY_QOS)
         self._msg = String(data=node.get_fully_qualified_name())
@@ -105,11 +105,11 @@ class ReadinessGate:
     def check(self) -> None:
         if self.ready:
             return
-        if self._then is None:
+        if self._second is None:
             if not matched(self._first()):
                 return
-            self._then = tuple(self._open())
-        if matched(self._then):
+            self._second = tuple(self._then())
+        if matched(self._second):
             self.ready = True
             self._timer.cancel()
             self._node.destroy_timer(self._timer)
