@@ -6,8 +6,8 @@ from hexapod_bringup.experiment import parse_experiment
 from hexapod_bringup.graph import expected_endpoints, ready_nodes, resume_bridge, start_graph
 from hexapod_bringup.graph import wait_for_graph
 from hexapod_bringup.metrics import quat_to_rpy, tripod_alternation
+from hexapod_bringup.recorder_node import RECORD_QOS
 from hexapod_description.robot import LEGS, TRIPODS
-from hexapod_description.ros_interface import INTERFACE_QOS
 from hexapod_gait_planner.gait import GaitParams, GaitPlanner
 from hexapod_msgs.msg import FeetGroundTruth, LegState, LegTarget
 import numpy as np
@@ -23,23 +23,24 @@ def run_graph(procs, probe, **config):
     rec = dict(pose=[], feet=[], state={leg: [] for leg in LEGS},
                target={leg: [] for leg in LEGS})
     # the probe listens to every topic of the chain, so that the graph (told of one extra
-    # subscriber) starts only once the probe is matched
+    # subscriber) starts only once the probe is matched; with the recorder's deep history,
+    # so that a probe slower than the graph (a loaded machine) loses nothing
     subs = [node.create_subscription(JointState, '/joint_states', lambda m: None,
-                                     INTERFACE_QOS),
+                                     RECORD_QOS),
             node.create_subscription(JointState, '/joint_commands', lambda m: None,
-                                     INTERFACE_QOS),
+                                     RECORD_QOS),
             node.create_subscription(PoseStamped, '/body/pose', rec['pose'].append,
-                                     INTERFACE_QOS),
+                                     RECORD_QOS),
             node.create_subscription(FeetGroundTruth, '/sim/feet', rec['feet'].append,
-                                     INTERFACE_QOS),
-            node.create_subscription(Imu, '/imu', lambda m: None, INTERFACE_QOS)]
+                                     RECORD_QOS),
+            node.create_subscription(Imu, '/imu', lambda m: None, RECORD_QOS)]
     for leg in LEGS:
         subs.append(node.create_subscription(WrenchStamped, f'/feet/{leg}/wrench',
-                                             lambda m: None, INTERFACE_QOS))
+                                             lambda m: None, RECORD_QOS))
         subs.append(node.create_subscription(LegState, f'/legs/{leg}/state',
-                                             rec['state'][leg].append, INTERFACE_QOS))
+                                             rec['state'][leg].append, RECORD_QOS))
         subs.append(node.create_subscription(LegTarget, f'/legs/{leg}/target',
-                                             rec['target'][leg].append, INTERFACE_QOS))
+                                             rec['target'][leg].append, RECORD_QOS))
     start_graph(procs, exp, extra_subscribers=1)
 
     def alive():

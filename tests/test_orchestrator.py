@@ -11,8 +11,9 @@ import time
 from geometry_msgs.msg import PoseStamped
 from hexapod_bringup.bag import bag_info, recover, scan_mcap
 from hexapod_bringup.orchestrator import RECORDED_TYPES
+from hexapod_bringup.recorder_node import RECORD_QOS
 from hexapod_description.robot import LEGS
-from hexapod_description.ros_interface import INTERFACE_QOS
+from hexapod_description.ros_interface import INTERFACE_QOS, ReadinessGate
 from mcap_ros2.reader import read_ros2_messages
 import pytest
 from rosgraph_msgs.msg import Clock
@@ -90,12 +91,14 @@ def test_info_prints_the_summary(short_bag):
 def test_replay_publishes_every_message_in_order_with_its_timing(short_bag, procs, ros_probe):
     got = {'/joint_states': [], '/body/pose': [], '/clock': []}
     node = ros_probe.node
-    for topic, cls in (('/joint_states', JointState), ('/body/pose', PoseStamped),
-                       ('/clock', Clock)):
-        node.create_subscription(cls, topic, lambda m, t=topic: got[t].append(
-            (time.monotonic(), m)), INTERFACE_QOS)
+    subs = [node.create_subscription(cls, topic, lambda m, t=topic: got[t].append(
+        (time.monotonic(), m)), RECORD_QOS) for topic, cls in (
+            ('/joint_states', JointState), ('/body/pose', PoseStamped), ('/clock', Clock))]
+    # the probe says when its side is matched; the replay waits for that
+    ReadinessGate(node, lambda: [(s, 1) for s in subs])
     procs.start('replay', [*CLI, 'replay', str(short_bag), '--rate', '2.0', '--topics',
-                           '/joint_states', '/body/pose', '/clock', '--wait-subscribers', '1'])
+                           '/joint_states', '/body/pose', '/clock', '--wait-subscribers', '1',
+                           '--wait-ready', node.get_fully_qualified_name()])
     ticks = 61
     assert ros_probe.spin_until(lambda: all(len(v) >= ticks for v in got.values()), 60), \
         (procs.log_text('replay'), {k: len(v) for k, v in got.items()})
@@ -217,7 +220,10 @@ def test_recorder_sigkill_leaves_a_recoverable_bag(tmp_path, procs, ros_probe):
     _, n, what = recover(bag)
     assert n > 0
     info = bag_info(bag)
-    assert info['duration'] >= t_kill - 1.0 - 0.1, (info['duration'], t_kill)
+    # everything older than about a second before the kill is in the bag (the recorder may
+    # have started after the bridge: its first message is not what is checked)
+    end = info['start'] + info['duration']
+    assert end >= t_kill - 1.0 - 0.1, (end, t_kill)
     assert sum(1 for _ in read_ros2_messages(str(next(bag.glob('*.mcap'))))) == n
     out = subprocess.run([*CLI, 'info', str(bag)], capture_output=True, text=True, timeout=60)
     assert out.returncode == 0 and '/joint_states' in out.stdout

@@ -2,7 +2,7 @@
 
     hexapod run CONFIG.yaml [--bag DIR] [--composed]   one experiment -> one bag
     hexapod sweep [--duration S]                        Table 1's five cases + the report
-    hexapod replay BAG [--rate R] [--topics T ...] [--loop]
+    hexapod replay BAG [--rate R] [--topics T ...] [--loop] [--wait-ready NODE ...]
     hexapod redrive BAG                                 recorded sensors -> fresh controllers,
                                                         commands compared with the recorded
     hexapod report BAG [BAG ...] [--out DIR]            figures + report.md
@@ -96,7 +96,8 @@ def cmd_sweep(args) -> int:
 
 def cmd_replay(args) -> int:
     from .replay import main_replay
-    return main_replay(args.bag, args.rate, args.topics, args.loop, args.wait_subscribers)
+    return main_replay(args.bag, args.rate, args.topics, args.loop, args.wait_subscribers,
+                       args.wait_ready)
 
 
 def cmd_redrive(args) -> int:
@@ -179,6 +180,8 @@ def main(argv: Optional[List[str]] = None) -> int:
     p.add_argument('--loop', action='store_true')
     p.add_argument('--wait-subscribers', type=int, default=0, metavar='N',
                    help='start once every topic has N subscribers (30 s at most)')
+    p.add_argument('--wait-ready', nargs='+', metavar='NODE',
+                   help='and once these nodes (e.g. /leg_lf) announced on /graph/ready')
     p.set_defaults(func=cmd_replay)
     p = sub.add_parser('redrive', help='recorded sensors into fresh controllers; compare')
     p.add_argument('bag')

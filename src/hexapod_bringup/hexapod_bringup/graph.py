@@ -138,10 +138,11 @@ def wait_for_graph(node: Any, executor: Any, expected: Mapping[str, Tuple[int, i
     names) announced on /graph/ready and the caller's `own` endpoints are matched from its
     side (ros_interface.matched). Returns what was still missing ([] on success). `alive()`,
     if given, is called each round and may raise to abort (e.g. a node died)."""
-    from hexapod_description.ros_interface import matched, READY_QOS, READY_TOPIC
+    from hexapod_description.ros_interface import matched, READY_LISTEN_QOS, READY_TOPIC
     from std_msgs.msg import String
     heard = set()
-    sub = node.create_subscription(String, READY_TOPIC, lambda m: heard.add(m.data), READY_QOS)
+    sub = node.create_subscription(String, READY_TOPIC, lambda m: heard.add(m.data),
+                                   READY_LISTEN_QOS)
 
     def missing() -> List[str]:
         return missing_endpoints(node, expected) + [
@@ -154,7 +155,11 @@ def wait_for_graph(node: Any, executor: Any, expected: Mapping[str, Tuple[int, i
         while left and time.monotonic() < deadline:
             if alive is not None:
                 alive()
-            executor.spin_once(timeout_sec=0.1)
+            # take every callback of the next 0.1 s (a running driver's ticks among them),
+            # then query the graph once
+            end = time.monotonic() + 0.1
+            while time.monotonic() < end:
+                executor.spin_once(timeout_sec=max(end - time.monotonic(), 0.0))
             left = missing()
         return left
     finally:

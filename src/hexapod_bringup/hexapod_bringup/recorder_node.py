@@ -23,7 +23,7 @@ from typing import Dict, List
 from hexapod_description.ros_interface import declare, ReadinessGate, READY_TOPIC
 import rclpy
 from rclpy.clock import Clock, ClockType
-from rclpy.executors import ExternalShutdownException
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -162,11 +162,15 @@ def main(args=None) -> int:
     code = 0
     try:
         node = Recorder()
+        # one executor for the node's life: rclpy.spin_once(node) would add and remove the
+        # node, and rebuild the wait set, for every single message
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
         while not stop and rclpy.ok():
-            rclpy.spin_once(node, timeout_sec=0.1)
+            executor.spin_once(timeout_sec=0.1)
         end = time.monotonic() + 0.3
         while time.monotonic() < end and rclpy.ok():
-            rclpy.spin_once(node, timeout_sec=0.05)
+            executor.spin_once(timeout_sec=0.05)
     except ExternalShutdownException:
         pass
     except (ValueError, FileExistsError) as e:

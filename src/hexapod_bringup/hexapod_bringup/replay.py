@@ -30,9 +30,17 @@ SENSOR_TOPICS = ('/clock', '/joint_states', '/body/pose', '/imu') + tuple(
 
 def replay(node, executor, bag: Path, rate: float = 1.0, topics: Optional[Sequence[str]] = None,
            loop: bool = False, wait_subscribers: int = 0, wait_timeout: float = 30.0,
-           max_loops: int = 0) -> Dict[str, int]:
-    """Publish the bag's messages; returns the count published per topic."""
-    from hexapod_description.ros_interface import INTERFACE_QOS
+           max_loops: int = 0, wait_ready: Sequence[str] = ()) -> Dict[str, int]:
+    """Publish the bag's messages; returns the count published per topic.
+
+    wait_subscribers: start once every topic has that many matched subscriptions (this side
+    of the pairs only; a moment more is given to the other side). wait_ready: and once these
+    nodes (fully qualified names) announced on /graph/ready, which a node does when its own
+    ends are matched (ros_interface.ReadinessGate): then nothing is lost to discovery.
+    """
+    from hexapod_description.ros_interface import INTERFACE_QOS, wait_for_acks
+
+    from .graph import wait_for_graph
     if not rate > 0:
         raise ValueError('rate must be > 0')
     info = bag_info(bag)
@@ -46,11 +54,15 @@ def replay(node, executor, bag: Path, rate: float = 1.0, topics: Optional[Sequen
     while wait_subscribers and time.monotonic() < deadline and not all(
             p.get_subscription_count() >= wait_subscribers for p in pubs.values()):
         executor.spin_once(timeout_sec=0.05)
-    if wait_subscribers:
+    if wait_subscribers and not wait_ready:
         # matched here does not mean matched there yet: give the subscribers' side a moment
         end = time.monotonic() + 0.5
         while time.monotonic() < end:
             executor.spin_once(timeout_sec=0.05)
+    if wait_ready:
+        missing = wait_for_graph(node, executor, {}, wait_timeout, ready=wait_ready)
+        if missing:
+            raise ValueError(f'not ready within {wait_timeout:g} s: ' + '; '.join(missing))
     counts: Dict[str, int] = defaultdict(int)
     loops = 0
     while True:
@@ -69,6 +81,7 @@ def replay(node, executor, bag: Path, rate: float = 1.0, topics: Optional[Sequen
         loops += 1
         if not loop or (max_loops and loops >= max_loops):
             break
+    wait_for_acks(node)   # the last messages reach every subscriber before we return
     return dict(counts)
 
 
@@ -182,7 +195,7 @@ def redrive(bag: Path, logs: Path, timeout: float = 5.0, legs_config: Optional[d
 
 
 def main_replay(bag: str, rate: float, topics: Optional[List[str]], loop: bool,
-                wait_subscribers: int = 0) -> int:
+                wait_subscribers: int = 0, wait_ready: Sequence[str] = ()) -> int:
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
     rclpy.init()
@@ -190,7 +203,8 @@ def main_replay(bag: str, rate: float, topics: Optional[List[str]], loop: bool,
     executor = SingleThreadedExecutor()
     executor.add_node(node)
     try:
-        counts = replay(node, executor, Path(bag), rate, topics, loop, wait_subscribers)
+        counts = replay(node, executor, Path(bag), rate, topics, loop, wait_subscribers,
+                        wait_ready=wait_ready or ())
         print(f'replayed {sum(counts.values())} messages on {len(counts)} topics')
         return 0
     except KeyboardInterrupt:

@@ -25,6 +25,10 @@ READY_TOPIC = '/graph/ready'
 READY_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                        history=HistoryPolicy.KEEP_LAST,
                        durability=DurabilityPolicy.TRANSIENT_LOCAL)
+# a listener's history: the topic has no key, so every node's announcement shares it
+READY_LISTEN_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
+                              history=HistoryPolicy.KEEP_LAST,
+                              durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 # (publisher or subscription, matched peers it needs); None: the endpoint does not exist yet
 Endpoints = Sequence[Tuple[Any, int]]
@@ -120,6 +124,21 @@ class ReadinessGate:
 
     def _announce(self) -> None:
         self._pub.publish(self._msg)
+
+
+def wait_for_acks(node: Any, timeout: float = 1.0) -> bool:
+    """Before a node that published reliably ends on its own (a driver at max time, a
+    replay): wait, at most `timeout` s in all, until every matched subscription acknowledged
+    what the node's publishers sent; the last messages could otherwise go with the process.
+    False if some were still unacknowledged (e.g. a subscriber that died)."""
+    import time
+    from rclpy.duration import Duration
+    end = time.monotonic() + timeout
+    ok = True
+    for pub in node.publishers:
+        left = max(end - time.monotonic(), 0.0)
+        ok = pub.wait_for_all_acked(Duration(nanoseconds=int(left * 1e9))) and ok
+    return ok
 
 
 def finish_node(node: Any) -> None:

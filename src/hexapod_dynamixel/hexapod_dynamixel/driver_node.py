@@ -24,7 +24,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from hexapod_description.command_filter import CommandFilter
 from hexapod_description.robot import JOINT_NAMES, LEGS, load_robot
 from hexapod_description.ros_interface import declare, INTERFACE_QOS, InterfacePublishers
-from hexapod_description.ros_interface import run_node
+from hexapod_description.ros_interface import run_node, wait_for_acks
 import numpy as np
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
@@ -61,8 +61,9 @@ class DynamixelDriver(Node):
                                        'command before torque goes off', (0.01, 60.0))
         self.max_failed_ticks = declare(self, 'max_failed_ticks', 5, 'consecutive failed bus '
                                         'ticks before going safe (torque off)', **ro)
-        self.max_time = declare(self, 'max_time', 0.0, 'exit cleanly after this many seconds '
-                                '(0: run until shut down)', (0.0, 1e9))
+        self.max_time = declare(self, 'max_time', 0.0, 'exit cleanly this many seconds after '
+                                'the first accepted command (0: run until shut down)',
+                                (0.0, 1e9))
         robot_file = declare(self, 'robot_file', '', 'robot parameter YAML; empty: packaged',
                              **ro)
         self.period = 1.0 / rate
@@ -82,6 +83,7 @@ class DynamixelDriver(Node):
         self.torque_on = False
         self.targets: Optional[List[float]] = None
         self._last_cmd: Optional[float] = None
+        self._first_cmd: Optional[float] = None   # max_time counts from it
         self._failed_in_row = 0
         self._seq = 0
         self._open_ports()
@@ -172,6 +174,8 @@ class DynamixelDriver(Node):
         for name, value in res.targets.items():
             self.targets[JOINT_NAMES.index(name)] = value
         self._last_cmd = time.monotonic()
+        if self._first_cmd is None:
+            self._first_cmd = self._last_cmd
 
     # ---------------------------------------------------------------------------- ticks
     def tick(self) -> None:
@@ -255,11 +259,12 @@ class DynamixelDriver(Node):
         self.out.diagnostics.publish(arr)
 
     def run(self, executor: SingleThreadedExecutor) -> None:
-        start = next_tick = time.monotonic()
-        next_stats = start + 1.0
+        next_tick = time.monotonic()
+        next_stats = next_tick + 1.0
         while rclpy.ok(context=self.context):
             now = time.monotonic()
-            if self.max_time and now - start >= self.max_time:
+            if self.max_time and self._first_cmd is not None and \
+                    now - self._first_cmd >= self.max_time:
                 break
             if now >= next_stats:
                 next_stats = now + 1.0
@@ -277,6 +282,8 @@ class DynamixelDriver(Node):
             for _ in range(3 * len(LEGS)):
                 executor.spin_once(timeout_sec=0.0)
         self.publish_stats()
+        if rclpy.ok(context=self.context):
+            wait_for_acks(self)   # the last tick reaches every subscriber before we exit
 
     def close(self) -> None:
         try:

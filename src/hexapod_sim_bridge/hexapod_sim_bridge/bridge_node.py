@@ -17,7 +17,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Point
 from hexapod_description.ros_interface import declare as declare_parameter
 from hexapod_description.ros_interface import INTERFACE_QOS, InterfacePublishers, matched
-from hexapod_description.ros_interface import reject_non_finite, run_node
+from hexapod_description.ros_interface import reject_non_finite, run_node, wait_for_acks
 from hexapod_description.command_filter import CommandFilter
 from hexapod_description.robot import JOINT_NAMES, LEGS
 from hexapod_msgs.msg import FeetGroundTruth
@@ -310,6 +310,8 @@ class SimBridge(Node):
                 self.publish_tick()
                 deadline += period
         self.publish_stats()
+        if rclpy.ok(context=self.context):
+            wait_for_acks(self)   # the last tick reaches every subscriber before we exit
 
     def _check_watchdog(self, now: float) -> None:
         if self._last_command_wall is None or self._watchdog_tripped:
