@@ -41,7 +41,8 @@ def main(argv=None) -> int:
     nodes = []
     code = 0
     try:
-        for name, (module, params) in graph_parameters(exp, extra_subscribers=1).items():
+        for name, (module, params) in graph_parameters(exp, extra_subscribers=1,
+                                                       monitors=1).items():
             overrides = [Parameter(k, value=v) for k, v in params.items()]
             node = _node_class(module)(node_name=name, parameter_overrides=overrides)
             nodes.append(node)

@@ -42,8 +42,15 @@ NODE_MODULES = {'sim_bridge': 'hexapod_sim_bridge.bridge_node',
                 'leg': 'hexapod_leg_controller.leg_node'}
 
 
-def graph_parameters(exp: Experiment, start_paused: bool = True, extra_subscribers: int = 0
-                     ) -> Dict[str, Tuple[str, Dict[str, Any]]]:
+def monitor_topics() -> List[str]:
+    """What an orchestrator listens to in order to watch a run: the ticks, every leg's state
+    and every leg's target (graph_parameters counts `monitors` such listeners on each)."""
+    return ['/joint_states', *(f'/legs/{leg}/state' for leg in LEGS),
+            *(f'/legs/{leg}/target' for leg in LEGS)]
+
+
+def graph_parameters(exp: Experiment, start_paused: bool = True, extra_subscribers: int = 0,
+                     monitors: int = 0) -> Dict[str, Tuple[str, Dict[str, Any]]]:
     """Node name -> (module, parameters) for the bridge, the planner and the six legs.
 
     The chain readiness: each leg subscribes /joint_states once its commands reach the
@@ -51,6 +58,9 @@ def graph_parameters(exp: Experiment, start_paused: bool = True, extra_subscribe
     its target and wrench, the planner once every leg (and the extra subscribers) hears it;
     the bridge publishes its first tick once all of them (and the extra subscribers) listen
     to /joint_states and the sensors, and it hears the six legs' commands.
+
+    Every count is exact, so that no other listener can stand in for a missing one:
+    extra_subscribers listen to every topic (a recorder), monitors to monitor_topics().
     """
     nodes: Dict[str, Tuple[str, Dict[str, Any]]] = {}
     sim_time = exp.driver == 'sim'
@@ -63,20 +73,21 @@ def graph_parameters(exp: Experiment, start_paused: bool = True, extra_subscribe
     bridge = dict(scene=exp.scene_spec(), mode=exp.mode, control_rate=exp.control_rate,
                   physics_dt=exp.physics_dt, max_sim_time=exp.duration,
                   start_paused=start_paused, use_sim_time=False,
-                  wait_for_subscribers=len(LEGS) + 1 + extra_subscribers,
+                  wait_for_subscribers=len(LEGS) + 1 + extra_subscribers + monitors,
                   wait_for_wrench_subscribers=1 + extra_subscribers,
                   wait_for_sensor_subscribers=extra_subscribers,
                   wait_for_command_publishers=len(LEGS))
     bridge.update(exp.bridge)
     if sim_time:
         nodes['sim_bridge'] = (NODE_MODULES['sim_bridge'], bridge)
-    planner = dict(use_sim_time=sim_time, target_subscribers=1 + extra_subscribers)
+    planner = dict(use_sim_time=sim_time,
+                   target_subscribers=1 + extra_subscribers + monitors)
     planner.update(exp.gait)
     nodes['gait_planner'] = (NODE_MODULES['gait_planner'], planner)
     for leg in LEGS:
         params = dict(leg=leg, control_rate=exp.control_rate, use_sim_time=sim_time,
                       command_subscribers=1 + extra_subscribers,
-                      state_subscribers=extra_subscribers)
+                      state_subscribers=extra_subscribers + monitors)
         params.update(exp.legs)
         nodes[f'leg_{leg}'] = (NODE_MODULES['leg'], params)
     return nodes
@@ -90,11 +101,11 @@ def ready_nodes(exp: Experiment) -> List[str]:
 
 
 def graph_commands(exp: Experiment, python: str = sys.executable, start_paused: bool = True,
-                   extra_subscribers: int = 0) -> Dict[str, List[str]]:
+                   extra_subscribers: int = 0, monitors: int = 0) -> Dict[str, List[str]]:
     """Process name -> argv, one process per node (see graph_parameters)."""
     return {name: [python, '-m', module, *_ros_args(name, params)]
             for name, (module, params) in
-            graph_parameters(exp, start_paused, extra_subscribers).items()}
+            graph_parameters(exp, start_paused, extra_subscribers, monitors).items()}
 
 
 def expected_endpoints(extra_subscribers: int = 0, sim: bool = True

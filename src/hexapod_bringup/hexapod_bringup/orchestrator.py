@@ -19,8 +19,8 @@ from hexapod_description.robot import LEGS
 import yaml
 
 from .experiment import Experiment
-from .graph import expected_endpoints, graph_commands, ready_nodes, resume_bridge
-from .graph import wait_for_graph
+from .graph import expected_endpoints, graph_commands, monitor_topics, ready_nodes
+from .graph import resume_bridge, wait_for_graph
 from .process_group import ProcessGroup
 from .session import DomainLock, RosSession
 
@@ -148,15 +148,17 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
         if t - clock['t0'] > clock['t']:
             clock['t'], clock['wall'] = t - clock['t0'], time.monotonic()
 
-    # the orchestrator's own listeners, matched before the first tick (the hang watch)
+    # the orchestrator's own listeners (graph.monitor_topics, counted by the graph as one
+    # monitor), matched before the first tick: the hang watch
     own = [node.create_subscription(JointState, '/joint_states', on_tick, INTERFACE_QOS)]
     for leg in LEGS:
         own.append(node.create_subscription(
             LegState, f'/legs/{leg}/state',
             lambda m, n=f'leg_{leg}': seen.__setitem__(n, time.monotonic()), INTERFACE_QOS))
-    own.append(node.create_subscription(
-        LegTarget, '/legs/lf/target',
-        lambda m: seen.__setitem__('gait_planner', time.monotonic()), INTERFACE_QOS))
+        own.append(node.create_subscription(
+            LegTarget, f'/legs/{leg}/target',
+            lambda m: seen.__setitem__('gait_planner', time.monotonic()), INTERFACE_QOS))
+    assert sorted(s.topic_name for s in own) == sorted(monitor_topics())
     t_start = time.monotonic()
     result = RunResult(bag, False, '', logs=logs)
     bar = Progress(exp.duration, exp.name) if progress else None
@@ -176,7 +178,7 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
             group.start('composed', [sys.executable, '-m', 'hexapod_bringup.composed',
                                      cfg.name])
         else:
-            for name, argv in graph_commands(exp, extra_subscribers=1).items():
+            for name, argv in graph_commands(exp, extra_subscribers=1, monitors=1).items():
                 group.start(name, argv)
 
         def alive():
