@@ -1,15 +1,15 @@
 """The whole graph (bridge, planner, six legs) composed in one process with one executor.
 
-    python -m hexapod_bringup.composed <experiment.yaml>
+    python -m hexapod_bringup.composed <experiment.yaml> [--recorder-barrier]
 
 Same nodes and parameters as the multi-process graph (graph.graph_parameters); the bridge's
 lockstep loop spins the shared executor, so every callback of every node runs on this thread.
 """
 import sys
 
-from hexapod_description.ros_interface import finish_node
+from hexapod_description.ros_interface import finish_node, make_executor
 import rclpy
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.executors import ExternalShutdownException
 from rclpy.parameter import Parameter
 
 from .experiment import load_experiment
@@ -31,18 +31,22 @@ def _node_class(module: str):
 
 
 def main(argv=None) -> int:
-    argv = sys.argv[1:] if argv is None else argv
-    if len(argv) != 1:
-        print('usage: python -m hexapod_bringup.composed <experiment.yaml>', file=sys.stderr)
-        return 2
-    exp = load_experiment(argv[0])
+    import argparse
+    parser = argparse.ArgumentParser(prog='python -m hexapod_bringup.composed',
+                                     description=__doc__.splitlines()[0])
+    parser.add_argument('config', help='experiment YAML')
+    parser.add_argument('--recorder-barrier', action='store_true',
+                        help='a lockstep tick waits for the recorder (graph.recorder_command)')
+    args = parser.parse_args(sys.argv[1:] if argv is None else argv)
+    exp = load_experiment(args.config)
     rclpy.init()
-    executor = SingleThreadedExecutor()
+    executor = make_executor()
     nodes = []
     code = 0
     try:
-        for name, (module, params) in graph_parameters(exp, extra_subscribers=1,
-                                                       monitors=1).items():
+        for name, (module, params) in graph_parameters(
+                exp, extra_subscribers=1, monitors=0 if args.recorder_barrier else 1,
+                recorder_barrier=args.recorder_barrier).items():
             overrides = [Parameter(k, value=v) for k, v in params.items()]
             node = _node_class(module)(node_name=name, parameter_overrides=overrides)
             nodes.append(node)

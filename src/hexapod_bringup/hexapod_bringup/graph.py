@@ -17,6 +17,8 @@ from .experiment import Experiment
 
 
 def _param(key: str, value: Any) -> List[str]:
+    if isinstance(value, list):
+        return ['-p', f'{key}:=[' + ','.join(_param('', v)[1][2:] for v in value) + ']']
     if isinstance(value, bool):
         text = 'true' if value else 'false'
     elif isinstance(value, float):
@@ -43,14 +45,17 @@ NODE_MODULES = {'sim_bridge': 'hexapod_sim_bridge.bridge_node',
 
 
 def monitor_topics() -> List[str]:
-    """What an orchestrator listens to in order to watch a run: the ticks, every leg's state
-    and every leg's target (graph_parameters counts `monitors` such listeners on each)."""
+    """What an orchestrator listens to in order to watch a real-time run: the ticks, every
+    leg's state and every leg's target (graph_parameters counts `monitors` such listeners on
+    each). A lockstep run with the recorder in its barrier is watched through the recorder's
+    acknowledgements alone (one message a tick, hexapod_bringup.monitor)."""
     return ['/joint_states', *(f'/legs/{leg}/state' for leg in LEGS),
             *(f'/legs/{leg}/target' for leg in LEGS)]
 
 
 def graph_parameters(exp: Experiment, start_paused: bool = True, extra_subscribers: int = 0,
-                     monitors: int = 0) -> Dict[str, Tuple[str, Dict[str, Any]]]:
+                     monitors: int = 0, recorder_barrier: bool = False
+                     ) -> Dict[str, Tuple[str, Dict[str, Any]]]:
     """Node name -> (module, parameters) for the bridge, the planner and the six legs.
 
     The chain readiness: each leg subscribes /joint_states once its commands reach the
@@ -61,6 +66,8 @@ def graph_parameters(exp: Experiment, start_paused: bool = True, extra_subscribe
 
     Every count is exact, so that no other listener can stand in for a missing one:
     extra_subscribers listen to every topic (a recorder), monitors to monitor_topics().
+    recorder_barrier: a lockstep tick is done only once the recorder acknowledged it
+    (recorder_command's tick_topics).
     """
     nodes: Dict[str, Tuple[str, Dict[str, Any]]] = {}
     sim_time = exp.driver == 'sim'
@@ -76,7 +83,8 @@ def graph_parameters(exp: Experiment, start_paused: bool = True, extra_subscribe
                   wait_for_subscribers=len(LEGS) + 1 + extra_subscribers + monitors,
                   wait_for_wrench_subscribers=1 + extra_subscribers,
                   wait_for_sensor_subscribers=extra_subscribers,
-                  wait_for_command_publishers=len(LEGS))
+                  wait_for_command_publishers=len(LEGS),
+                  wait_for_recorder=recorder_barrier)
     bridge.update(exp.bridge)
     if sim_time:
         nodes['sim_bridge'] = (NODE_MODULES['sim_bridge'], bridge)
@@ -101,11 +109,41 @@ def ready_nodes(exp: Experiment) -> List[str]:
 
 
 def graph_commands(exp: Experiment, python: str = sys.executable, start_paused: bool = True,
-                   extra_subscribers: int = 0, monitors: int = 0) -> Dict[str, List[str]]:
+                   extra_subscribers: int = 0, monitors: int = 0,
+                   recorder_barrier: bool = False) -> Dict[str, List[str]]:
     """Process name -> argv, one process per node (see graph_parameters)."""
     return {name: [python, '-m', module, *_ros_args(name, params)]
-            for name, (module, params) in
-            graph_parameters(exp, start_paused, extra_subscribers, monitors).items()}
+            for name, (module, params) in graph_parameters(
+                exp, start_paused, extra_subscribers, monitors, recorder_barrier).items()}
+
+
+def tick_topics(topics: Sequence[str], sim: bool = True) -> Dict[str, int]:
+    """The messages of one lockstep tick among `topics`: each publisher of a per-tick topic
+    (expected_endpoints) sends one message stamped with the tick."""
+    expected = expected_endpoints(1, sim)
+    return {t: expected[t][0] for t in topics if t in expected}
+
+
+def recorder_command(exp: Experiment, bag: Any, topic_types: Mapping[str, str],
+                     config_file: str, revision: str, python: str = sys.executable
+                     ) -> Tuple[List[str], bool]:
+    """The recorder's argv for an experiment recording `topic_types` ({topic: type}), and
+    whether it is in the lockstep tick barrier (a lockstep simulation whose recorded topics
+    include per-tick ones: then every tick is acknowledged, see hexapod_bringup.ticks)."""
+    sim = exp.driver == 'sim'
+    expected = expected_endpoints(1, sim)
+    ticks = tick_topics(list(topic_types), sim) if sim and exp.mode == 'lockstep' else {}
+    params = dict(output=str(bag), use_sim_time=True, config_file=config_file,
+                  revision=revision,
+                  topic_types=[f'{t}:{m}' for t, m in topic_types.items()] or [''],
+                  # ready once it hears every publisher the graph will have on its topics
+                  wait_for_publishers=[f'{t}:{expected[t][0]}' for t in topic_types
+                                       if t in expected] or [''],
+                  tick_topics=[f'{t}:{n}' for t, n in ticks.items()] or [''])
+    if exp.record_topics:
+        params['topics'] = list(exp.record_topics)
+    return [python, '-m', 'hexapod_bringup.recorder_node', *_ros_args('recorder', params)], \
+        bool(ticks)
 
 
 def expected_endpoints(extra_subscribers: int = 0, sim: bool = True

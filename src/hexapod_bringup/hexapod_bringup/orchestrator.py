@@ -9,6 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 import os
 from pathlib import Path
+import resource
 import subprocess
 import sys
 import tempfile
@@ -20,7 +21,8 @@ import yaml
 
 from .experiment import Experiment
 from .graph import expected_endpoints, graph_commands, monitor_topics, ready_nodes
-from .graph import resume_bridge, wait_for_graph
+from .graph import recorder_command, resume_bridge, wait_for_graph
+from .monitor import RunMonitor
 from .process_group import ProcessGroup
 from .session import DomainLock, RosSession
 
@@ -52,6 +54,42 @@ class RunResult:
     real_time_factor: float = 0.0
     logs: Path = field(default_factory=Path)
     peak_memory: Dict[str, int] = field(default_factory=dict)   # bytes per process
+    cpu_time: Dict[str, float] = field(default_factory=dict)    # CPU s per process, from tick 0
+    ticks: int = 0
+
+
+def _watch(node, watch: RunMonitor, lockstep: bool) -> list:
+    """The orchestrator's listeners, feeding `watch`; returned so that they are matched
+    before the first tick. Lockstep: one message a tick (the recorder's acknowledgement) and
+    /diagnostics; real time: also every node's output (graph.monitor_topics)."""
+    from diagnostic_msgs.msg import DiagnosticArray
+    from hexapod_description.ros_interface import INTERFACE_QOS, RECORDED_TICK_TOPIC
+    from hexapod_msgs.msg import LegState, LegTarget
+    from sensor_msgs.msg import JointState
+    from std_msgs.msg import Header
+
+    def on_tick(stamp):
+        watch.tick(stamp.sec + stamp.nanosec * 1e-9, time.monotonic())
+
+    def on_diagnostics(msg):
+        for status in msg.status:
+            watch.diagnostics(status.name, {kv.key: kv.value for kv in status.values},
+                              time.monotonic())
+    node.create_subscription(DiagnosticArray, '/diagnostics', on_diagnostics, 10)
+    if lockstep:
+        return [node.create_subscription(Header, RECORDED_TICK_TOPIC,
+                                         lambda m: on_tick(m.stamp), INTERFACE_QOS)]
+    own = [node.create_subscription(JointState, '/joint_states',
+                                    lambda m: on_tick(m.header.stamp), INTERFACE_QOS)]
+    for leg in LEGS:
+        own.append(node.create_subscription(
+            LegState, f'/legs/{leg}/state',
+            lambda m, n=f'leg_{leg}': watch.output(n, time.monotonic()), INTERFACE_QOS))
+        own.append(node.create_subscription(
+            LegTarget, f'/legs/{leg}/target',
+            lambda m: watch.output('gait_planner', time.monotonic()), INTERFACE_QOS))
+    assert sorted(s.topic_name for s in own) == sorted(monitor_topics())
+    return own
 
 
 def code_revision() -> str:
@@ -100,10 +138,6 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
                    hang_timeout: float = 10.0, startup_timeout: float = 90.0,
                    progress: bool = True) -> RunResult:
     """Run one experiment into the bag directory `bag` (must not exist)."""
-    from hexapod_description.ros_interface import INTERFACE_QOS
-    from hexapod_msgs.msg import LegState, LegTarget
-    from sensor_msgs.msg import JointState
-
     bag = Path(bag)
     if bag.exists():
         raise FileExistsError(f'bag exists already: {bag}')
@@ -122,44 +156,21 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
     cfg.close()
     topics = exp.record_topics or list(RECORDED_TYPES)
     expected = expected_endpoints(1, sim)
-    # the recorder is ready once it hears every publisher the graph will have on its topics
-    wait = [f"'{t}:{expected[t][0]}'" for t in topics if t in expected]
-    recorder_argv = [sys.executable, '-m', 'hexapod_bringup.recorder_node', '--ros-args',
-                     '-p', f'output:={bag}', '-p', 'use_sim_time:=true',
-                     '-p', f'config_file:={cfg.name}',
-                     '-p', f"revision:='{code_revision()}'",
-                     '-p', 'topic_types:=[' + ','.join(
-                         f"'{t}:{RECORDED_TYPES[t]}'" for t in topics if t in RECORDED_TYPES)
-                     + ']',
-                     '-p', 'wait_for_publishers:=[' + (','.join(wait) or "''") + ']']
-    if exp.record_topics:
-        recorder_argv += ['-p', 'topics:=[' + ','.join(f"'{t}'" for t in topics) + ']']
+    recorder_argv, barrier = recorder_command(
+        exp, bag, {t: RECORDED_TYPES[t] for t in topics if t in RECORDED_TYPES}, cfg.name,
+        code_revision())
     group = ProcessGroup(logs, env)
     session = RosSession('orchestrator', lock.domain)
     node, executor = session.node, session.executor
-    seen: Dict[str, float] = {}
-    clock = {'t': 0.0, 'wall': time.monotonic(), 't0': None}
-
-    def on_tick(msg):
-        # run time from the driver's tick stamps (sim time, or a robot's wall clock)
-        t = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
-        if clock['t0'] is None:
-            clock['t0'] = t
-        if t - clock['t0'] > clock['t']:
-            clock['t'], clock['wall'] = t - clock['t0'], time.monotonic()
-
-    # the orchestrator's own listeners (graph.monitor_topics, counted by the graph as one
-    # monitor), matched before the first tick: the hang watch
-    own = [node.create_subscription(JointState, '/joint_states', on_tick, INTERFACE_QOS)]
-    for leg in LEGS:
-        own.append(node.create_subscription(
-            LegState, f'/legs/{leg}/state',
-            lambda m, n=f'leg_{leg}': seen.__setitem__(n, time.monotonic()), INTERFACE_QOS))
-        own.append(node.create_subscription(
-            LegTarget, f'/legs/{leg}/target',
-            lambda m: seen.__setitem__('gait_planner', time.monotonic()), INTERFACE_QOS))
-    assert sorted(s.topic_name for s in own) == sorted(monitor_topics())
+    bridge = 'composed' if composed else ('sim_bridge' if sim else 'driver')
+    watch = RunMonitor('sim_bridge' if sim else 'driver',
+                       ['gait_planner'] + [f'leg_{leg}' for leg in LEGS], hang_timeout,
+                       lockstep=barrier)
+    own = _watch(node, watch, barrier)
+    monitors = 0 if barrier else 1
     t_start = time.monotonic()
+    cpu_start: Dict[str, float] = {}
+    cpu0 = 0.0
     result = RunResult(bag, False, '', logs=logs)
     bar = Progress(exp.duration, exp.name) if progress else None
     try:
@@ -176,9 +187,10 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
                 time.sleep(0.05)
         if composed:
             group.start('composed', [sys.executable, '-m', 'hexapod_bringup.composed',
-                                     cfg.name])
+                                     cfg.name] + (['--recorder-barrier'] if barrier else []))
         else:
-            for name, argv in graph_commands(exp, extra_subscribers=1, monitors=1).items():
+            for name, argv in graph_commands(exp, extra_subscribers=1, monitors=monitors,
+                                             recorder_barrier=barrier).items():
                 group.start(name, argv)
 
         def alive():
@@ -198,11 +210,12 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
         if sim:
             resume_bridge(node, executor)
         result.startup_time = time.monotonic() - t_start
+        cpu_start = group.cpu_seconds()
+        cpu0 = sum(resource.getrusage(resource.RUSAGE_SELF)[:2])
         t_run = time.monotonic()
-        clock['wall'] = t_run   # the hang watch counts from the first tick, not the launch
+        watch.start(t_run)      # the hang watch counts from the first tick, not the launch
         if bar:
             bar.start = t_run   # and so does the bar's real-time factor
-        bridge = 'composed' if composed else ('sim_bridge' if sim else 'driver')
         next_sample = 0.0
         while True:
             executor.spin_once(timeout_sec=0.05)
@@ -210,30 +223,24 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
                 next_sample = time.monotonic() + 1.0
                 result.peak_memory.update(group.peak_memory())
             if bar:
-                bar.update(clock['t'])
-            rc = group.procs[bridge].poll()
+                bar.update(watch.sim_time)
+            rc = group.poll(bridge)
             dead = [n for n in group.dead() if n != bridge or rc != 0]
             if dead:
                 name = dead[0]
-                raise RunFailed(f'node {name} died at sim time {clock["t"]:.2f} s (exit code '
-                                f'{group.procs[name].returncode}); see '
+                raise RunFailed(f'node {name} died at sim time {watch.sim_time:.2f} s (exit '
+                                f'code {group.procs[name].returncode}); see '
                                 f'{logs / (name + ".log")}', name)
             if rc == 0:
                 break
-            now = time.monotonic()
-            if now - clock['wall'] > hang_timeout:
-                raise RunFailed(f'{bridge} hangs: sim time stuck at {clock["t"]:.2f} s for '
-                                f'{hang_timeout:g} s', bridge)
-            if not composed and clock['t'] > 1.0:
-                for name in ['gait_planner'] + [f'leg_{leg}' for leg in LEGS]:
-                    last = seen.get(name, t_run)
-                    if now - last > hang_timeout / 2 and clock['wall'] > last:
-                        raise RunFailed(f'{name} hangs: no output for {now - last:.1f} s while '
-                                        f'the clock ran to {clock["t"]:.2f} s', name)
+            hung = watch.verdict(time.monotonic())
+            if hung:
+                culprit = bridge if composed else hung[0]
+                raise RunFailed(hung[1], culprit)
         result.wall_time = time.monotonic() - t_run
         result.real_time_factor = exp.duration / result.wall_time if result.wall_time else 0.0
         if bar:
-            bar.update(clock['t'], force=True)
+            bar.update(watch.sim_time, force=True)
         result.ok, result.message = True, f'{exp.name}: {exp.duration:g} s sim in ' \
             f'{result.wall_time:.1f} s wall (real-time factor {result.real_time_factor:.2f})'
     except RunFailed as e:
@@ -244,6 +251,7 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
         if bar and not result.ok:
             sys.stderr.write('\n')
         result.peak_memory.update(group.peak_memory())
+        result.ticks = watch.ticks
         others = [n for n in group.procs if n not in ('recorder', 'emulator')]
         group.stop(others)
         group.stop(['emulator'])
@@ -257,6 +265,9 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
             result.ok = False
             result.message = f'recorder failed; see {logs / "recorder.log"}'
             result.culprit = 'recorder'
+        result.cpu_time = {n: t - cpu_start.get(n, 0.0) for n, t in group.cpu_seconds().items()}
+        result.cpu_time['orchestrator'] = sum(resource.getrusage(resource.RUSAGE_SELF)[:2]) \
+            - cpu0
         session.close()
         os.unlink(cfg.name)
         lock.release()

@@ -22,6 +22,7 @@ class ProcessGroup:
         self.env: Dict[str, str] = dict(os.environ if env is None else env)
         self.procs: Dict[str, subprocess.Popen] = {}
         self._logs: Dict[str, object] = {}
+        self._cpu: Dict[str, float] = {}    # CPU seconds of reaped processes
 
     def start(self, name: str, argv: Sequence[str],
               env: Optional[Mapping[str, str]] = None) -> subprocess.Popen:
@@ -47,7 +48,7 @@ class ProcessGroup:
         """Peak resident memory (VmHWM, bytes) of each live process."""
         out = {}
         for n, p in self.procs.items():
-            if p.poll() is not None:
+            if self.poll(n) is not None:
                 continue
             try:
                 for line in Path(f'/proc/{p.pid}/status').read_text().splitlines():
@@ -57,9 +58,37 @@ class ProcessGroup:
                 pass
         return out
 
+    def poll(self, name: str) -> Optional[int]:
+        """Exit code of process `name`, None while it runs. Reaps it with wait4 so that its
+        CPU time stays known after it exited (cpu_seconds)."""
+        proc = self.procs[name]
+        if proc.returncode is None:
+            try:
+                pid, status, usage = os.wait4(proc.pid, os.WNOHANG)
+            except ChildProcessError:       # reaped elsewhere (Popen.wait)
+                return proc.poll()
+            if pid == proc.pid:
+                proc.returncode = os.waitstatus_to_exitcode(status)
+                self._cpu[name] = usage.ru_utime + usage.ru_stime
+        return proc.returncode
+
+    def cpu_seconds(self) -> Dict[str, float]:
+        """User + system CPU seconds of each process so far (live ones from /proc)."""
+        out = dict(self._cpu)
+        tick = os.sysconf('SC_CLK_TCK')
+        for n, p in self.procs.items():
+            if n in out or self.poll(n) is not None:
+                continue
+            try:
+                fields = Path(f'/proc/{p.pid}/stat').read_text().rsplit(')', 1)[1].split()
+                out[n] = (int(fields[11]) + int(fields[12])) / tick
+            except (OSError, IndexError, ValueError):
+                pass
+        return out
+
     def dead(self) -> List[str]:
         """Names of processes that have exited, in start order."""
-        return [n for n, p in self.procs.items() if p.poll() is not None]
+        return [n for n in self.procs if self.poll(n) is not None]
 
     def stop(self, names: Optional[Sequence[str]] = None, timeout: float = 5.0) -> Dict[str, int]:
         """Stop processes: SIGINT, then SIGTERM, then SIGKILL of the process group.
@@ -68,13 +97,13 @@ class ProcessGroup:
         """
         targets = [n for n in (names or list(self.procs)) if n in self.procs]
         for n in targets:     # a stopped (SIGSTOP) process would not see SIGINT
-            if self.procs[n].poll() is None:
+            if self.poll(n) is None:
                 try:
                     os.killpg(self.procs[n].pid, signal.SIGCONT)
                 except ProcessLookupError:
                     pass
         for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
-            alive = [n for n in targets if self.procs[n].poll() is None]
+            alive = [n for n in targets if self.poll(n) is None]
             if not alive:
                 break
             for n in alive:
@@ -83,16 +112,13 @@ class ProcessGroup:
                 except ProcessLookupError:
                     pass
             deadline = time.monotonic() + timeout
-            while time.monotonic() < deadline and any(
-                    self.procs[n].poll() is None for n in alive):
+            while time.monotonic() < deadline and any(self.poll(n) is None for n in alive):
                 time.sleep(0.02)
         codes = {}
         for n in targets:
             proc = self.procs[n]
-            try:
-                codes[n] = proc.wait(timeout=timeout)
-            except subprocess.TimeoutExpired:  # pragma: no cover - SIGKILL did not work
-                codes[n] = -9
+            code = self.poll(n)
+            codes[n] = -9 if code is None else code   # None: SIGKILL did not work
             # children the node may have left in its group
             try:
                 os.killpg(proc.pid, signal.SIGKILL)

@@ -12,6 +12,11 @@ loses at most that much; `hexapod recover` completes such a bag). Parameters:
 - wait_for_publishers: 'topic:n' entries; once each such subscription has n matched
   publishers the recorder says so on /graph/ready (a lockstep run starts after that).
 - config_file, revision: stored in the bag (metadata.yaml custom_data and an MCAP metadata record).
+- tick_topics: 'topic:n' entries, the messages every lockstep tick has (ticks.TickLedger);
+  when set, the recorder acknowledges each tick it holds completely on /recorder/tick
+  (std_msgs/Header, stamp = the tick), and a lockstep bridge with wait_for_recorder advances
+  only then: the bag is complete by construction. Ticks superseded before they completed
+  are counted and named on /diagnostics and in the closing log line.
 """
 from __future__ import annotations
 
@@ -20,21 +25,26 @@ import signal
 import time
 from typing import Dict, List
 
-from hexapod_description.ros_interface import declare, ReadinessGate, READY_TOPIC
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from hexapod_description.ros_interface import declare, INTERFACE_QOS, make_executor
+from hexapod_description.ros_interface import ReadinessGate, READY_TOPIC, RECORDED_TICK_TOPIC
 import rclpy
 from rclpy.clock import Clock, ClockType
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 
+from std_msgs.msg import Header
+
 from .bag import BagWriter, stamp_reader, typestore
 from .msg_echo import import_message
+from .ticks import parse_counts, TickLedger
 
 # deep reader history: DDS acknowledges into it, so a busy Python thread loses nothing
 RECORD_QOS = QoSProfile(depth=5000, history=HistoryPolicy.KEEP_LAST,
                         reliability=ReliabilityPolicy.RELIABLE)
-DEFAULT_EXCLUDE = ['/rosout', '/parameter_events', READY_TOPIC]
+DEFAULT_EXCLUDE = ['/rosout', '/parameter_events', READY_TOPIC, RECORDED_TICK_TOPIC]
 
 
 def _duration(d) -> Dict[str, int]:
@@ -75,8 +85,13 @@ class Recorder(Node):
         wait = [t for t in declare(self, 'wait_for_publishers', [''], "'topic:n': matched "
                                    'publishers each subscription needs before /graph/ready',
                                    **ro) if t]
+        tick_topics = declare(self, 'tick_topics', [''], "'topic:n': messages of every "
+                              'lockstep tick; set: each complete tick is acknowledged on '
+                              f'{RECORDED_TICK_TOPIC}', **ro)
         if not output:
             raise ValueError('parameter output (the bag directory) is required')
+        self.ledger = TickLedger(parse_counts(tick_topics)) if any(tick_topics) else None
+        self._reported = 0
         config = ''
         if config_file:
             try:
@@ -102,7 +117,13 @@ class Recorder(Node):
             if not topic or not n.isdigit():
                 raise ValueError(f"wait_for_publishers entry {item!r} is not 'topic:n'")
             needs.append((topic, int(n)))
-        self.gate = ReadinessGate(self, lambda: [(self.subs.get(t), n) for t, n in needs])
+        self.pub_tick = self.create_publisher(Header, RECORDED_TICK_TOPIC, INTERFACE_QOS) \
+            if self.ledger else None
+        self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
+        self.create_timer(1.0, self._publish_diagnostics, clock=steady)
+        own = [(self.pub_tick, 1)] if self.pub_tick else []
+        self.gate = ReadinessGate(self, lambda: [(self.subs.get(t), n) for t, n in needs]
+                                  + own)
         self.get_logger().info(f'recording to {output}')
 
     def _wanted(self, topic: str) -> bool:
@@ -143,12 +164,43 @@ class Recorder(Node):
         read = self._stamp[topic]
         log_time = read(data) if read else self.get_clock().now().nanoseconds
         self.writer.write(topic, log_time, data, time.time_ns())
+        if self.ledger is not None and self.ledger.add(topic, log_time) is not None:
+            ack = Header()
+            ack.stamp.sec, ack.stamp.nanosec = divmod(log_time, 1_000_000_000)
+            self.pub_tick.publish(ack)
+            self._report_incomplete()
         self.writer.flush_if_due()
+
+    def _report_incomplete(self) -> None:
+        for gap in self.ledger.incomplete[self._reported:]:
+            self.get_logger().warning(
+                f'tick {gap.stamp * 1e-9:.3f} s incomplete: missing ' + ', '.join(
+                    f'{n} on {t}' for t, n in gap.missing.items()),
+                throttle_duration_sec=2.0)
+        self._reported = len(self.ledger.incomplete)
+
+    def _publish_diagnostics(self) -> None:
+        status = DiagnosticStatus(name='recorder', hardware_id='rosbag2_mcap')
+        values = {'messages': self.writer.message_count}
+        if self.ledger is not None:
+            values.update(complete_ticks=self.ledger.complete,
+                          incomplete_ticks=len(self.ledger.incomplete))
+            waiting = self.ledger.pending()
+            if waiting:
+                values['waiting_for'] = ' '.join(waiting[0].missing)
+            if self.ledger.incomplete:
+                status.level, status.message = DiagnosticStatus.WARN, 'incomplete ticks'
+        status.values = [KeyValue(key=k, value=str(v)) for k, v in values.items()]
+        self.pub_diag.publish(DiagnosticArray(status=[status]))
 
     def close(self) -> None:
         self.writer.close()
         counts = ', '.join(f'{t.name}={t.count}' for t in self.writer.topics.values())
-        self.get_logger().info(f'bag closed: {self.writer.message_count} messages ({counts})')
+        ticks = '' if self.ledger is None else (
+            f'; {self.ledger.complete} complete ticks, {len(self.ledger.incomplete)} '
+            'incomplete')
+        self.get_logger().info(f'bag closed: {self.writer.message_count} messages ({counts})'
+                               + ticks)
 
 
 def main(args=None) -> int:
@@ -164,7 +216,7 @@ def main(args=None) -> int:
         node = Recorder()
         # one executor for the node's life: rclpy.spin_once(node) would add and remove the
         # node, and rebuild the wait set, for every single message
-        executor = SingleThreadedExecutor()
+        executor = make_executor()
         executor.add_node(node)
         while not stop and rclpy.ok():
             executor.spin_once(timeout_sec=0.1)

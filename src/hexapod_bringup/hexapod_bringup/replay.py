@@ -197,10 +197,10 @@ def redrive(bag: Path, logs: Path, timeout: float = 5.0, legs_config: Optional[d
 def main_replay(bag: str, rate: float, topics: Optional[List[str]], loop: bool,
                 wait_subscribers: int = 0, wait_ready: Sequence[str] = ()) -> int:
     import rclpy
-    from rclpy.executors import SingleThreadedExecutor
+    from hexapod_description.ros_interface import make_executor
     rclpy.init()
     node = rclpy.create_node('replay')
-    executor = SingleThreadedExecutor()
+    executor = make_executor()
     executor.add_node(node)
     try:
         counts = replay(node, executor, Path(bag), rate, topics, loop, wait_subscribers,

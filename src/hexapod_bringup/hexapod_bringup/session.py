@@ -47,15 +47,16 @@ class DomainLock:
 
 
 class RosSession:
-    """rclpy context + node + SingleThreadedExecutor on one domain; close() ends them."""
+    """rclpy context + node + executor (ros_interface.make_executor) on one domain; close()
+    ends them."""
 
     def __init__(self, node_name: str, domain: int) -> None:
         import rclpy
-        from rclpy.executors import SingleThreadedExecutor
+        from hexapod_description.ros_interface import make_executor
         self.context = rclpy.Context()
         rclpy.init(context=self.context, domain_id=domain)
         self.node = rclpy.create_node(node_name, context=self.context)
-        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor = make_executor(self.context)
         self.executor.add_node(self.node)
 
     def spin_until(self, predicate: Callable[[], object], timeout: float) -> bool:

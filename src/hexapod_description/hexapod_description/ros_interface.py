@@ -30,6 +30,10 @@ READY_LISTEN_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
                               history=HistoryPolicy.KEEP_LAST,
                               durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
+# A lockstep recorder's acknowledgement of every tick it holds completely (std_msgs/Header,
+# stamp = the tick): the bridge's tick barrier includes the recorder (hexapod_bringup.ticks).
+RECORDED_TICK_TOPIC = '/recorder/tick'
+
 # (publisher or subscription, matched peers it needs); None: the endpoint does not exist yet
 Endpoints = Sequence[Tuple[Any, int]]
 
@@ -149,24 +153,69 @@ def finish_node(node: Any) -> None:
             getattr(node, final)()
 
 
+EXECUTORS = ('events', 'single')
+
+
+def make_executor(context: Any = None) -> Any:
+    """The executor every node and tool of the project spins: rclpy's EventsExecutor
+    (rclpy.experimental; its callbacks are dispatched from C++, about 6x less overhead per
+    message than the SingleThreadedExecutor, which rebuilds its wait set on every spin), or
+    the SingleThreadedExecutor when HEXAPOD_EXECUTOR=single (to compare, see
+    benchmarks/bench_profile.py)."""
+    import os
+    kind = os.environ.get('HEXAPOD_EXECUTOR', 'events')
+    if kind not in EXECUTORS:
+        raise ValueError(f'HEXAPOD_EXECUTOR must be one of {EXECUTORS}, got {kind!r}')
+    if kind == 'single':
+        from rclpy.executors import SingleThreadedExecutor
+        return SingleThreadedExecutor(context=context)
+    # what rclpy.experimental.EventsExecutor() does, except that its faulthandler.enable()
+    # needs a stderr with a file descriptor (pytest's captured stderr has none)
+    import faulthandler
+    import rclpy
+    from rclpy.impl.implementation_singleton import rclpy_implementation
+    context = context or rclpy.get_default_context()
+    try:
+        faulthandler.enable()
+    except (AttributeError, ValueError, OSError):
+        pass
+    executor = rclpy_implementation.EventsExecutor(context)
+    context.on_shutdown(executor.wake)
+    return executor
+
+
+def spin(executor: Any, context: Any = None) -> None:
+    """Spin until the context shuts down. A loop of spin_once(timeout) rather than
+    executor.spin(): the Jazzy wheel's EventsExecutor.spin() busy-waits (one core at 100 %
+    while idle) and does not return on shutdown; spin_once sleeps and raises
+    ExternalShutdownException when the context ends."""
+    import rclpy
+    from rclpy.executors import ExternalShutdownException
+    try:
+        while rclpy.ok(context=context):
+            executor.spin_once(timeout_sec=0.1)
+    except ExternalShutdownException:
+        pass
+
+
 def run_node(factory: Callable[[], Any], label: str, args: Optional[list] = None) -> int:
     """The main() of a node, as in ros2/demos: init, spin (or the node's own run(executor)
     loop, for drivers that pace themselves), and on Ctrl-C or external shutdown
     finish_node(), destroy_node() and try_shutdown(). A ValueError or FileNotFoundError from
     the constructor (invalid parameters) prints '<label>: error: ...' and returns 2."""
     import rclpy
-    from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+    from rclpy.executors import ExternalShutdownException
     rclpy.init(args=args)
     node = None
     code = 0
     try:
         node = factory()
+        executor = make_executor()
+        executor.add_node(node)
         if hasattr(node, 'run'):
-            executor = SingleThreadedExecutor()
-            executor.add_node(node)
             node.run(executor)
         else:
-            rclpy.spin(node)
+            spin(executor)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except (ValueError, FileNotFoundError) as e:

@@ -27,7 +27,7 @@ from hexapod_description.ros_interface import declare, INTERFACE_QOS, InterfaceP
 from hexapod_description.ros_interface import run_node, wait_for_acks
 import numpy as np
 import rclpy
-from rclpy.executors import SingleThreadedExecutor
+from rclpy.executors import Executor
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
@@ -258,7 +258,7 @@ class DynamixelDriver(Node):
         arr.header.stamp = self.get_clock().now().to_msg()
         self.out.diagnostics.publish(arr)
 
-    def run(self, executor: SingleThreadedExecutor) -> None:
+    def run(self, executor: Executor) -> None:
         next_tick = time.monotonic()
         next_stats = next_tick + 1.0
         while rclpy.ok(context=self.context):

@@ -2,8 +2,10 @@
 
 Publishes, every control tick: /clock, /joint_states, /feet/<leg>/wrench, /body/pose, /imu,
 and simulator ground truth on /sim/feet; subscribes /joint_commands. Lockstep mode advances
-one control period once commands stamped with the current tick arrived for all 18 joints (or
-after lockstep_timeout of wall time, counted); realtime mode is paced by the wall clock.
+one control period once commands stamped with the current tick arrived for all 18 joints and,
+with wait_for_recorder, once the recorder acknowledged the tick on /recorder/tick (the bag then
+holds every message of every tick: hexapod_bringup.ticks), or after lockstep_timeout of wall
+time (counted, naming what was missing); realtime mode is paced by the wall clock.
 """
 from __future__ import annotations
 
@@ -17,17 +19,19 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Point
 from hexapod_description.ros_interface import declare as declare_parameter
 from hexapod_description.ros_interface import INTERFACE_QOS, InterfacePublishers, matched
-from hexapod_description.ros_interface import reject_non_finite, run_node, wait_for_acks
+from hexapod_description.ros_interface import RECORDED_TICK_TOPIC, reject_non_finite
+from hexapod_description.ros_interface import run_node, wait_for_acks
 from hexapod_description.command_filter import CommandFilter
 from hexapod_description.robot import JOINT_NAMES, LEGS
 from hexapod_msgs.msg import FeetGroundTruth
 import numpy as np
 import rclpy
-from rclpy.executors import SingleThreadedExecutor
+from rclpy.executors import Executor
 from rclpy.node import Node
 from rcl_interfaces.msg import SetParametersResult
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
+from std_msgs.msg import Header
 from std_srvs.srv import SetBool, Trigger
 
 from .sim_core import INTERPOLATIONS, make_sim
@@ -85,6 +89,9 @@ class SimBridge(Node):
         self.wait_for_command_publishers = declare(
             'wait_for_command_publishers', 0, 'lockstep: and the /joint_commands subscription '
             'this many matched publishers (a tick sent earlier could lose its commands)', **ro)
+        self.wait_for_recorder = declare(
+            'wait_for_recorder', False, 'lockstep: a tick is done only once the recorder '
+            f'acknowledged it on {RECORDED_TICK_TOPIC} (lossless recording at any rate)', **ro)
         self.ground_truth = declare('publish_ground_truth', True, 'publish /sim/feet', **ro)
         self.stats_period = declare('stats_period', 1.0, 'wall seconds between /diagnostics '
                                     'messages', (0.05, 3600.0), **ro)
@@ -104,14 +111,19 @@ class SimBridge(Node):
         self.filter = CommandFilter(self.sim.limits)
         self.tick = 0
         self.pending: Dict[str, float] = {}
-        self.stats = dict(ticks=0, lockstep_timeouts=0, stale_commands=0, future_commands=0,
-                          late_ticks=0, watchdog_trips=0)
+        self.stats = dict(ticks=0, lockstep_timeouts=0, recorder_timeouts=0, stale_commands=0,
+                          future_commands=0, late_ticks=0, watchdog_trips=0)
+        self._recorded = -1     # stamp (ns) of the last tick the recorder acknowledged
+        self.waiting_for = ''   # what the last tick lacked when it timed out ('' once one
+        # completes again)
         self._last_command_wall: Optional[float] = None
         self._watchdog_tripped = False
         self._wall_start = time.monotonic()
         self._sim_start = 0.0
         self._throttle: Dict[str, float] = {}
         self._tick_wall: deque = deque(maxlen=100_000)   # wall time of each tick, for jitter
+        # wall seconds spent stepping the physics and publishing the sensors, summed
+        self._spent = dict(physics=0.0, publish=0.0)
 
         qos = INTERFACE_QOS
         self.out = InterfacePublishers(self, LEGS, JOINT_NAMES)
@@ -119,6 +131,9 @@ class SimBridge(Node):
         self.pub_feet = self.create_publisher(FeetGroundTruth, '/sim/feet', qos)
         self.sub_cmd = self.create_subscription(JointState, '/joint_commands',
                                                 self._on_command, qos)
+        self.sub_recorded = self.create_subscription(
+            Header, RECORDED_TICK_TOPIC, self._on_recorded, qos) \
+            if self.wait_for_recorder and self.mode == 'lockstep' else None
         self.create_service(Trigger, '/sim/reset', self._on_reset)
         self.create_service(SetBool, '/sim/pause', self._on_pause)
         self._next_stats = time.monotonic() + self.stats_period
@@ -184,11 +199,17 @@ class SimBridge(Node):
             self._watchdog_tripped = False
             self.get_logger().info('commands resumed')
 
+    def _on_recorded(self, msg: Header) -> None:
+        self._recorded = max(self._recorded, _ns(msg.stamp))
+
     # -------------------------------------------------------------------------------- ticks
     def _apply_and_advance(self) -> None:
+        t0 = time.perf_counter()
         self.sim.set_targets(self.pending)
         self.pending = {}
-        if not self.sim.advance():
+        ok = self.sim.advance()
+        self._spent['physics'] += time.perf_counter() - t0
+        if not ok:
             self.get_logger().error('physics diverged; reset to the standing keyframe '
                                     f'(count {self.sim.physics_resets})')
         self.tick += 1
@@ -196,6 +217,11 @@ class SimBridge(Node):
         self._tick_wall.append(time.monotonic())
 
     def publish_tick(self) -> None:
+        t0 = time.perf_counter()
+        self._publish_tick()
+        self._spent['publish'] += time.perf_counter() - t0
+
+    def _publish_tick(self) -> None:
         s = self.sim.snapshot()
         stamp = _stamp(self.tick * self.period_ns)
         self.pub_clock.publish(Clock(clock=stamp))
@@ -219,13 +245,17 @@ class SimBridge(Node):
 
     def stats_items(self) -> Dict[str, str]:
         items = {k: str(v) for k, v in self.stats.items()}
-        items.update(rejected_commands=str(self.filter.rejected_total),
+        items.update(waiting_for=self.waiting_for,
+                     rejected_commands=str(self.filter.rejected_total),
                      clamped_joints=str(self.filter.clamped),
                      accepted_commands=str(self.filter.accepted),
                      physics_resets=str(self.sim.physics_resets),
                      sim_time=f'{self.sim.time:.3f}',
                      real_time_factor=f'{self.real_time_factor():.3f}')
         items.update({f'rejected_{k}': str(v) for k, v in self.filter.rejected.items()})
+        ticks = max(self.stats['ticks'], 1)
+        items.update({f'{k}_ms_per_tick': f'{v * 1e3 / ticks:.4f}'
+                      for k, v in self._spent.items()})
         if len(self._tick_wall) > 2:
             dt = np.diff(np.array(self._tick_wall)) * 1e3
             items.update(tick_period_median_ms=f'{np.median(dt):.3f}',
@@ -235,8 +265,9 @@ class SimBridge(Node):
 
     def publish_stats(self) -> None:
         status = DiagnosticStatus(name='sim_bridge', hardware_id='mujoco')
-        bad = self.stats['lockstep_timeouts'] + self.filter.rejected_total + \
-            self.stats['stale_commands'] + self.stats['watchdog_trips']
+        bad = self.stats['lockstep_timeouts'] + self.stats['recorder_timeouts'] + \
+            self.filter.rejected_total + self.stats['stale_commands'] + \
+            self.stats['watchdog_trips']
         status.level = DiagnosticStatus.WARN if bad else DiagnosticStatus.OK
         status.message = 'counted bad input or timeouts' if bad else 'ok'
         status.values = [KeyValue(key=k, value=v) for k, v in self.stats_items().items()]
@@ -255,9 +286,24 @@ class SimBridge(Node):
                         *((p, self.wait_for_wrench_subscribers) for p in self.out.wrench.values()),
                         *((p, sensors) for p in (self.pub_clock, self.out.imu, self.out.pose)),
                         (self.pub_feet, sensors if self.ground_truth else 0),
-                        (self.sub_cmd, self.wait_for_command_publishers)])
+                        (self.sub_cmd, self.wait_for_command_publishers),
+                        *(((self.sub_recorded, 1),) if self.sub_recorded else ())])
 
-    def run(self, executor: SingleThreadedExecutor) -> None:
+    def _tick_done(self) -> bool:
+        """The current lockstep tick has its 18 joint commands (and its acknowledgement)."""
+        return len(self.pending) >= len(JOINT_NAMES) and (
+            self.sub_recorded is None or self._recorded >= self.tick * self.period_ns)
+
+    def _tick_missing(self) -> str:
+        """What the current lockstep tick still waits for: legs (no command for some of their
+        joints) and the recorder; '' when the tick is done."""
+        missing = sorted({j.split('_')[0] for j in JOINT_NAMES if j not in self.pending})
+        what = [f'legs {" ".join(missing)}'] if missing else []
+        if self.sub_recorded is not None and self._recorded < self.tick * self.period_ns:
+            what.append('recorder')
+        return '; '.join(what)
+
+    def run(self, executor: Executor) -> None:
         """Main loop (lockstep or realtime) until shutdown or max_sim_time."""
         period = self.period_ns * 1e-9
         published = False
@@ -280,17 +326,18 @@ class SimBridge(Node):
                                                if self.mode == 'lockstep' else period)
                 continue
             if self.mode == 'lockstep':
-                if len(self.pending) < len(JOINT_NAMES):
+                if self._tick_done():
+                    self.waiting_for = ''
+                else:
                     if now < deadline:
                         executor.spin_once(timeout_sec=min(deadline - now, 0.1))
                         continue
-                    self.stats['lockstep_timeouts'] += 1
-                    legs = {j.split('_')[0] for j in JOINT_NAMES}
-                    missing = sorted(leg for leg in legs if not all(
-                        f'{leg}_{s}' in self.pending for s in ('tc', 'ctr', 'fti')))
+                    missing = self.waiting_for = self._tick_missing()
+                    key = 'lockstep_timeouts' if missing.startswith('legs') \
+                        else 'recorder_timeouts'
+                    self.stats[key] += 1
                     self._warn('timeout', f'lockstep timeout at {self.sim.time:.3f} s: no '
-                               f'commands from legs {" ".join(missing)} (counted '
-                               f'{self.stats["lockstep_timeouts"]})')
+                               f'answer from {missing} (counted {self.stats[key]})')
                 if self._done():
                     break   # the last tick was answered (or timed out): nothing to advance
                 self._apply_and_advance()
