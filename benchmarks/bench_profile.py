@@ -37,7 +37,7 @@ def bare_ms_per_tick(scene: str, rate: float, ticks: int) -> float:
 def bridge_stats(bag: Path) -> Dict[str, str]:
     """The bridge's last /diagnostics values in the bag (its closing statistics)."""
     last: Dict[str, str] = {}
-    for _, msg in decode_topics(bag, ['/diagnostics']):
+    for _, msg in decode_topics(bag, ['/diagnostics'])['/diagnostics']:
         for st in msg.status:
             if st.name == 'sim_bridge':
                 last = {kv.key: kv.value for kv in st.values}

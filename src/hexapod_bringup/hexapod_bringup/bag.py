@@ -283,6 +283,18 @@ def read_messages(bag_dir: Union[str, Path], topics: Optional[Sequence[str]] = N
             yield BagMessage(conn.topic, conn.msgtype, t, bytes(data))
 
 
+def message_stamps(bag_dir: Union[str, Path]) -> Iterator[Tuple[str, int]]:
+    """(topic, stamp ns) of every message of a bag: its header stamp where it has one (see
+    stamp_reader), else its log time."""
+    ts = typestore()
+    readers: Dict[str, Any] = {}
+    for m in read_messages(bag_dir):
+        if m.msgtype not in readers:
+            readers[m.msgtype] = stamp_reader(ts, m.msgtype)
+        read = readers[m.msgtype]
+        yield m.topic, read(m.data) if read else m.log_time
+
+
 def bag_info(bag_dir: Union[str, Path]) -> Dict[str, Any]:
     """Topics, types, counts, duration and the experiment config of a bag."""
     from rosbags.rosbag2 import Reader

@@ -22,11 +22,15 @@ from pathlib import Path
 import sys
 import tempfile
 import time
-from typing import List, Optional
+from typing import Dict, List, Optional, Sequence, Tuple, TYPE_CHECKING
 
 import yaml
 
-from .experiment import ConfigError, load_experiment
+from .experiment import ConfigError, Experiment, load_experiment
+from .session import DomainInUse
+
+if TYPE_CHECKING:
+    from .orchestrator import RunResult
 
 TABLE1 = [f'case{i}' for i in range(1, 6)]
 
@@ -68,28 +72,54 @@ def cmd_run(args) -> int:
     return 0 if res.ok else 1
 
 
-def cmd_sweep(args) -> int:
+def run_many(runs: Sequence[Tuple[Experiment, Path]], jobs: int, composed: bool = False,
+             progress: bool = True) -> List['RunResult']:
+    """Run experiments into their bags, `jobs` at a time (each run has its own ROS domain and
+    processes; with jobs > 1 each is driven from a spawned worker process). Results in the
+    order of `runs`; a line is printed as each one ends."""
     from .orchestrator import run_experiment
+    if jobs <= 1 or len(runs) <= 1:
+        out = []
+        for exp, bag in runs:
+            out.append(run_experiment(exp, bag, composed=composed, progress=progress))
+            print(out[-1].message, flush=True)
+        return out
+    import concurrent.futures as cf
+    import multiprocessing as mp
+    results: Dict[int, 'RunResult'] = {}
+    with cf.ProcessPoolExecutor(max_workers=jobs, mp_context=mp.get_context('spawn')) as pool:
+        futures = {pool.submit(run_experiment, exp, bag, composed, progress=False): k
+                   for k, (exp, bag) in enumerate(runs)}
+        for future in cf.as_completed(futures):
+            k = futures[future]
+            results[k] = future.result()
+            print(f'[{len(results)}/{len(runs)}] {results[k].message}', flush=True)
+    return [results[k] for k in range(len(runs))]
+
+
+def cmd_sweep(args) -> int:
     from .report import write_report
     stamp = time.strftime('%Y%m%d-%H%M%S')
     root = _bags_root(args) / f'sweep_{stamp}'
-    bags = []
-    t0 = time.monotonic()
+    runs = []
     for case in TABLE1:
         exp = load_experiment(_resolve_config(case))
         if args.duration:
             exp.duration = args.duration
-        res = run_experiment(exp, root / case, composed=args.composed, progress=not args.quiet)
-        print(res.message, flush=True)
-        if not res.ok:
-            print(f'sweep stopped: {case} failed ({res.culprit}); bag kept at {res.bag}',
-                  file=sys.stderr)
-            return 1
-        bags.append(res.bag)
+        runs.append((exp, root / case))
+    t0 = time.monotonic()
+    results = run_many(runs, args.jobs, composed=args.composed, progress=not args.quiet)
     wall = time.monotonic() - t0
+    failed = [(case, r) for case, r in zip(TABLE1, results) if not r.ok]
+    for case, r in failed:
+        print(f'sweep: {case} failed ({r.culprit}); bag kept at {r.bag}', file=sys.stderr)
+    if failed:
+        return 1
+    bags = [r.bag for r in results]
     out = Path(args.out) if args.out else root / 'report'
     report = write_report(bags, out)
-    print(f'sweep: {len(bags)} runs in {wall:.1f} s wall; bags in {root}')
+    print(f'sweep: {len(bags)} runs in {wall:.1f} s wall ({args.jobs} at a time); '
+          f'bags in {root}')
     print(f'report: {report}')
     return 0
 
@@ -156,6 +186,16 @@ def cmd_conformance(args) -> int:
     return report(checks)
 
 
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f'{text!r} is not an integer') from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f'must be >= 1, got {value}')
+    return value
+
+
 def main(argv: Optional[List[str]] = None) -> int:
     parser = argparse.ArgumentParser(prog='hexapod', description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -171,7 +211,10 @@ def main(argv: Optional[List[str]] = None) -> int:
     p = sub.add_parser('sweep', help="the paper's five configurations + report")
     p.add_argument('--duration', type=float, help='override the sim duration (s)')
     p.add_argument('--out', help='report directory')
-    p.add_argument('--composed', action='store_true')
+    p.add_argument('--composed', action='store_true', help='all nodes of a run in one process')
+    p.add_argument('--jobs', type=_positive_int, default=os.cpu_count() or 1,
+                   help='runs at a time, each on its own ROS domain (default: the cores, '
+                   '%(default)s)')
     p.set_defaults(func=cmd_sweep)
     p = sub.add_parser('replay', help='publish a bag with its timing')
     p.add_argument('bag')
@@ -208,7 +251,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     try:
         return args.func(args)
     except (ConfigError, FileNotFoundError, FileExistsError, ValueError,
-            yaml.YAMLError) as e:
+            yaml.YAMLError, DomainInUse) as e:
         print(f'hexapod: error: {e}', file=sys.stderr)
         return 2
 

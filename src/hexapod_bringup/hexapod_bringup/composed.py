@@ -1,18 +1,25 @@
-"""The whole graph (bridge, planner, six legs) composed in one process with one executor.
+"""The whole graph (bridge, planner, six legs and, given one, the recorder) composed in one
+process with one executor, as ROS 2 component composition does.
 
-    python -m hexapod_bringup.composed <experiment.yaml> [--recorder-barrier]
+    python -m hexapod_bringup.composed <experiment.yaml> [--recorder RECORDER.yaml]
 
-Same nodes and parameters as the multi-process graph (graph.graph_parameters); the bridge's
-lockstep loop spins the shared executor, so every callback of every node runs on this thread.
+Same nodes and parameters as the multi-process graph (graph.graph_parameters,
+graph.recorder_parameters); the bridge's lockstep loop spins the shared executor, so every
+callback of every node runs on this thread. Messages between nodes of one process stay in the
+process (Fast DDS intra-process delivery), which is what makes this graph faster than the
+multi-process one; the bags are the same.
 """
+import argparse
 import sys
+from typing import List, Optional
 
 from hexapod_description.ros_interface import finish_node, make_executor
 import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.parameter import Parameter
+import yaml
 
-from .experiment import load_experiment
+from .experiment import ConfigError, load_experiment
 from .graph import graph_parameters
 
 
@@ -26,27 +33,41 @@ def _node_class(module: str):
     if module.endswith('planner_node'):
         from hexapod_gait_planner.planner_node import GaitPlannerNode
         return GaitPlannerNode
+    if module.endswith('recorder_node'):
+        from .recorder_node import Recorder
+        return Recorder
     from hexapod_leg_controller.leg_node import LegControllerNode
     return LegControllerNode
 
 
-def main(argv=None) -> int:
-    import argparse
+def main(argv: Optional[List[str]] = None) -> int:
     parser = argparse.ArgumentParser(prog='python -m hexapod_bringup.composed',
                                      description=__doc__.splitlines()[0])
     parser.add_argument('config', help='experiment YAML')
-    parser.add_argument('--recorder-barrier', action='store_true',
-                        help='a lockstep tick waits for the recorder (graph.recorder_command)')
+    parser.add_argument('--recorder', metavar='YAML',
+                        help="the recorder's parameters (graph.recorder_parameters) to compose "
+                        'it too; with per-tick topics it joins the lockstep tick barrier')
     args = parser.parse_args(sys.argv[1:] if argv is None else argv)
-    exp = load_experiment(args.config)
+    try:
+        exp = load_experiment(args.config)
+        recorder = {}
+        if args.recorder:
+            with open(args.recorder) as f:
+                recorder = yaml.safe_load(f) or {}
+    except (ConfigError, OSError, yaml.YAMLError) as e:
+        print(f'composed: error: {e}', file=sys.stderr, flush=True)
+        return 2
+    barrier = any(recorder.get('tick_topics', []))
+    nodes_params = graph_parameters(exp, extra_subscribers=1, monitors=0 if barrier else 1,
+                                    recorder_barrier=barrier)
+    if recorder:
+        nodes_params['recorder'] = ('hexapod_bringup.recorder_node', recorder)
     rclpy.init()
     executor = make_executor()
     nodes = []
     code = 0
     try:
-        for name, (module, params) in graph_parameters(
-                exp, extra_subscribers=1, monitors=0 if args.recorder_barrier else 1,
-                recorder_barrier=args.recorder_barrier).items():
+        for name, (module, params) in nodes_params.items():
             overrides = [Parameter(k, value=v) for k, v in params.items()]
             node = _node_class(module)(node_name=name, parameter_overrides=overrides)
             nodes.append(node)
@@ -54,7 +75,7 @@ def main(argv=None) -> int:
         nodes[0].run(executor)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
-    except ValueError as e:
+    except (ValueError, FileExistsError) as e:
         print(f'composed: error: {e}', flush=True)
         code = 2
     finally:

@@ -124,12 +124,12 @@ def tick_topics(topics: Sequence[str], sim: bool = True) -> Dict[str, int]:
     return {t: expected[t][0] for t in topics if t in expected}
 
 
-def recorder_command(exp: Experiment, bag: Any, topic_types: Mapping[str, str],
-                     config_file: str, revision: str, python: str = sys.executable
-                     ) -> Tuple[List[str], bool]:
-    """The recorder's argv for an experiment recording `topic_types` ({topic: type}), and
-    whether it is in the lockstep tick barrier (a lockstep simulation whose recorded topics
-    include per-tick ones: then every tick is acknowledged, see hexapod_bringup.ticks)."""
+def recorder_parameters(exp: Experiment, bag: Any, topic_types: Mapping[str, str],
+                        config_file: str, revision: str) -> Tuple[Dict[str, Any], bool]:
+    """The recorder's parameters for an experiment recording `topic_types` ({topic: type}),
+    and whether it is in the lockstep tick barrier (a lockstep simulation whose recorded
+    topics include per-tick ones: then every tick is acknowledged, see
+    hexapod_bringup.ticks)."""
     sim = exp.driver == 'sim'
     expected = expected_endpoints(1, sim)
     ticks = tick_topics(list(topic_types), sim) if sim and exp.mode == 'lockstep' else {}
@@ -142,8 +142,12 @@ def recorder_command(exp: Experiment, bag: Any, topic_types: Mapping[str, str],
                   tick_topics=[f'{t}:{n}' for t, n in ticks.items()] or [''])
     if exp.record_topics:
         params['topics'] = list(exp.record_topics)
-    return [python, '-m', 'hexapod_bringup.recorder_node', *_ros_args('recorder', params)], \
-        bool(ticks)
+    return params, bool(ticks)
+
+
+def recorder_command(params: Mapping[str, Any], python: str = sys.executable) -> List[str]:
+    """The recorder's argv (its own process) for recorder_parameters()."""
+    return [python, '-m', 'hexapod_bringup.recorder_node', *_ros_args('recorder', params)]
 
 
 def expected_endpoints(extra_subscribers: int = 0, sim: bool = True
@@ -168,6 +172,44 @@ def expected_endpoints(extra_subscribers: int = 0, sim: bool = True
         e[f'/legs/{leg}/target'] = (1, 1 + extra_subscribers)
         e[f'/legs/{leg}/state'] = (1, extra_subscribers)
     return e
+
+
+def expected_publishers(exp: Experiment, recorder_barrier: bool) -> Dict[str, int]:
+    """topic -> publishers the graph of `exp` (with its recorder) has on every topic it
+    listens to or records: anything more is foreign (another graph on the domain, a stray
+    tool) and would inject its messages into the run (foreign_publishers)."""
+    from hexapod_description.ros_interface import READY_TOPIC, RECORDED_TICK_TOPIC
+    sim = exp.driver == 'sim'
+    out = {t: pubs for t, (pubs, _) in expected_endpoints(1, sim).items()}
+    out['/cmd_vel'] = 0                       # an experiment walks its configured stroke
+    out['/diagnostics'] = 2                   # the driver and the recorder
+    out[READY_TOPIC] = len(ready_nodes(exp)) + 1
+    out[RECORDED_TICK_TOPIC] = 1 if recorder_barrier else 0
+    return out
+
+
+def foreign_publishers(found: Mapping[str, Sequence[str]], expected: Mapping[str, int]
+                       ) -> List[str]:
+    """What is wrong, as readable strings, given each topic's publishers' node names
+    (`found`, fully qualified) against `expected` counts ([] when the graph is alone)."""
+    out = []
+    for topic, n in expected.items():
+        names = sorted(found.get(topic, ()))
+        if len(names) > n:
+            dup = sorted({x for x in names if names.count(x) > 1})
+            out.append(f'{topic} has {len(names)} publishers, the graph has {n}: '
+                       f'{", ".join(names)}' + (f' ({", ".join(dup)} twice: another graph '
+                                                'on this domain?)' if dup else ''))
+    return out
+
+
+def publisher_names(node: Any, topics: Sequence[str]) -> Dict[str, List[str]]:
+    """topic -> fully qualified node names of its publishers (a graph query, no messages)."""
+    out = {}
+    for topic in topics:
+        out[topic] = [('' if i.node_namespace == '/' else i.node_namespace) + '/' + i.node_name
+                      for i in node.get_publishers_info_by_topic(topic)]
+    return out
 
 
 def missing_endpoints(node: Any, expected: Mapping[str, Tuple[int, int]]) -> List[str]:

@@ -21,7 +21,8 @@ import yaml
 
 from .experiment import Experiment
 from .graph import expected_endpoints, graph_commands, monitor_topics, ready_nodes
-from .graph import recorder_command, resume_bridge, wait_for_graph
+from .graph import expected_publishers, foreign_publishers, publisher_names
+from .graph import recorder_command, recorder_parameters, resume_bridge, wait_for_graph
 from .monitor import RunMonitor
 from .process_group import ProcessGroup
 from .session import DomainLock, RosSession
@@ -156,9 +157,14 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
     cfg.close()
     topics = exp.record_topics or list(RECORDED_TYPES)
     expected = expected_endpoints(1, sim)
-    recorder_argv, barrier = recorder_command(
+    recorder, barrier = recorder_parameters(
         exp, bag, {t: RECORDED_TYPES[t] for t in topics if t in RECORDED_TYPES}, cfg.name,
         code_revision())
+    rec_file = None
+    if composed:     # the recorder is one of the composed process's nodes
+        rec_file = tempfile.NamedTemporaryFile('w', suffix='.yaml', delete=False)
+        yaml.safe_dump(recorder, rec_file)
+        rec_file.close()
     group = ProcessGroup(logs, env)
     session = RosSession('orchestrator', lock.domain)
     node, executor = session.node, session.executor
@@ -174,7 +180,8 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
     result = RunResult(bag, False, '', logs=logs)
     bar = Progress(exp.duration, exp.name) if progress else None
     try:
-        group.start('recorder', recorder_argv)
+        if not composed:
+            group.start('recorder', recorder_command(recorder))
         if not sim and exp.dynamixel.get('emulate'):
             group.start('emulator', [sys.executable, '-m',
                                      'hexapod_sim_bridge.dynamixel_emulator', '--servo-link',
@@ -187,7 +194,7 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
                 time.sleep(0.05)
         if composed:
             group.start('composed', [sys.executable, '-m', 'hexapod_bringup.composed',
-                                     cfg.name] + (['--recorder-barrier'] if barrier else []))
+                                     cfg.name, '--recorder', rec_file.name])
         else:
             for name, argv in graph_commands(exp, extra_subscribers=1, monitors=monitors,
                                              recorder_barrier=barrier).items():
@@ -207,6 +214,14 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
             raise RunFailed('the graph did not connect within '
                             f'{startup_timeout:g} s: missing ' + '; '.join(missing[:5]),
                             'startup')
+        publishers = expected_publishers(exp, barrier)
+
+        def alone() -> None:
+            foreign = foreign_publishers(publisher_names(node, list(publishers)), publishers)
+            if foreign:
+                raise RunFailed(f'not alone on ROS_DOMAIN_ID {lock.domain}: '
+                                + '; '.join(foreign), 'foreign publisher')
+        alone()
         if sim:
             resume_bridge(node, executor)
         result.startup_time = time.monotonic() - t_start
@@ -222,6 +237,7 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
             if time.monotonic() >= next_sample:
                 next_sample = time.monotonic() + 1.0
                 result.peak_memory.update(group.peak_memory())
+                alone()
             if bar:
                 bar.update(watch.sim_time)
             rc = group.poll(bridge)
@@ -251,14 +267,18 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
         if bar and not result.ok:
             sys.stderr.write('\n')
         result.peak_memory.update(group.peak_memory())
-        result.ticks = watch.ticks
+        # a completed run had every tick; else from the stamps the watch saw (its keep-last
+        # reader may skip some under load)
+        result.ticks = int(round((exp.duration if result.ok else watch.sim_time)
+                                 * exp.control_rate)) + 1 if watch.ticks else 0
         others = [n for n in group.procs if n not in ('recorder', 'emulator')]
         group.stop(others)
         group.stop(['emulator'])
-        # let the recorder take the last messages, then let it finish the bag
-        end = time.monotonic() + 0.5
-        while time.monotonic() < end:
-            executor.spin_once(timeout_sec=0.05)
+        if not barrier:
+            # let the recorder take the last messages (in the tick barrier it has them all)
+            end = time.monotonic() + 0.5
+            while time.monotonic() < end:
+                executor.spin_once(timeout_sec=0.05)
         group.stop(['recorder'], timeout=10.0)
         if 'recorder' in group.procs and group.procs['recorder'].returncode not in (0, None) \
                 and result.ok:
@@ -270,6 +290,8 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
             - cpu0
         session.close()
         os.unlink(cfg.name)
+        if rec_file is not None:
+            os.unlink(rec_file.name)
         lock.release()
     if not (bag / 'metadata.yaml').exists() and bag.exists():
         from .bag import recover

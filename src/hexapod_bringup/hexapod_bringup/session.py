@@ -5,32 +5,84 @@ from __future__ import annotations
 
 import fcntl
 import os
+from pathlib import Path
 import random
 import time
-from typing import Callable, Dict, Optional
+from typing import Callable, Dict, List, Optional
+
+
+def _ancestors(pid: int) -> List[int]:
+    """pid's parent, grandparent, ... (from /proc)."""
+    out = []
+    while pid > 1:
+        try:
+            status = Path(f'/proc/{pid}/status').read_text()
+        except OSError:
+            break
+        pid = next((int(line.split()[1]) for line in status.splitlines()
+                    if line.startswith('PPid:')), 0)
+        out.append(pid)
+    return out
+
+
+class DomainInUse(RuntimeError):
+    """The ROS_DOMAIN_ID asked for is held by another run on this machine."""
 
 
 class DomainLock:
-    """ROS_DOMAIN_ID from the environment if set (and use_env), else a free one in 1..100,
-    held with an flock on /tmp/hexapod-ros-domain-<id>.lock until release()."""
+    """A ROS_DOMAIN_ID held with an flock on /tmp/hexapod-ros-domain-<id>.lock (the file
+    names the holder's pid) until release(): the one in the environment if set (and
+    use_env), else a free one in 1..100.
+
+    A domain set in the environment is locked too: if another run holds it, DomainInUse names
+    that run's pid, unless the holder is one of this process's ancestors (e.g. a test that
+    locked the domain and runs the orchestrator on it)."""
 
     def __init__(self, use_env: bool = True) -> None:
         self._file = None
         if use_env and os.environ.get('ROS_DOMAIN_ID'):
             self.domain = int(os.environ['ROS_DOMAIN_ID'])
+            if not self._try(self.domain):
+                holder = self.holder(self.domain)
+                if holder not in _ancestors(os.getpid()):
+                    raise DomainInUse(
+                        f'ROS_DOMAIN_ID={self.domain} is in use by another hexapod run on this '
+                        f'machine (pid {holder}); two graphs on one domain would mix their '
+                        'messages. Unset ROS_DOMAIN_ID to get a free one, or choose another.')
             return
         ids = list(range(1, 101))
         random.shuffle(ids)
         for d in ids:
-            f = open(f'/tmp/hexapod-ros-domain-{d}.lock', 'w')
-            try:
-                fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
-            except OSError:
-                f.close()
-                continue
-            self._file, self.domain = f, d
-            return
+            if self._try(d):
+                self.domain = d
+                return
         raise RuntimeError('no free ROS_DOMAIN_ID')
+
+    @staticmethod
+    def path(domain: int) -> Path:
+        return Path(f'/tmp/hexapod-ros-domain-{domain}.lock')
+
+    @classmethod
+    def holder(cls, domain: int) -> int:
+        """pid written by the process that holds `domain` (0 if unknown)."""
+        try:
+            return int(cls.path(domain).read_text().strip() or 0)
+        except (OSError, ValueError):
+            return 0
+
+    def _try(self, domain: int) -> bool:
+        f = open(self.path(domain), 'a+')
+        try:
+            fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            f.close()
+            return False
+        f.seek(0)
+        f.truncate()
+        f.write(f'{os.getpid()}\n')
+        f.flush()
+        self._file = f
+        return True
 
     def env(self, base: Optional[Dict[str, str]] = None) -> Dict[str, str]:
         """Environment for child processes: this domain, localhost discovery by default."""

@@ -80,9 +80,13 @@ class TickLedger:
 
 
 def check_bag(messages: Iterable[Tuple[str, int]], expected: Mapping[str, int],
-              ticks: Sequence[int]) -> List[Incomplete]:
-    """Every tick stamp in `ticks` that lacks some of its `expected` messages, given a bag's
-    (topic, stamp ns) pairs; [] when the bag is complete tick by tick."""
+              ticks: Optional[Sequence[int]] = None) -> List[Incomplete]:
+    """Every tick stamp in `ticks` (default: the stamps of /clock) that lacks some of its
+    `expected` messages, given a bag's (topic, stamp ns) pairs (bag.message_stamps); []
+    when the bag is complete tick by tick."""
+    messages = list(messages)
+    if ticks is None:
+        ticks = [stamp for topic, stamp in messages if topic == '/clock']
     seen: Dict[int, Counter] = {}
     for topic, stamp in messages:
         if topic in expected:
