@@ -9,7 +9,12 @@ first tick to the end. Below, what one tick's Python work costs when measured al
 leg controller, the planner, building and (de)serialising the messages), so that what is left
 of each process's CPU is the executor and DDS.
 
+With --realtime S: the same graph in real-time mode for S s at 20 Hz and 100 Hz (the bridge
+paced by the wall clock): tick period median / p99 / max, late ticks, real-time factor,
+commands the bridge accepted against the commands the legs sent, and states per leg.
+
     source scripts/env.sh && python benchmarks/bench_profile.py [--duration 10] [--rate 20]
+        [--executors events single] [--realtime 20]
 """
 import argparse
 import os
@@ -84,6 +89,31 @@ def python_work() -> Dict[str, float]:
     return out
 
 
+def realtime_rows(seconds: float, tmp: str) -> None:
+    from hexapod_bringup.bag import bag_info
+    from hexapod_description.robot import LEGS
+    print(f'\nreal time, case 4, {seconds:g} s, multi-process:\n')
+    print('| rate | tick period median / p99 / max (ms) | late ticks | RTF | commands '
+          'accepted / sent | leg states per tick (min) |')
+    print('| ---: | --- | ---: | ---: | ---: | ---: |')
+    for rate in (20.0, 100.0):
+        exp = load_experiment(experiments_dir() / 'case4.yaml')
+        exp.duration, exp.control_rate, exp.mode = seconds, rate, 'realtime'
+        bag = Path(tmp) / f'realtime_{rate:g}'
+        res = run_experiment(exp, bag, progress=False)
+        if not res.ok:
+            raise SystemExit(f'real time {rate:g} Hz: {res.message}')
+        st = bridge_stats(bag)
+        counts = {t: v['count'] for t, v in bag_info(bag)['topics'].items()}
+        sent = counts.get('/joint_commands', 0)
+        ticks = int(st['ticks']) + 1
+        states = min(counts.get(f'/legs/{leg}/state', 0) for leg in LEGS)
+        print(f'| {rate:g} Hz | {st["tick_period_median_ms"]} / {st["tick_period_p99_ms"]} / '
+              f'{st["tick_period_max_ms"]} | {st["late_ticks"]} of {st["ticks"]} | '
+              f'{st["real_time_factor"]} | {st["accepted_commands"]} / {sent} (recorded) | '
+              f'{states / ticks:.3f} |')
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -91,6 +121,8 @@ def main() -> None:
     parser.add_argument('--rate', type=float, default=20.0, help='control rate (Hz)')
     parser.add_argument('--executors', nargs='+', default=['events'],
                         choices=['events', 'single'])
+    parser.add_argument('--realtime', type=float, default=0.0, metavar='S',
+                        help='also real-time runs of S s at 20 and 100 Hz')
     args = parser.parse_args()
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
@@ -128,6 +160,9 @@ def main() -> None:
     print('\nPython work of one tick, each piece alone (us):')
     for k, v in python_work().items():
         print(f'  {k:<48} {v:8.1f}')
+    if args.realtime:
+        with tempfile.TemporaryDirectory() as tmp:
+            realtime_rows(args.realtime, tmp)
     print('\nRead: "bridge waiting" is the wall time from the sensors out to the last command '
           'and the recorder\'s acknowledgement in; the CPU of a process beyond its Python work '
           'is the executor and Fast DDS (per message delivered).')

@@ -1,7 +1,8 @@
 """hexapod: the orchestrator. Runs experiments, records them, replays and reports bags.
 
     hexapod run CONFIG.yaml [--bag DIR] [--composed]   one experiment -> one bag
-    hexapod sweep [--duration S]                        Table 1's five cases + the report
+    hexapod sweep [--duration S] [--jobs N] [--processes]
+                                                        Table 1's five cases + the report
     hexapod replay BAG [--rate R] [--topics T ...] [--loop] [--wait-ready NODE ...]
     hexapod redrive BAG                                 recorded sensors -> fresh controllers,
                                                         commands compared with the recorded
@@ -108,7 +109,7 @@ def cmd_sweep(args) -> int:
             exp.duration = args.duration
         runs.append((exp, root / case))
     t0 = time.monotonic()
-    results = run_many(runs, args.jobs, composed=args.composed, progress=not args.quiet)
+    results = run_many(runs, args.jobs, composed=not args.processes, progress=not args.quiet)
     wall = time.monotonic() - t0
     failed = [(case, r) for case, r in zip(TABLE1, results) if not r.ok]
     for case, r in failed:
@@ -211,7 +212,9 @@ def main(argv: Optional[List[str]] = None) -> int:
     p = sub.add_parser('sweep', help="the paper's five configurations + report")
     p.add_argument('--duration', type=float, help='override the sim duration (s)')
     p.add_argument('--out', help='report directory')
-    p.add_argument('--composed', action='store_true', help='all nodes of a run in one process')
+    p.add_argument('--processes', action='store_true',
+                   help="one process per node (default: each run's nodes composed in one "
+                   'process; the same nodes, parameters and bags, about 3x faster)')
     p.add_argument('--jobs', type=_positive_int, default=os.cpu_count() or 1,
                    help='runs at a time, each on its own ROS domain (default: the cores, '
                    '%(default)s)')

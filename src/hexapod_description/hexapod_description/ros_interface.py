@@ -17,6 +17,12 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 # Sensor, command, target and state topics: reliable, keep last 10 (lockstep loses nothing).
 INTERFACE_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
                            history=HistoryPolicy.KEEP_LAST, durability=DurabilityPolicy.VOLATILE)
+# A driver's /joint_commands reader: one message per leg per tick from six writers share one
+# keep-last history (the topic has no key), so it holds 20 ticks of them: a driver busy with a
+# slow tick (physics, a bus transfer) loses none. Depth is not part of QoS matching.
+COMMAND_READER_QOS = QoSProfile(depth=120, reliability=ReliabilityPolicy.RELIABLE,
+                                history=HistoryPolicy.KEEP_LAST,
+                                durability=DurabilityPolicy.VOLATILE)
 
 # Start-up announcements (std_msgs/String, the node's fully qualified name): latched, so a
 # listener that matches late still hears every node that is ready. Not part of the robot

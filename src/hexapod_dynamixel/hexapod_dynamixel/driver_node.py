@@ -23,7 +23,8 @@ from typing import Dict, List, Optional
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from hexapod_description.command_filter import CommandFilter
 from hexapod_description.robot import JOINT_NAMES, LEGS, load_robot
-from hexapod_description.ros_interface import declare, INTERFACE_QOS, InterfacePublishers
+from hexapod_description.ros_interface import COMMAND_READER_QOS, declare
+from hexapod_description.ros_interface import InterfacePublishers
 from hexapod_description.ros_interface import run_node, wait_for_acks
 import numpy as np
 import rclpy
@@ -89,7 +90,7 @@ class DynamixelDriver(Node):
         self._open_ports()
         self.out = InterfacePublishers(self, LEGS, JOINT_NAMES)
         self.create_subscription(JointState, '/joint_commands', self._on_command,
-                                 INTERFACE_QOS)
+                                 COMMAND_READER_QOS)
         self._torque(True)
         self.get_logger().info(f'{len(self.ids)} servos on {self.port_name}, sensor board on '
                                f'{self.sensor_port}, {rate:g} Hz')

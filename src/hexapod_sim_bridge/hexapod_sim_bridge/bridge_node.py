@@ -10,6 +10,7 @@ time (counted, naming what was missing); realtime mode is paced by the wall cloc
 from __future__ import annotations
 
 from collections import deque
+import gc
 import math
 import time
 from typing import Dict, Optional
@@ -18,7 +19,8 @@ from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Point
 from hexapod_description.ros_interface import declare as declare_parameter
-from hexapod_description.ros_interface import INTERFACE_QOS, InterfacePublishers, matched
+from hexapod_description.ros_interface import COMMAND_READER_QOS, INTERFACE_QOS
+from hexapod_description.ros_interface import InterfacePublishers, matched
 from hexapod_description.ros_interface import RECORDED_TICK_TOPIC, reject_non_finite
 from hexapod_description.ros_interface import run_node, wait_for_acks
 from hexapod_description.command_filter import CommandFilter
@@ -130,7 +132,7 @@ class SimBridge(Node):
         self.pub_clock = self.create_publisher(Clock, '/clock', qos)
         self.pub_feet = self.create_publisher(FeetGroundTruth, '/sim/feet', qos)
         self.sub_cmd = self.create_subscription(JointState, '/joint_commands',
-                                                self._on_command, qos)
+                                                self._on_command, COMMAND_READER_QOS)
         self.sub_recorded = self.create_subscription(
             Header, RECORDED_TICK_TOPIC, self._on_recorded, qos) \
             if self.wait_for_recorder and self.mode == 'lockstep' else None
@@ -204,6 +206,7 @@ class SimBridge(Node):
 
     # -------------------------------------------------------------------------------- ticks
     def _apply_and_advance(self) -> None:
+        self._tick_wall.append(time.monotonic())    # the tick starts: its period is from here
         t0 = time.perf_counter()
         self.sim.set_targets(self.pending)
         self.pending = {}
@@ -214,7 +217,6 @@ class SimBridge(Node):
                                     f'(count {self.sim.physics_resets})')
         self.tick += 1
         self.stats['ticks'] += 1
-        self._tick_wall.append(time.monotonic())
 
     def publish_tick(self) -> None:
         t0 = time.perf_counter()
@@ -308,6 +310,11 @@ class SimBridge(Node):
         period = self.period_ns * 1e-9
         published = False
         deadline = 0.0
+        if self.mode == 'realtime':
+            # what exists now (the model, the node) never needs collecting: a full collection
+            # of it would delay a tick by milliseconds
+            gc.collect()
+            gc.freeze()
         while rclpy.ok(context=self.context):
             now = time.monotonic()
             if now >= self._next_stats:
