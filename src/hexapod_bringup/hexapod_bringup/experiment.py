@@ -4,7 +4,7 @@ key; no ROS.
     name: case4_blocks
     scene: paper_blocks          # scene spec of hexapod_description.scenes, or an .xml path
     duration: 30.0               # sim seconds
-    seed: 0                      # for random scenes (rough) unless the scene spec sets it
+    seed: 0                      # for random scenes (rough, blocks) unless the scene spec sets it
     driver: sim                  # sim (the MuJoCo bridge) | dynamixel (real robot driver)
     mode: lockstep               # lockstep | realtime
     control_rate: 20.0           # Hz
@@ -65,7 +65,10 @@ class Experiment:
 
     def scene_spec(self) -> str:
         """The scene with the experiment's seed applied to random scenes."""
-        if self.scene.startswith('rough') and 'seed=' not in self.scene:
+        from hexapod_description.scenes import SCENES, scene_parameters
+        family = self.scene.partition(':')[0]
+        if family in SCENES and 'seed' in scene_parameters(family) and \
+                'seed=' not in self.scene:
             sep = ',' if ':' in self.scene else ':'
             return f'{self.scene}{sep}seed={self.seed}'
         return self.scene

@@ -108,10 +108,10 @@ def build_mjcf(robot: Optional[RobotParams] = None, scene: str | Scene = 'flat')
     for box in scene.boxes:
         ET.SubElement(world, 'geom', name=box.name, type='box', pos=_f(*box.pos),
                       size=_f(*box.half_size),
-                      quat=_f(math.cos(box.pitch / 2), 0, math.sin(box.pitch / 2), 0),
+                      quat=_f(*box.quat()),
                       rgba='0.6 0.45 0.3 1', **terrain)
 
-    h0 = robot.standing_body_height
+    h0 = robot.standing_body_height + scene.start_height   # standing on the terrain
     base = ET.SubElement(world, 'body', name='base_link', pos=_f(0, 0, h0))
     ET.SubElement(base, 'freejoint', name='base_free')
     _inertial_el(base, body_inertial(robot))

@@ -1,32 +1,59 @@
 """Terrain scenes that compose with the robot model; pure Python, no MuJoCo.
 
-A scene is a list of static boxes on a ground plane. Scenes are named by a spec string,
-``name`` or ``name:key=value,key=value`` (e.g. ``rough:seed=3,max_height=0.03``), so that a
-node parameter or a config file can select one:
+A scene is a list of static boxes on a ground plane, and the height of the ground under the
+robot's start. Scenes are named by a spec string, ``family`` or
+``family:key=value,key=value`` (e.g. ``rough:seed=3,max_height=0.03``), so that a node
+parameter or a config file can select one; each is reproducible from (family, parameters,
+seed):
 
 - ``flat``: the ground plane only.
 - ``paper_blocks``: the paper's scenario (Sect. 4, Fig. 3): six 0.1 x 0.1 x 0.02 m blocks.
-- ``rough``: random blocks from a seed (a grid of cells with uniform random heights).
-- ``slope``: a ramp of a given angle ahead of the robot (the paper's future work).
+- ``blocks``: randomised blocks (count, size, height range, placement region, seed).
+- ``rough``: a grid of cells with uniform random heights (seed).
+- ``slope``: a ramp ahead of a flat run-in, ``direction`` up (0), down (1: the robot starts on
+  a plateau) or across (2: the lane's left half tilts up sideways).
+- ``stairs``: steps ahead of a flat run-in, ``direction`` up (0) or down (1: from a landing).
+
+Every family but the paper's takes ``difficulty`` in [0, 1], mapped to its dimensions as
+legged-robot terrain curricula do (obstacle height, slope angle, step rise grow with it; see
+DIFFICULTY); a parameter given explicitly wins over the mapping. Nothing ever stands inside
+the start footprint (the standing feet's bounding box grown by FOOTPRINT_MARGIN): random
+boxes there are dropped, the fixed families start their obstacles beyond it, and a scene that
+starts raised (a plateau, a landing) puts the robot on it (``start_height``).
 """
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+import inspect
 import math
 import random
-from typing import Callable, Dict, List, Mapping, Tuple
+from typing import Callable, Dict, List, Mapping, Optional, Tuple
 
 Vec3 = Tuple[float, float, float]
+FootXY = Mapping[str, Tuple[float, float]]
+
+# Clearance around the standing feet (m): the foot sphere, the tibia capsule above it and
+# room for the first, nominal footholds.
+FOOTPRINT_MARGIN = 0.06
+# Terrain starts this far ahead of the front feet (m) in the fixed families: a flat run-in.
+RUN_IN = 0.08
 
 
 @dataclass(frozen=True)
 class Box:
-    """A static box: centre position (m), half sizes (m), rotation about y (rad)."""
+    """A static box: centre position (m), half sizes (m), rotation about y then x (rad)."""
 
     name: str
     pos: Vec3
     half_size: Vec3
     pitch: float = 0.0
+    roll: float = 0.0
+
+    def quat(self) -> Tuple[float, float, float, float]:
+        """w x y z of R = Ry(pitch) Rx(roll)."""
+        cp, sp = math.cos(self.pitch / 2), math.sin(self.pitch / 2)
+        cr, sr = math.cos(self.roll / 2), math.sin(self.roll / 2)
+        return (cp * cr, cp * sr, sp * cr, -sp * sr)
 
 
 @dataclass(frozen=True)
@@ -34,6 +61,40 @@ class Scene:
     name: str
     boxes: List[Box] = field(default_factory=list)
     description: str = ''
+    start_height: float = 0.0    # m: the terrain under the robot's start
+
+
+@dataclass(frozen=True)
+class Footprint:
+    """The start footprint: an axis-aligned rectangle in the ground plane (m)."""
+
+    x0: float
+    x1: float
+    y0: float
+    y1: float
+
+    @classmethod
+    def of(cls, foot_xy: FootXY, margin: float = FOOTPRINT_MARGIN) -> 'Footprint':
+        xs = [p[0] for p in foot_xy.values()]
+        ys = [p[1] for p in foot_xy.values()]
+        return cls(min(xs) - margin, max(xs) + margin, min(ys) - margin, max(ys) + margin)
+
+    def overlaps(self, box: Box) -> bool:
+        """Conservative for rotated boxes: their bounding circle in the plane."""
+        hx, hy = box.half_size[0], box.half_size[1]
+        if box.pitch or box.roll:
+            hx = hy = math.hypot(*box.half_size)
+        x, y = box.pos[0], box.pos[1]
+        return x + hx > self.x0 and x - hx < self.x1 and y + hy > self.y0 and y - hy < self.y1
+
+
+# family -> {parameter: (value at difficulty 0, value at difficulty 1)}
+DIFFICULTY: Dict[str, Dict[str, Tuple[float, float]]] = {
+    'blocks': {'max_height': (0.01, 0.05), 'count': (4, 16)},
+    'rough': {'max_height': (0.01, 0.05)},
+    'slope': {'angle_deg': (3.0, 20.0)},
+    'stairs': {'rise': (0.01, 0.05)},
+}
 
 
 # Paper scene layout. The robot starts at the origin facing +x and walks along +x at
@@ -49,7 +110,7 @@ PAPER_BLOCK_LAYOUT: Tuple[Tuple[str, float], ...] = (
 )
 
 
-def _paper_blocks(foot_xy: Mapping[str, Tuple[float, float]]) -> Scene:
+def _paper_blocks(foot_xy: FootXY) -> Scene:
     sx, sy, sz = PAPER_BLOCK_SIZE
     boxes = []
     for i, (leg, ahead) in enumerate(PAPER_BLOCK_LAYOUT):
@@ -59,79 +120,185 @@ def _paper_blocks(foot_xy: Mapping[str, Tuple[float, float]]) -> Scene:
     return Scene('paper_blocks', boxes, 'six 0.1 x 0.1 x 0.02 m blocks, one on each foot track')
 
 
-def _rough(seed: int = 0, max_height: float = 0.02, min_height: float = 0.0,
-           cell: float = 0.05, x_start: float = -0.3, length: float = 1.2,
-           width: float = 0.7) -> Scene:
-    if not (0 <= min_height <= max_height):
-        raise ValueError('rough: need 0 <= min_height <= max_height')
-    if cell <= 0 or length <= 0 or width <= 0:
-        raise ValueError('rough: cell, length and width must be > 0')
+def _check(cond: bool, family: str, text: str) -> None:
+    if not cond:
+        raise ValueError(f'scene {family}: {text}')
+
+
+def _blocks(foot_xy: FootXY, seed: int = 0, count: int = 8, size: float = 0.1,
+            min_height: float = 0.005, max_height: float = 0.03, length: float = 0.6,
+            width: float = 0.6) -> Scene:
+    _check(0 < min_height <= max_height <= 0.2, 'blocks', 'need 0 < min_height <= max_height '
+           '<= 0.2')
+    _check(0 < size <= 0.5 and length > 0 and width > 0, 'blocks',
+           'size in (0, 0.5], length and width > 0')
+    _check(0 <= count <= 200, 'blocks', 'count in [0, 200]')
     rng = random.Random(int(seed))
+    clear = Footprint.of(foot_xy)
+    boxes = []
+    for k in range(int(round(count))):
+        s = rng.uniform(0.5, 1.0) * size
+        h = rng.uniform(min_height, max_height)
+        x = rng.uniform(clear.x1 - s, clear.x1 + length)
+        y = rng.uniform(-width / 2, width / 2)
+        box = Box(f'block_{k}', (x, y, h / 2), (s / 2, s / 2, h / 2))
+        if not clear.overlaps(box):
+            boxes.append(box)
+    return Scene('blocks', boxes, f'{len(boxes)} random blocks up to {size} m, heights '
+                 f'[{min_height}, {max_height}] m, seed {seed}')
+
+
+def _rough(foot_xy: FootXY, seed: int = 0, max_height: float = 0.02,
+           min_height: float = 0.0, cell: float = 0.05, x_start: float = -0.3,
+           length: float = 1.2, width: float = 0.7) -> Scene:
+    _check(0 <= min_height <= max_height <= 0.2, 'rough', 'need 0 <= min_height <= '
+           'max_height <= 0.2')
+    _check(cell > 0 and length > 0 and width > 0, 'rough', 'cell, length and width must be > 0')
+    _check(length / cell * width / cell <= 40000, 'rough', 'at most 40000 cells')
+    rng = random.Random(int(seed))
+    clear = Footprint.of(foot_xy)
     nx, ny = int(round(length / cell)), int(round(width / cell))
     boxes = []
     for i in range(nx):
         for j in range(ny):
-            h = rng.uniform(min_height, max_height)
-            if h <= 1e-4:
+            h = rng.uniform(min_height, max_height)     # drawn for every cell: same seed, same
+            if h <= 1e-4:                                # terrain whatever is cleared
                 continue
             x = x_start + (i + 0.5) * cell
             y = -width / 2 + (j + 0.5) * cell
-            boxes.append(Box(f'cell_{i}_{j}', (x, y, h / 2), (cell / 2, cell / 2, h / 2)))
+            box = Box(f'cell_{i}_{j}', (x, y, h / 2), (cell / 2, cell / 2, h / 2))
+            if not clear.overlaps(box):
+                boxes.append(box)
     return Scene('rough', boxes, f'random cells of {cell} m, heights in [{min_height}, '
-                 f'{max_height}] m, seed {seed}')
+                 f'{max_height}] m, seed {seed}; start footprint clear')
 
 
-def _slope(angle_deg: float = 10.0, start: float = 0.3, length: float = 1.0,
-           width: float = 1.0) -> Scene:
-    if not 0 < angle_deg < 45:
-        raise ValueError('slope: angle_deg must be in (0, 45)')
+def _slab(name: str, x0: float, x1: float, z0: float, z1: float, width: float,
+          t: float = 0.05) -> Box:
+    """A slab whose top surface runs from (x0, z0) to (x1, z1), `width` wide, centred on y 0."""
+    a = math.atan2(z1 - z0, x1 - x0)
+    length = math.hypot(x1 - x0, z1 - z0)
+    cx = (x0 + x1) / 2 + t * math.sin(a)
+    cz = (z0 + z1) / 2 - t * math.cos(a)
+    return Box(name, (cx, 0.0, cz), (length / 2, width / 2, t), -a)
+
+
+def _slope(foot_xy: FootXY, angle_deg: float = 10.0, direction: int = 0, length: float = 1.0,
+           width: float = 1.0, start: Optional[float] = None) -> Scene:
+    _check(0 < angle_deg < 45, 'slope', 'angle_deg must be in (0, 45)')
+    _check(int(direction) in (0, 1, 2), 'slope', 'direction must be 0 (up), 1 (down) or 2 '
+           '(across)')
+    _check(length > 0 and width > 0, 'slope', 'length and width must be > 0')
+    clear = Footprint.of(foot_xy)
+    x0 = clear.x1 + RUN_IN if start is None else start
+    _check(x0 >= clear.x1, 'slope', f'start must be beyond the start footprint ({clear.x1:.3f})')
     a = math.radians(angle_deg)
-    t = 0.05  # ramp slab half thickness
-    # a slab rotated by -a about y whose top surface passes through (start, 0, 0)
-    cx = start + length / 2 * math.cos(a) + t * math.sin(a)
-    cz = length / 2 * math.sin(a) - t * math.cos(a)
-    return Scene('slope', [Box('ramp', (cx, 0.0, cz), (length / 2, width / 2, t), -a)],
-                 f'ramp of {angle_deg} deg starting {start} m ahead')
+    rise = length * math.sin(a)
+    run = length * math.cos(a)
+    d = int(direction)
+    if d == 0:
+        boxes = [_slab('ramp', x0, x0 + run, 0.0, rise, width)]
+        return Scene('slope', boxes, f'{angle_deg:g} deg up, from {x0:.2f} m')
+    if d == 1:
+        back = clear.x0 - 0.3
+        boxes = [_slab('plateau', back, x0, rise, rise, width),
+                 _slab('ramp', x0, x0 + run, rise, 0.0, width)]
+        return Scene('slope', boxes, f'{angle_deg:g} deg down from a {rise:.3f} m plateau, '
+                     f'from {x0:.2f} m', start_height=rise)
+    # across: beyond the run-in, the lane's left half (y > 0) rises at angle_deg to the left
+    t = 0.05
+    half = width / 2
+    box = Box('side_slope', (x0 + run / 2, half / 2 * math.cos(a) + t * math.sin(a),
+                             half / 2 * math.sin(a) - t * math.cos(a)),
+              (run / 2, half / 2, t), 0.0, a)
+    return Scene('slope', [box], f'{angle_deg:g} deg side slope (left half of the lane), from '
+                 f'{x0:.2f} m')
 
 
-def _flat() -> Scene:
+def _stairs(foot_xy: FootXY, rise: float = 0.03, tread: float = 0.15, steps: int = 4,
+            direction: int = 0, width: float = 1.0, start: Optional[float] = None) -> Scene:
+    _check(0 < rise <= 0.1, 'stairs', 'rise must be in (0, 0.1]')
+    _check(tread >= 0.05 and width > 0, 'stairs', 'tread >= 0.05 and width > 0')
+    _check(1 <= steps <= 50, 'stairs', 'steps in [1, 50]')
+    _check(int(direction) in (0, 1), 'stairs', 'direction must be 0 (up) or 1 (down)')
+    clear = Footprint.of(foot_xy)
+    x0 = clear.x1 + RUN_IN if start is None else start
+    _check(x0 >= clear.x1, 'stairs', f'start must be beyond the start footprint '
+           f'({clear.x1:.3f})')
+    n = int(round(steps))
+    up = int(direction) == 0
+    boxes = []
+    for k in range(n):
+        if up:      # n steps, the last one a landing three treads long
+            xa = x0 + k * tread
+            xb = xa + (3 * tread if k == n - 1 else tread)
+            h = (k + 1) * rise
+        else:       # the landing the robot starts on, then n - 1 steps down to the ground
+            xa = clear.x0 - 0.3 if k == 0 else x0 + (k - 1) * tread
+            xb = x0 + k * tread
+            h = (n - k) * rise
+        boxes.append(Box(f'step_{k}', ((xa + xb) / 2, 0.0, h / 2),
+                         ((xb - xa) / 2, width / 2, h / 2)))
+    kind = 'up' if up else 'down from a landing'
+    return Scene('stairs', boxes, f'{n} steps {kind}, rise {rise} m, tread {tread} m, from '
+                 f'{x0:.2f} m', start_height=0.0 if up else n * rise)
+
+
+def _flat(foot_xy: FootXY) -> Scene:
     return Scene('flat', [], 'ground plane only')
 
 
 SceneFactory = Callable[..., Scene]
 SCENES: Dict[str, SceneFactory] = {
-    'flat': _flat, 'paper_blocks': _paper_blocks, 'rough': _rough, 'slope': _slope,
+    'flat': _flat, 'paper_blocks': _paper_blocks, 'blocks': _blocks, 'rough': _rough,
+    'slope': _slope, 'stairs': _stairs,
 }
+INTEGER_PARAMETERS = ('seed', 'count', 'steps', 'direction')
+
+
+def scene_parameters(family: str) -> List[str]:
+    """The parameters a family takes (difficulty included where DIFFICULTY maps it)."""
+    names = [p for p in inspect.signature(SCENES[family]).parameters if p != 'foot_xy']
+    return names + (['difficulty'] if family in DIFFICULTY else [])
 
 
 def parse_scene_spec(spec: str) -> Tuple[str, Dict[str, float]]:
-    """'rough:seed=3,max_height=0.03' -> ('rough', {'seed': 3.0, 'max_height': 0.03})."""
+    """'rough:seed=3,max_height=0.03' -> ('rough', {'seed': 3.0, 'max_height': 0.03}).
+    Unknown families and parameters are refused by name, with the known ones."""
     name, _, rest = spec.strip().partition(':')
     if name not in SCENES:
         raise ValueError(f'unknown scene {name!r}; scenes are {", ".join(SCENES)}')
+    known = scene_parameters(name)
     params: Dict[str, float] = {}
     for item in filter(None, (s.strip() for s in rest.split(','))):
         key, eq, value = item.partition('=')
+        key = key.strip()
         if not eq:
             raise ValueError(f'scene {name}: parameter {item!r} is not key=value')
+        if key not in known:
+            raise ValueError(f'scene {name}: unknown parameter {key!r}; known: '
+                             f'{", ".join(known) or "none"}')
         try:
-            params[key.strip()] = float(value)
+            params[key] = float(value)
         except ValueError:
-            raise ValueError(f'scene {name}: {key.strip()} must be a number') from None
-        if not math.isfinite(params[key.strip()]):
-            raise ValueError(f'scene {name}: {key.strip()} must be finite')
+            raise ValueError(f'scene {name}: {key} must be a number') from None
+        if not math.isfinite(params[key]):
+            raise ValueError(f'scene {name}: {key} must be finite')
+        if key in INTEGER_PARAMETERS and params[key] != int(params[key]):
+            raise ValueError(f'scene {name}: {key} must be an integer')
+    d = params.pop('difficulty', None)
+    if d is not None:
+        if not 0 <= d <= 1:
+            raise ValueError(f'scene {name}: difficulty must be in [0, 1], got {d:g}')
+        for key, (lo, hi) in DIFFICULTY[name].items():
+            params.setdefault(key, lo + (hi - lo) * d)
     return name, params
 
 
-def make_scene(spec: str, foot_xy: Mapping[str, Tuple[float, float]]) -> Scene:
+def make_scene(spec: str, foot_xy: FootXY) -> Scene:
     """Build a scene from its spec; foot_xy: standing foot positions (x, y) per leg."""
     name, params = parse_scene_spec(spec)
-    factory = SCENES[name]
-    try:
-        if name == 'paper_blocks':
-            if params:
-                raise TypeError('paper_blocks takes no parameters')
-            return factory(foot_xy)
-        return factory(**params)
-    except TypeError as e:
-        raise ValueError(f'scene {name}: {e}') from None
+    for key in INTEGER_PARAMETERS:
+        if key in params:
+            params[key] = int(round(params[key]))
+    return SCENES[name](foot_xy, **params)

@@ -86,7 +86,7 @@ def test_every_scene_compiles_and_stands(spec):
     for _ in range(200):
         mujoco.mj_step(m, d)
     assert np.isfinite(d.qpos).all()
-    assert set(SCENES) == {'flat', 'paper_blocks', 'rough', 'slope'}
+    assert {'flat', 'paper_blocks', 'rough', 'slope'} <= set(SCENES)
 
 
 def test_paper_scene_has_six_blocks_of_the_stated_size_off_the_standing_feet():

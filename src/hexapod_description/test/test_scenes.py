@@ -1,0 +1,102 @@
+"""Terrain families: reproducible, validated, and never inside the robot at its start (real
+MuJoCo contacts at the standing keyframe)."""
+import mujoco
+import numpy as np
+import pytest
+
+from hexapod_description.mjcf import build_mjcf
+from hexapod_description.robot import LEGS, load_robot
+from hexapod_description.scenes import DIFFICULTY, make_scene, parse_scene_spec, SCENES
+
+ROBOT = load_robot()
+FEET = {leg: tuple(ROBOT.standing_foot(leg)[:2]) for leg in LEGS}
+SEEDS = range(50)
+# every family, with difficulty spread over [0, 1] along the seeds
+FAMILIES = ['blocks:seed={s},difficulty={d}', 'rough:seed={s},difficulty={d}',
+            'slope:direction=0,difficulty={d}', 'slope:direction=1,difficulty={d}',
+            'slope:direction=2,difficulty={d}', 'stairs:direction=0,difficulty={d}',
+            'stairs:direction=1,difficulty={d}']
+
+
+def _keyframe(spec):
+    """(robot-terrain contacts as (robot geom, terrain geom, distance), each foot sphere's
+    distance to the nearest terrain geom) at the standing keyframe."""
+    m = mujoco.MjModel.from_xml_string(build_mjcf(ROBOT, spec))
+    d = mujoco.MjData(m)
+    mujoco.mj_resetDataKeyframe(m, d, m.key('stand').id)
+    mujoco.mj_forward(m, d)
+    robot = {g for g in range(m.ngeom) if m.geom_bodyid[g] != 0}
+    contacts = []
+    for c in d.contact[:d.ncon]:
+        for g, other in ((c.geom1, c.geom2), (c.geom2, c.geom1)):
+            if g in robot and other not in robot:
+                contacts.append((m.geom(g).name, m.geom(other).name, float(c.dist)))
+    terrain = [g for g in range(m.ngeom) if g not in robot]
+    fromto = np.zeros(6)
+    gaps = {leg: min(mujoco.mj_geomDistance(m, d, m.geom(f'{leg}_foot_geom').id, t, 0.05,
+                                            fromto) for t in terrain) for leg in LEGS}
+    return contacts, gaps
+
+
+@pytest.mark.parametrize('family', FAMILIES)
+def test_no_robot_geom_penetrates_the_terrain_at_the_start(family):
+    for seed in SEEDS:
+        spec = family.format(s=seed, d=seed / (len(SEEDS) - 1))
+        contacts, gaps = _keyframe(spec)
+        for geom, terrain, dist in contacts:
+            assert geom.endswith('_foot_geom') and dist > -1e-3, (spec, geom, terrain, dist)
+        # and it stands: every foot on the terrain, none hanging
+        assert all(abs(gap) < 1e-3 for gap in gaps.values()), (spec, gaps)
+
+
+def test_the_robot_stands_on_a_raised_start():
+    # stairs down and slope down start on a landing: the robot is placed on it
+    for spec in ('stairs:direction=1,difficulty=1', 'slope:direction=1,difficulty=1'):
+        start = make_scene(spec, FEET).start_height
+        assert start > 0.03
+        contacts, gaps = _keyframe(spec)
+        assert all(abs(gap) < 1e-3 for gap in gaps.values()), (spec, gaps)
+        assert not [c for c in contacts if c[2] < -1e-3], contacts
+
+
+@pytest.mark.parametrize('family', ['blocks', 'rough'])
+def test_same_seed_same_terrain_other_seed_other_terrain(family):
+    a = make_scene(f'{family}:seed=7,difficulty=0.5', FEET)
+    assert make_scene(f'{family}:seed=7,difficulty=0.5', FEET) == a
+    assert make_scene(f'{family}:seed=8,difficulty=0.5', FEET) != a
+    assert a.boxes
+
+
+def test_difficulty_maps_to_the_dimensions_and_explicit_values_win():
+    lo, hi = DIFFICULTY['stairs']['rise']
+    assert parse_scene_spec('stairs:difficulty=0')[1]['rise'] == lo
+    assert parse_scene_spec('stairs:difficulty=1')[1]['rise'] == hi
+    assert parse_scene_spec('stairs:difficulty=1,rise=0.02')[1]['rise'] == 0.02
+    steep = make_scene('slope:difficulty=1', FEET).boxes[0]
+    gentle = make_scene('slope:difficulty=0', FEET).boxes[0]
+    assert abs(steep.pitch) > abs(gentle.pitch) > 0
+    tall = max(b.half_size[2] for b in make_scene('rough:seed=1,difficulty=1', FEET).boxes)
+    low = max(b.half_size[2] for b in make_scene('rough:seed=1,difficulty=0', FEET).boxes)
+    assert tall > 2 * low
+
+
+@pytest.mark.parametrize('spec,words', [
+    ('moon', 'unknown scene'), ('rough:heigth=0.02', "unknown parameter 'heigth'"),
+    ('rough:difficulty=1.5', 'difficulty must be in [0, 1]'),
+    ('blocks:count=2.5', 'count must be an integer'), ('slope:angle_deg=60', 'angle_deg'),
+    ('stairs:direction=3', 'direction'), ('paper_blocks:difficulty=1', 'unknown parameter'),
+    ('rough:max_height=nan', 'finite'), ('rough:seed', 'not key=value'),
+])
+def test_bad_specs_are_refused_by_name(spec, words):
+    with pytest.raises(ValueError, match=words.replace('[', r'\[').replace(']', r'\]')):
+        make_scene(spec, FEET)
+
+
+def test_every_family_is_covered():
+    assert {f.partition(':')[0] for f in FAMILIES} | {'flat', 'paper_blocks'} == set(SCENES)
+
+
+def test_the_paper_scene_is_unchanged():
+    boxes = make_scene('paper_blocks', FEET).boxes
+    assert len(boxes) == 6 and all(b.quat() == (1.0, 0.0, 0.0, -0.0) for b in boxes)
+    np.testing.assert_allclose([b.pos[2] for b in boxes], 0.01)
