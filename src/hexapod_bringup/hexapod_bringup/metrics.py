@@ -6,7 +6,8 @@ leg states, all indexed by tick.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Dict, Mapping, Optional, Sequence
+import math
+from typing import Dict, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -19,6 +20,67 @@ def quat_to_rpy(q: np.ndarray) -> np.ndarray:
     pitch = np.arcsin(np.clip(2 * (w * y - z * x), -1.0, 1.0))
     yaw = np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
     return np.stack([roll, pitch, yaw], axis=-1)
+
+
+def tilt(q: np.ndarray) -> np.ndarray:
+    """(..., 4) quaternions w x y z -> angle between the body z axis and the world z axis
+    (rad, 0 upright, > pi/2 upside down): arccos of R[2, 2] = 1 - 2 (x^2 + y^2)."""
+    q = np.asarray(q, float)
+    r22 = 1.0 - 2.0 * (q[..., 1] ** 2 + q[..., 2] ** 2) / np.sum(q * q, axis=-1)
+    return np.arccos(np.clip(r22, -1.0, 1.0))
+
+
+def unwrapped_rpy(q: np.ndarray) -> np.ndarray:
+    """quat_to_rpy along time (axis 0) with roll and yaw unwrapped: a flip reads 180 deg and
+    more, not a jump to -180 (pitch, from arcsin, stays in [-90, 90] deg)."""
+    rpy = quat_to_rpy(q)
+    if len(rpy):
+        rpy[:, 0] = np.unwrap(rpy[:, 0])
+        rpy[:, 2] = np.unwrap(rpy[:, 2])
+    return rpy
+
+
+@dataclass(frozen=True)
+class FallCriteria:
+    """A run fell at the first tick at which the torso tilts beyond `tilt_deg`, is upside
+    down (tilt beyond 90 deg), or its centre is less than `clearance` m above the median of
+    the feet (ground truth; without feet: below `clearance` absolute), the robot then lies
+    on the ground whatever the terrain's height."""
+
+    tilt_deg: float = 30.0
+    clearance: float = 0.04
+
+
+def fall(t: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray,
+         foot_world: Optional[np.ndarray] = None,
+         criteria: FallCriteria = FallCriteria()) -> Tuple[float, str]:
+    """(time of the fall in s, what: 'tilt', 'upside down', 'height'), or (nan, '')."""
+    ang = np.degrees(tilt(base_quat))
+    z = np.asarray(base_pos, float)[:, 2]
+    if foot_world is not None and len(foot_world) == len(z):
+        z = z - np.median(np.asarray(foot_world, float)[:, :, 2], axis=1)
+    hits = {'upside down': ang > 90.0, 'tilt': ang > criteria.tilt_deg,
+            'height': z < criteria.clearance}
+    firsts = [(int(np.argmax(h)), order, reason)
+              for order, (reason, h) in enumerate(hits.items()) if h.any()]
+    if not firsts:
+        return float('nan'), ''
+    first, _, reason = min(firsts)  # the earliest; on one tick, the order of `hits`
+    return float(np.asarray(t, float)[first]), reason
+
+
+def travel(base_pos: np.ndarray, base_quat: np.ndarray) -> Tuple[float, float, float]:
+    """(progress along the commanded direction, path length, net displacement) in m. The
+    commanded direction is the torso's x axis at the start (the planner walks along +x of
+    base_link); progress is signed: a robot that walks backwards has progress < 0."""
+    p = np.asarray(base_pos, float)
+    if len(p) < 2:
+        return 0.0, 0.0, 0.0
+    yaw0 = quat_to_rpy(np.asarray(base_quat, float)[0])[2]
+    d = p[-1, :2] - p[0, :2]
+    progress = float(d @ np.array([math.cos(yaw0), math.sin(yaw0)]))
+    path = float(np.linalg.norm(np.diff(p[:, :2], axis=0), axis=1).sum())
+    return progress, path, float(np.linalg.norm(d))
 
 
 def rms_about_mean(x: np.ndarray) -> float:
@@ -98,6 +160,11 @@ class RunMetrics:
     early_touchdowns: int
     min_stability_margin_mm: float
     fell: bool
+    fell_at: float = float('nan')     # s, sim time of the fall
+    fell_how: str = ''                # 'tilt', 'upside down', 'height'
+    max_tilt_deg: float = 0.0
+    progress: float = 0.0             # m along the commanded direction (signed)
+    path_length: float = 0.0          # m, horizontal path of the torso
 
     def as_dict(self) -> Dict[str, float]:
         return dict(self.__dict__)
@@ -107,13 +174,20 @@ def run_metrics(t: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray,
                 foot_world: Optional[np.ndarray] = None,
                 foot_contact: Optional[np.ndarray] = None,
                 touchdowns: int = 0, settle: float = 0.0,
-                fall_height: float = 0.06) -> RunMetrics:
-    """The report's row for one run. Measures from `settle` s on (the stand-up transient)."""
+                criteria: FallCriteria = FallCriteria()) -> RunMetrics:
+    """The report's row for one run. Measures from `settle` s on (the stand-up transient).
+
+    Angles are unwrapped (quat_to_rpy, then np.unwrap); `distance` is the net horizontal
+    displacement, `progress` the displacement along the commanded direction, `path_length`
+    the torso's horizontal path. The stability margin is over the support polygon of the feet
+    MuJoCo reports in contact (ground truth), at ticks with at least three of them."""
     t = np.asarray(t, float)
     sel = t >= settle
     pos = np.asarray(base_pos, float)[sel]
-    rpy = np.degrees(quat_to_rpy(np.asarray(base_quat, float)[sel]))
+    quat = np.asarray(base_quat, float)[sel]
+    rpy = np.degrees(unwrapped_rpy(quat))
     slip, margin = float('nan'), float('nan')
+    fw = None
     if foot_world is not None and foot_contact is not None:
         fw = np.asarray(foot_world, float)[sel]
         fc = np.asarray(foot_contact, bool)[sel]
@@ -121,16 +195,21 @@ def run_metrics(t: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray,
         margins = [support_polygon_margin(fw[k][fc[k]], pos[k]) for k in range(len(fw))]
         valid = [m for m in margins if not np.isnan(m)]
         margin = float(np.min(valid) * 1e3) if valid else float('nan')
+    fell_at, fell_how = fall(t[sel], pos, quat, fw, criteria) if len(pos) else (
+        float('nan'), '')
+    progress, path, net = travel(pos, quat)
     return RunMetrics(
         duration=float(t[-1] - t[0]) if len(t) else 0.0,
-        distance=float(np.linalg.norm(pos[-1, :2] - pos[0, :2])) if len(pos) else 0.0,
+        distance=net,
         roll_rms_deg=rms_about_mean(rpy[:, 0]), roll_p2p_deg=peak_to_peak(rpy[:, 0]),
         pitch_rms_deg=rms_about_mean(rpy[:, 1]), pitch_p2p_deg=peak_to_peak(rpy[:, 1]),
         height_rms_mm=rms_about_mean(pos[:, 2]) * 1e3,
         height_p2p_mm=peak_to_peak(pos[:, 2]) * 1e3,
         slippage_mm=slip, early_touchdowns=int(touchdowns),
         min_stability_margin_mm=margin,
-        fell=bool(len(pos) and pos[:, 2].min() < fall_height),
+        fell=not math.isnan(fell_at), fell_at=fell_at, fell_how=fell_how,
+        max_tilt_deg=float(np.degrees(tilt(quat)).max()) if len(quat) else 0.0,
+        progress=progress, path_length=path,
     )
 
 

@@ -12,7 +12,7 @@ import numpy as np
 import yaml
 
 from .bag import bag_info, decode_topics, typestore
-from .metrics import quat_to_rpy, run_metrics, RunMetrics
+from .metrics import FallCriteria, run_metrics, RunMetrics, unwrapped_rpy
 
 LEGS = ('lf', 'lm', 'lr', 'rf', 'rm', 'rr')
 
@@ -87,7 +87,7 @@ def figure_posture(runs: Sequence[RunData], out: Path) -> List[Path]:
     import matplotlib.pyplot as plt
     fig, axes = plt.subplots(3, 1, figsize=(8, 8), sharex=True)
     for run in runs:
-        rpy = np.degrees(quat_to_rpy(run.base_quat))
+        rpy = np.degrees(unwrapped_rpy(run.base_quat))
         label = _case_label(run)
         axes[0].plot(run.t, rpy[:, 0], label=label, lw=1)
         axes[1].plot(run.t, rpy[:, 1], label=label, lw=1)
@@ -143,8 +143,9 @@ COLUMNS = [('roll_rms_deg', 'roll RMS (deg)', 2), ('roll_p2p_deg', 'roll p-p (de
            ('pitch_rms_deg', 'pitch RMS (deg)', 2), ('pitch_p2p_deg', 'pitch p-p (deg)', 2),
            ('height_rms_mm', 'height RMS (mm)', 2), ('height_p2p_mm', 'height p-p (mm)', 2),
            ('slippage_mm', 'stance slippage (mm)', 1), ('distance', 'distance (m)', 3),
-           ('early_touchdowns', 'early touchdowns', 0),
-           ('min_stability_margin_mm', 'min stability margin (mm)', 1)]
+           ('progress', 'progress (m)', 3), ('early_touchdowns', 'early touchdowns', 0),
+           ('min_stability_margin_mm', 'min stability margin (mm)', 1),
+           ('fell_at', 'fell at (s)', 2)]
 
 
 def table_markdown(runs: Sequence[RunData]) -> str:
@@ -176,8 +177,14 @@ def write_report(bags: Sequence[Path], out: Path, settle: float = 0.5) -> Path:
     lines = ['# Hexapod reactive locomotion: results', '',
              f'Runs: {len(runs)}. Metrics from t = {settle:g} s (after the stand-up transient); '
              'RMS about the mean, p-p = peak to peak; slippage = horizontal travel of feet '
-             'while MuJoCo reports them in contact, summed over the six feet; stability '
-             'margin = distance of the torso CoM projection to the support polygon edge.', '',
+             'while MuJoCo reports them in contact, summed over the six feet; distance = '
+             'net horizontal displacement, progress = displacement along the commanded '
+             'direction (negative: backwards); stability margin = distance of the torso CoM '
+             'projection to the edge of the support polygon of the feet MuJoCo reports in '
+             'contact (ticks with at least three), negative outside; fell at = first tick '
+             f'with the torso tilted beyond {FallCriteria().tilt_deg:g} deg, upside down, or '
+             f'less than {FallCriteria().clearance * 100:g} cm above its feet (- : never). '
+             'Angles are unwrapped.', '',
              table_markdown(runs), '',
              '## Torso posture (Fig. 4)', '', f'![posture]({fig4[0].name})', '',
              '## Middle-leg foot trajectory (Fig. 5)', '', f'![foot]({fig5[0].name})', '',

@@ -53,3 +53,71 @@ def test_tripod_alternation():
     contact = {'a': [False, True], 'b': [True, True]}
     mid = {'a': [True, True], 'b': [False, False]}
     assert tripod_alternation(contact, mid, tri) == pytest.approx(0.5)
+
+
+def _run(t, roll, pitch=None, x=None, height=0.12, yaw=0.0):
+    pitch = np.zeros_like(t) if pitch is None else pitch
+    x = 0.015 * t if x is None else x
+    pos = np.stack([x, 0 * t, height + 0 * t], 1)
+    quat = np.array([_quat(r, p, yaw) for r, p in zip(roll, pitch)])
+    return pos, quat
+
+
+def test_a_flip_is_a_fall_at_its_time_and_roll_is_unwrapped():
+    t = np.arange(0, 10, 0.05)
+    roll = np.clip((t - 4.0) * 1.0, 0.0, None)         # starts rolling at 4 s, 1 rad/s
+    pos, quat = _run(t, roll)
+    m = run_metrics(t, pos, quat)
+    assert m.fell and m.fell_how == 'tilt'
+    assert m.fell_at == pytest.approx(4.0 + math.radians(30), abs=0.051)
+    assert m.max_tilt_deg == pytest.approx(180.0, abs=0.5)      # through upside down
+    # unwrapped: the roll grows to 6 rad (344 deg), its peak to peak is not capped at 360
+    assert m.roll_p2p_deg == pytest.approx(math.degrees(roll.max()), rel=1e-6)
+
+
+def test_a_wrapping_roll_near_180_degrees_is_not_a_huge_rms():
+    t = np.arange(0, 4, 0.05)
+    roll = math.pi + 0.01 * np.sin(5 * t)              # upside down, wobbling across +-180
+    pos, quat = _run(t, roll)
+    m = run_metrics(t, pos, quat)
+    assert m.roll_rms_deg < 1.0
+    assert m.fell and m.fell_how == 'upside down' and m.fell_at == 0.0
+
+
+def test_a_93_degree_roll_is_a_fall_even_with_the_torso_high():
+    t = np.arange(0, 4, 0.05)
+    roll = np.where(t > 2, math.radians(93.8), 0.0)
+    pos, quat = _run(t, roll, height=0.2)
+    assert run_metrics(t, pos, quat).fell
+
+
+def test_backwards_walk_has_negative_progress_and_path_and_displacement_differ():
+    t = np.arange(0, 10, 0.05)
+    x = -0.01 * t
+    pos, quat = _run(t, np.zeros_like(t), x=x)
+    pos[:, 1] = 0.05 * np.sin(t)                        # and weaves sideways
+    m = run_metrics(t, pos, quat)
+    assert m.progress == pytest.approx(x[-1])
+    assert m.distance == pytest.approx(math.hypot(x[-1], pos[-1, 1]))
+    assert m.path_length > m.distance + 0.05
+    assert not m.fell
+
+
+def test_progress_is_along_the_start_heading():
+    t = np.arange(0, 5, 0.05)
+    yaw = math.radians(90)                              # facing +y, walking +y
+    pos, quat = _run(t, np.zeros_like(t), x=0 * t, yaw=yaw)
+    pos[:, 1] = 0.02 * t
+    assert run_metrics(t, pos, quat).progress == pytest.approx(0.02 * t[-1])
+
+
+def test_a_torso_on_the_ground_is_a_fall_whatever_the_terrain_height():
+    t = np.arange(0, 4, 0.05)
+    pos, quat = _run(t, np.zeros_like(t), height=0.30)  # on a 0.2 m landing
+    feet = np.zeros((len(t), 6, 3))
+    feet[:, :, 2] = 0.2
+    fc = np.ones((len(t), 6), bool)
+    assert not run_metrics(t, pos, quat, feet, fc).fell
+    pos[t > 3, 2] = 0.22                                 # the torso sinks onto the feet
+    m = run_metrics(t, pos, quat, feet, fc)
+    assert m.fell and m.fell_how == 'height' and m.fell_at == pytest.approx(3.05)

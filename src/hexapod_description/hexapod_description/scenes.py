@@ -90,7 +90,7 @@ class Footprint:
 
 # family -> {parameter: (value at difficulty 0, value at difficulty 1)}
 DIFFICULTY: Dict[str, Dict[str, Tuple[float, float]]] = {
-    'blocks': {'max_height': (0.01, 0.05), 'count': (4, 16)},
+    'blocks': {'max_height': (0.01, 0.05), 'count': (10, 40)},
     'rough': {'max_height': (0.01, 0.05)},
     'slope': {'angle_deg': (3.0, 20.0)},
     'stairs': {'rise': (0.01, 0.05)},
@@ -125,9 +125,11 @@ def _check(cond: bool, family: str, text: str) -> None:
         raise ValueError(f'scene {family}: {text}')
 
 
-def _blocks(foot_xy: FootXY, seed: int = 0, count: int = 8, size: float = 0.1,
-            min_height: float = 0.005, max_height: float = 0.03, length: float = 0.6,
-            width: float = 0.6) -> Scene:
+def _blocks(foot_xy: FootXY, seed: int = 0, count: int = 20, size: float = 0.1,
+            min_height: float = 0.005, max_height: float = 0.03, length: float = 0.45,
+            width: float = 0.5) -> Scene:
+    # length: what a 30 s run covers at the paper's stroke (0.015 m/s); width: the feet's
+    # tracks (|y| <= 0.2 m) and a little more
     _check(0 < min_height <= max_height <= 0.2, 'blocks', 'need 0 < min_height <= max_height '
            '<= 0.2')
     _check(0 < size <= 0.5 and length > 0 and width > 0, 'blocks',
