@@ -157,3 +157,35 @@ def test_composed_and_multi_process_graphs_record_the_same_run(tmp_path, ros_env
             assert t1 == t2
             assert list(a.position) == list(b.position) if hasattr(a, 'position') else \
                 list(a.joint_targets) == list(b.joint_targets)
+
+
+RACE = '''
+import sys, rclpy
+from rclpy.node import Node
+from std_msgs.msg import String
+from hexapod_description.ros_interface import run_node
+
+class Racer(Node):
+    def __init__(self):
+        super().__init__('racer')
+        self.pub = self.create_publisher(String, '/race', 10)
+    def run(self, executor):
+        if sys.argv[1] == 'shutdown':
+            rclpy.shutdown()             # what the SIGINT handler does, between two bytecodes
+        else:
+            self.pub.destroy()           # a real error while the context is valid
+        self.pub.publish(String(data='late'))
+
+sys.exit(run_node(Racer, 'racer'))
+'''
+
+
+@pytest.mark.ros
+def test_a_publish_racing_the_shutdown_is_a_clean_exit(ros_env):
+    run = [sys.executable, '-c', RACE]
+    ok = subprocess.run(run + ['shutdown'], env=ros_env, capture_output=True, text=True,
+                        timeout=60)
+    assert ok.returncode == 0, ok.stderr
+    bad = subprocess.run(run + ['error'], env=ros_env, capture_output=True, text=True,
+                         timeout=60)
+    assert bad.returncode != 0 and 'Traceback' in bad.stderr

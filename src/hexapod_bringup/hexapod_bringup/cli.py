@@ -23,15 +23,12 @@ from pathlib import Path
 import sys
 import tempfile
 import time
-from typing import Dict, List, Optional, Sequence, Tuple, TYPE_CHECKING
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 import yaml
 
-from .experiment import ConfigError, Experiment, load_experiment
+from .experiment import ConfigError, load_experiment
 from .session import DomainInUse
-
-if TYPE_CHECKING:
-    from .orchestrator import RunResult
 
 TABLE1 = [f'case{i}' for i in range(1, 6)]
 
@@ -73,29 +70,77 @@ def cmd_run(args) -> int:
     return 0 if res.ok else 1
 
 
-def run_many(runs: Sequence[Tuple[Experiment, Path]], jobs: int, composed: bool = False,
-             progress: bool = True) -> List['RunResult']:
-    """Run experiments into their bags, `jobs` at a time (each run has its own ROS domain and
-    processes; with jobs > 1 each is driven from a spawned worker process). Results in the
-    order of `runs`; a line is printed as each one ends."""
-    from .orchestrator import run_experiment
+def run_many(runs: Sequence[Tuple[Any, Path]], jobs: int, composed: bool = False,
+             progress: bool = True, fn: Optional[Callable[..., Any]] = None,
+             on_done: Optional[Callable[[int, Any], None]] = None) -> List[Any]:
+    """fn(run, bag, composed, progress) for each (run, bag), `jobs` at a time (each run has
+    its own ROS domain and processes; with jobs > 1 each is driven from a spawned worker
+    process). fn defaults to orchestrator.run_experiment (runs: Experiments). Results in the
+    order of `runs`; on_done(index, result) as each one ends (default: print its message)."""
+    if fn is None:
+        from .orchestrator import run_experiment as fn
+
+    def done(k: int, result: Any) -> None:
+        if on_done is not None:
+            on_done(k, result)
+        else:
+            print(f'[{k + 1}/{len(runs)}] {result.message}', flush=True)
+    results: Dict[int, Any] = {}
     if jobs <= 1 or len(runs) <= 1:
-        out = []
-        for exp, bag in runs:
-            out.append(run_experiment(exp, bag, composed=composed, progress=progress))
-            print(out[-1].message, flush=True)
-        return out
+        for k, (run, bag) in enumerate(runs):
+            results[k] = fn(run, bag, composed, progress)
+            done(k, results[k])
+        return [results[k] for k in range(len(runs))]
     import concurrent.futures as cf
     import multiprocessing as mp
-    results: Dict[int, 'RunResult'] = {}
     with cf.ProcessPoolExecutor(max_workers=jobs, mp_context=mp.get_context('spawn')) as pool:
-        futures = {pool.submit(run_experiment, exp, bag, composed, progress=False): k
-                   for k, (exp, bag) in enumerate(runs)}
+        futures = {pool.submit(fn, run, bag, composed, False): k
+                   for k, (run, bag) in enumerate(runs)}
         for future in cf.as_completed(futures):
             k = futures[future]
             results[k] = future.result()
-            print(f'[{len(results)}/{len(runs)}] {results[k].message}', flush=True)
+            done(k, results[k])
     return [results[k] for k in range(len(runs))]
+
+
+def cmd_campaign(args) -> int:
+    from .campaign import append_result, estimate_seconds, execute, load_campaign
+    from .campaign import pending, read_results, write_table
+    from .orchestrator import code_revision
+    camp = load_campaign(Path(args.spec), _resolve_config)
+    plan = camp.plan(code_revision())
+    root = Path(args.out) if args.out else _bags_root(args) / f'campaign_{camp.name}'
+    todo = pending(plan, read_results(root))
+    estimate = estimate_seconds(todo, args.jobs)
+    print(f'campaign {camp.name}: {len(plan)} runs ({len(camp.families)} terrains x '
+          f'{len(camp.seeds)} seeds x {len(camp.rates)} rates x {len(camp.cases)} cases), '
+          f'{len(plan) - len(todo)} done, {len(todo)} to run: about {estimate / 60:.0f} min '
+          f'{args.jobs} at a time; results in {root}', flush=True)
+    if estimate > 3600 and not args.yes:
+        print('campaign: over an hour; run again with --yes to start it', file=sys.stderr)
+        return 2
+    root.mkdir(parents=True, exist_ok=True)
+    t0 = time.monotonic()
+    finished: List[str] = []
+    failed: List[str] = []
+
+    def on_done(k: int, row: Dict[str, Any]) -> None:
+        append_result(root, row)     # at once: a kill after this loses nothing of this run
+        finished.append(row['name'])
+        if not row['ok']:
+            failed.append(row['name'])
+        left = (time.monotonic() - t0) / len(finished) * (len(todo) - len(finished))
+        fell = ' (fell)' if row.get('fell') else ''
+        print(f'[{len(plan) - len(todo) + len(finished)}/{len(plan)}] {row["name"]}: '
+              f'{"ok" if row["ok"] else "FAILED " + row["culprit"]}{fell}; ETA '
+              f'{left / 60:.1f} min, {len(failed)} failed', flush=True)
+    runs = [(r, root / 'runs' / r.name) for r in todo]
+    run_many(runs, args.jobs, composed=not args.processes, progress=False, fn=execute,
+             on_done=on_done)
+    table = write_table(root, plan, read_results(root))
+    print(f'campaign {camp.name}: {len(todo)} runs in {time.monotonic() - t0:.0f} s, '
+          f'{len(failed)} failed; table {table}')
+    return 0
 
 
 def cmd_sweep(args) -> int:
@@ -219,6 +264,18 @@ def main(argv: Optional[List[str]] = None) -> int:
                    help='runs at a time, each on its own ROS domain (default: the cores, '
                    '%(default)s)')
     p.set_defaults(func=cmd_sweep)
+    p = sub.add_parser('campaign', help='terrains x seeds x cases x rates, resumable',
+                       description='Run a campaign spec (hexapod_bringup/campaign.py): every '
+                       'run recorded, results keyed by config and code revision so that a '
+                       'killed campaign goes on where it stopped.')
+    p.add_argument('spec', help='campaign YAML')
+    p.add_argument('--out', help='campaign directory (default: <bags>/campaign_<name>)')
+    p.add_argument('--jobs', type=_positive_int, default=os.cpu_count() or 1,
+                   help='runs at a time, each on its own ROS domain (default: %(default)s)')
+    p.add_argument('--processes', action='store_true',
+                   help='one process per node (default: composed, the same bags)')
+    p.add_argument('--yes', action='store_true', help='start even if it takes over an hour')
+    p.set_defaults(func=cmd_campaign)
     p = sub.add_parser('replay', help='publish a bag with its timing')
     p.add_argument('bag')
     p.add_argument('--rate', type=float, default=1.0)

@@ -208,9 +208,15 @@ def run_node(factory: Callable[[], Any], label: str, args: Optional[list] = None
     """The main() of a node, as in ros2/demos: init, spin (or the node's own run(executor)
     loop, for drivers that pace themselves), and on Ctrl-C or external shutdown
     finish_node(), destroy_node() and try_shutdown(). A ValueError or FileNotFoundError from
-    the constructor (invalid parameters) prints '<label>: error: ...' and returns 2."""
+    the constructor (invalid parameters) prints '<label>: error: ...' and returns 2.
+
+    Ctrl-C / SIGTERM shut the context down from Python's signal handler, which runs between
+    two bytecodes of the main thread: a node busy in its own loop (publishing a tick) then
+    gets an RCLError from a publisher whose context just ended. That is the shutdown, not a
+    failure; the same error while the context is valid is raised."""
     import rclpy
     from rclpy.executors import ExternalShutdownException
+    from rclpy.impl.implementation_singleton import rclpy_implementation
     rclpy.init(args=args)
     node = None
     code = 0
@@ -224,6 +230,9 @@ def run_node(factory: Callable[[], Any], label: str, args: Optional[list] = None
             spin(executor)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except rclpy_implementation.RCLError:
+        if rclpy.ok():
+            raise
     except (ValueError, FileNotFoundError) as e:
         print(f'{label}: error: {e}', flush=True)
         code = 2

@@ -1,0 +1,271 @@
+"""A campaign: terrain families x seeds x controller cases x control rates, run and recorded,
+resumable; no ROS in the planning and bookkeeping (the runs go through the orchestrator).
+
+    name: beyond_paper
+    duration: 20.0                 # sim s per run
+    seeds: 10                      # 0..9, or a list [0, 3, 7]
+    families:                      # scene specs (a block list: a spec has commas)
+      - rough:difficulty=0.5
+      - stairs:direction=0,difficulty=0.5
+    cases: [case1, case2, case3, case4, case5]   # shipped experiment names or YAML files
+    rates: [20.0]                  # control rates (Hz)
+
+Each run is the case's experiment with the family's scene, the seed, the rate and the
+duration. Its key is a hash of that experiment and of the code revision: results.jsonl in the
+campaign directory holds one line per finished run (ok or failed: a node that died, a robot
+that fell are outcomes, not errors of the campaign), so a campaign killed at any point goes on
+where it stopped, and a code change re-runs what it may change. runs.csv is the table of
+every finished run.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+import csv
+import hashlib
+import json
+import math
+from pathlib import Path
+import re
+from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence
+
+import yaml
+
+from .experiment import ConfigError, Experiment, load_experiment
+
+SPEC_KEYS = {'name', 'duration', 'seeds', 'families', 'cases', 'rates', 'description'}
+RESULTS = 'results.jsonl'
+TABLE = 'runs.csv'
+
+
+@dataclass(frozen=True)
+class PlannedRun:
+    key: str
+    name: str
+    family: str
+    seed: int
+    case: str
+    rate: float
+    experiment: Experiment = field(compare=False, hash=False)
+
+
+@dataclass
+class Campaign:
+    name: str
+    duration: float
+    seeds: List[int]
+    families: List[str]
+    cases: List[str]
+    rates: List[float]
+    description: str = ''
+    case_experiments: Dict[str, Experiment] = field(default_factory=dict)
+
+    def plan(self, revision: str) -> List[PlannedRun]:
+        """Every run of the campaign, in a stable order (family, seed, rate, case: the
+        cases of one terrain and seed next to each other)."""
+        runs = []
+        for family in self.families:
+            for seed in self.seeds:
+                for rate in self.rates:
+                    for case in self.cases:
+                        exp = self._experiment(case, family, seed, rate)
+                        key = run_key(exp, revision)
+                        runs.append(PlannedRun(key, exp.name, family, seed, case, rate, exp))
+        return runs
+
+    def _experiment(self, case: str, family: str, seed: int, rate: float) -> Experiment:
+        base = self.case_experiments[case]
+        d = base.to_dict()
+        d.update(name=f'{_slug(family)}_s{seed}_{rate:g}hz_{case}', scene=family, seed=seed,
+                 control_rate=rate, duration=self.duration)
+        from .experiment import parse_experiment
+        return parse_experiment(d, base.source)
+
+
+def _slug(text: str) -> str:
+    return re.sub(r'[^A-Za-z0-9.]+', '-', text).strip('-')
+
+
+def run_key(exp: Experiment, revision: str) -> str:
+    """Hash of everything that defines a run's result: the experiment (its name aside) and
+    the code revision."""
+    d = exp.to_dict()
+    d.pop('name', None)
+    d.pop('description', None)
+    text = json.dumps({'experiment': d, 'revision': revision}, sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def _list(spec: Mapping[str, Any], key: str, kind: type, where: str) -> list:
+    value = spec.get(key)
+    if value is None:
+        raise ConfigError(f'{where}{key}: missing')
+    if not isinstance(value, list) or not value:
+        raise ConfigError(f'{where}{key}: must be a non-empty list')
+    out = []
+    for v in value:
+        if kind is float:
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) \
+                    or v <= 0:
+                raise ConfigError(f'{where}{key}: {v!r} is not a finite number > 0')
+            out.append(float(v))
+        elif not isinstance(v, str) or not v:
+            raise ConfigError(f'{where}{key}: {v!r} is not a non-empty string')
+        else:
+            out.append(v)
+    if len(set(out)) != len(out):
+        raise ConfigError(f'{where}{key}: repeated entries')
+    return out
+
+
+def parse_campaign(spec: Any, resolve_case: Callable[[str], Path]) -> Campaign:
+    """A campaign spec, validated before anything runs: unknown keys, families, family
+    parameters and cases are refused by name (ConfigError). `resolve_case` finds a case's
+    experiment file."""
+    from hexapod_description.scenes import parse_scene_spec
+    if not isinstance(spec, Mapping):
+        raise ConfigError('the campaign spec must be a YAML mapping')
+    for k in spec:
+        if k not in SPEC_KEYS:
+            raise ConfigError(f'{k}: unknown key; known keys: {", ".join(sorted(SPEC_KEYS))}')
+    name = spec.get('name')
+    if not isinstance(name, str) or not name:
+        raise ConfigError('name: must be a non-empty string')
+    duration = spec.get('duration', 30.0)
+    if isinstance(duration, bool) or not isinstance(duration, (int, float)) or \
+            not math.isfinite(duration) or duration <= 0:
+        raise ConfigError(f'duration: must be a finite number > 0, got {duration!r}')
+    seeds = spec.get('seeds', 1)
+    if isinstance(seeds, int) and not isinstance(seeds, bool):
+        if seeds < 1:
+            raise ConfigError(f'seeds: must be >= 1, got {seeds}')
+        seeds = list(range(seeds))
+    elif not (isinstance(seeds, list) and seeds and all(
+            isinstance(s, int) and not isinstance(s, bool) and s >= 0 for s in seeds)):
+        raise ConfigError('seeds: must be a count >= 1 or a list of integers >= 0')
+    families = _list(spec, 'families', str, '')
+    for f in families:
+        try:
+            parse_scene_spec(f)
+        except ValueError as e:
+            raise ConfigError(f'families: {e}') from None
+    cases = _list(spec, 'cases', str, '')
+    rates = _list(spec, 'rates', float, '') if 'rates' in spec else [20.0]
+    experiments = {}
+    for case in cases:
+        try:
+            experiments[case] = load_experiment(resolve_case(case))
+        except ConfigError as e:
+            raise ConfigError(f'cases: {case}: {e}') from None
+    camp = Campaign(name, float(duration), list(seeds), families, cases, rates,
+                    str(spec.get('description', '')), experiments)
+    for rate in rates:          # every run's experiment must be valid, e.g. the period
+        camp._experiment(cases[0], families[0], seeds[0], rate)
+    return camp
+
+
+def load_campaign(path: Path, resolve_case: Callable[[str], Path]) -> Campaign:
+    p = Path(path)
+    if not p.is_file():
+        raise ConfigError(f'campaign spec not found: {p}')
+    try:
+        data = yaml.safe_load(p.read_text())
+    except yaml.YAMLError as e:
+        raise ConfigError(f'{p}: not valid YAML: {e}') from None
+    try:
+        return parse_campaign(data, resolve_case)
+    except ConfigError as e:
+        raise ConfigError(f'{p}: {e}') from None
+
+
+def read_results(directory: Path) -> Dict[str, dict]:
+    """key -> result of every finished run (the last line of a key wins; a line cut short
+    by a kill is ignored)."""
+    out: Dict[str, dict] = {}
+    path = Path(directory) / RESULTS
+    if not path.exists():
+        return out
+    for line in path.read_text().splitlines():
+        try:
+            row = json.loads(line)
+        except json.JSONDecodeError:
+            continue
+        if isinstance(row, dict) and 'key' in row:
+            out[row['key']] = row
+    return out
+
+
+def append_result(directory: Path, row: Mapping[str, Any]) -> None:
+    """One finished run, appended and flushed to disk at once."""
+    import os
+    path = Path(directory) / RESULTS
+    with open(path, 'a') as f:
+        f.write(json.dumps(dict(row), sort_keys=True, default=_json_default) + '\n')
+        f.flush()
+        os.fsync(f.fileno())
+
+
+def _json_default(v: Any) -> Any:
+    if isinstance(v, float) and not math.isfinite(v):
+        return None
+    return str(v)
+
+
+def result_row(run: PlannedRun, ok: bool, message: str, culprit: str, bag: str,
+               metrics: Optional[Mapping[str, Any]]) -> Dict[str, Any]:
+    row: Dict[str, Any] = dict(key=run.key, name=run.name, family=run.family, seed=run.seed,
+                               case=run.case, rate=run.rate, ok=ok, message=message,
+                               culprit=culprit, bag=bag)
+    for k, v in (metrics or {}).items():
+        row[k] = None if isinstance(v, float) and not math.isfinite(v) else v
+    return row
+
+
+def write_table(directory: Path, plan: Sequence[PlannedRun],
+                results: Mapping[str, dict]) -> Path:
+    """runs.csv: one row per finished run of the plan, in plan order."""
+    rows = [results[r.key] for r in plan if r.key in results]
+    columns: List[str] = []
+    for row in rows:
+        columns += [c for c in row if c not in columns]
+    path = Path(directory) / TABLE
+    with open(path, 'w', newline='') as f:
+        w = csv.DictWriter(f, fieldnames=columns)
+        w.writeheader()
+        for row in rows:
+            w.writerow({c: ('' if row.get(c) is None else row.get(c)) for c in columns})
+    return path
+
+
+def pending(plan: Iterable[PlannedRun], results: Mapping[str, dict]) -> List[PlannedRun]:
+    return [r for r in plan if r.key not in results]
+
+
+def estimate_seconds(runs: Sequence[PlannedRun], jobs: int, real_time_factor: float = 4.0,
+                     startup: float = 1.5) -> float:
+    """Wall seconds the runs should take, `jobs` at a time (a composed graph's real-time
+    factor at 20 Hz; a faster rate costs proportionally more ticks)."""
+    total = sum(r.experiment.duration * max(r.rate / 20.0, 1.0) / real_time_factor + startup
+                for r in runs)
+    return total / max(jobs, 1)
+
+
+def execute(run: PlannedRun, bag: Path, composed: bool = True,
+            progress: bool = False) -> Dict[str, Any]:
+    """Run one planned run into `bag` and measure it: its result row. A failed run (a node
+    died or hung) is measured too when its bag holds data: how far it got is a result."""
+    from .orchestrator import run_experiment
+    from .report import load_run
+    bag = Path(bag)
+    if bag.exists():    # left by a killed campaign: kept, renamed, never overwritten
+        k = 1
+        while bag.with_name(f'{bag.name}.interrupted-{k}').exists():
+            k += 1
+        bag.rename(bag.with_name(f'{bag.name}.interrupted-{k}'))
+    res = run_experiment(run.experiment, bag, composed=composed, progress=progress)
+    metrics = None
+    try:
+        metrics = load_run(bag, settle=0.5).metrics.as_dict()
+    except (ValueError, OSError, KeyError) as e:
+        if res.ok:
+            return result_row(run, False, f'bag unreadable: {e}', 'report', str(bag), None)
+    return result_row(run, res.ok, res.message, res.culprit, str(bag), metrics)
