@@ -28,6 +28,7 @@ from pathlib import Path
 import re
 from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence
 
+import numpy as np
 import yaml
 
 from .experiment import ConfigError, Experiment, load_experiment
@@ -250,9 +251,10 @@ def estimate_seconds(runs: Sequence[PlannedRun], jobs: int, real_time_factor: fl
 
 
 def execute(run: PlannedRun, bag: Path, composed: bool = True,
-            progress: bool = False) -> Dict[str, Any]:
+            progress: bool = False) -> Optional[Dict[str, Any]]:
     """Run one planned run into `bag` and measure it: its result row. A failed run (a node
-    died or hung) is measured too when its bag holds data: how far it got is a result."""
+    died or hung) is measured too when its bag holds data: how far it got is a result. An
+    interrupted run (Ctrl-C, the campaign killed) has no result (None): a resume runs it."""
     from .orchestrator import run_experiment
     from .report import load_run
     bag = Path(bag)
@@ -262,6 +264,8 @@ def execute(run: PlannedRun, bag: Path, composed: bool = True,
             k += 1
         bag.rename(bag.with_name(f'{bag.name}.interrupted-{k}'))
     res = run_experiment(run.experiment, bag, composed=composed, progress=progress)
+    if res.culprit == 'user':
+        return None
     metrics = None
     try:
         metrics = load_run(bag, settle=0.5).metrics.as_dict()
@@ -269,3 +273,156 @@ def execute(run: PlannedRun, bag: Path, composed: bool = True,
         if res.ok:
             return result_row(run, False, f'bag unreadable: {e}', 'report', str(bag), None)
     return result_row(run, res.ok, res.message, res.culprit, str(bag), metrics)
+
+
+# the measures the campaign summarises (RunMetrics fields)
+MEASURES = ('roll_rms_deg', 'pitch_rms_deg', 'height_rms_mm', 'slippage_mm', 'progress',
+            'min_stability_margin_mm', 'early_touchdowns')
+LABELS = {'roll_rms_deg': 'roll RMS (deg)', 'pitch_rms_deg': 'pitch RMS (deg)',
+          'height_rms_mm': 'height RMS (mm)', 'slippage_mm': 'slippage (mm)',
+          'progress': 'progress (m)', 'min_stability_margin_mm': 'min margin (mm)',
+          'early_touchdowns': 'early touchdowns'}
+
+
+def _fmt(v: Any, digits: int = 2) -> str:
+    return '-' if v is None or (isinstance(v, float) and not math.isfinite(v)) else \
+        f'{v:.{digits}f}'
+
+
+def write_report(directory: Path, camp: Campaign, plan: Sequence[PlannedRun],
+                 results: Mapping[str, dict]) -> Path:
+    """report/: summary.csv (every family x rate x case: runs, failures, falls, each measure's
+    mean and bootstrap 95 % interval), claims.csv and report.md (the paper's claims over all
+    runs and per family and rate), and the plots. Returns report.md."""
+    from .stats import evaluate_claims, summary
+    out = Path(directory) / 'report'
+    out.mkdir(parents=True, exist_ok=True)
+    rows = [results[r.key] for r in plan if r.key in results]
+    summ = summary(rows, MEASURES)
+    _csv(out / 'summary.csv', summ)
+    claims = [('all', None)] + [(g, g) for g in ('rate', 'family')]
+    claim_rows, md = [], []
+    for title, group in claims:
+        for value, claim, verdict, comps in evaluate_claims(rows, group):
+            for c in comps:
+                claim_rows.append(dict(group=title, value='' if value is None else value,
+                                       claim=claim.text, verdict=verdict, worse=c.worse,
+                                       better=c.better, measure=c.measure, pairs=c.pairs,
+                                       mean=c.mean, low=c.low, high=c.high, dz=c.dz,
+                                       comparison=c.verdict))
+            md.append((title, value, claim, verdict, comps))
+    _csv(out / 'claims.csv', claim_rows)
+    plots = _plots(out, camp, rows)
+    done = len(rows)
+    failed = sum(1 for r in rows if not r.get('ok'))
+    fell = sum(1 for r in rows if r.get('ok') and r.get('fell'))
+    lines = [f'# Campaign {camp.name}', '', camp.description, '',
+             f'{done} of {len(plan)} runs finished ({failed} failed, {fell} fell): '
+             f'{len(camp.families)} terrains x {len(camp.seeds)} seeds x '
+             f'{len(camp.rates)} rates x {len(camp.cases)} cases, {camp.duration:g} s each. '
+             'A claim is tested on pairs of runs on the same terrain, seed and rate: it '
+             '*holds* when the bootstrap 95 % interval of the mean paired difference is above '
+             '0 for every comparison it makes, *does not hold* when one is below 0, and is '
+             '*undecided* otherwise. Effect: mean difference [95 % interval], d_z.', '',
+             '| over | claim | verdict | comparisons (worse - better) |',
+             '| --- | --- | --- | --- |']
+    for title, value, claim, verdict, comps in md:
+        over = 'all runs' if value is None else f'{title} {value:g}' if isinstance(
+            value, float) else f'{value}'
+        detail = '; '.join(f'{c.worse[-1]}-{c.better[-1]}: {_fmt(c.mean)} [{_fmt(c.low)}, '
+                           f'{_fmt(c.high)}], d_z {_fmt(c.dz, 1)}' for c in comps)
+        lines.append(f'| {over} | {claim.text} | **{verdict}** | {detail} |')
+    lines += ['', '## Per terrain, rate and case (mean [95 % interval])', '',
+              '| terrain | rate | case | runs | failed | fell | ' +
+              ' | '.join(LABELS[m] for m in MEASURES) + ' |',
+              '| --- | ---: | --- | ---: | ---: | ---: |' + ' ---: |' * len(MEASURES)]
+    for s in summ:
+        cells = [f'{_fmt(s[m])} [{_fmt(s[m + "_low"])}, {_fmt(s[m + "_high"])}]'
+                 for m in MEASURES]
+        lines.append(f'| {s["family"]} | {s["rate"]:g} | {s["case"]} | {s["runs"]} | '
+                     f'{s["failed"]} | {s["fell"]} | ' + ' | '.join(cells) + ' |')
+    lines += [''] + [f'![{p.stem}]({p.name})' for p in plots]
+    report = out / 'report.md'
+    report.write_text('\n'.join(lines) + '\n')
+    return report
+
+
+def _csv(path: Path, rows: Sequence[Mapping[str, Any]]) -> None:
+    columns: List[str] = []
+    for r in rows:
+        columns += [c for c in r if c not in columns]
+    with open(path, 'w', newline='') as f:
+        w = csv.DictWriter(f, fieldnames=columns)
+        w.writeheader()
+        w.writerows(rows)
+
+
+def _plots(out: Path, camp: Campaign, rows: Sequence[Mapping[str, Any]]) -> List[Path]:
+    """Per measure: one panel per terrain, the cases' means with 95 % intervals (a series per
+    rate); and the paired differences case 1 - case 4 per terrain (a dot per seed)."""
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    from .stats import bootstrap_ci
+    ok = [r for r in rows if r.get('ok')]
+    paths = []
+    n = len(camp.families)
+    for measure in ('roll_rms_deg', 'height_rms_mm', 'slippage_mm'):
+        fig, axes = plt.subplots(1, n, figsize=(3.2 * n, 3.2), squeeze=False)
+        for ax, family in zip(axes[0], camp.families):
+            for j, rate in enumerate(camp.rates):
+                means, errs = [], []
+                for case in camp.cases:
+                    m, lo, hi = bootstrap_ci([r.get(measure) for r in ok if r['family'] ==
+                                              family and r['rate'] == rate and
+                                              r['case'] == case])
+                    means.append(m)
+                    errs.append([m - lo if math.isfinite(lo) else 0.0,
+                                 hi - m if math.isfinite(hi) else 0.0])
+                x = np.arange(len(camp.cases)) + (j - (len(camp.rates) - 1) / 2) * 0.15
+                ax.errorbar(x, means, yerr=np.array(errs).T, fmt='o', capsize=3,
+                            label=f'{rate:g} Hz')
+            ax.set_xticks(range(len(camp.cases)), camp.cases, rotation=45, fontsize=8)
+            ax.set_title(family, fontsize=8)
+            ax.grid(True, alpha=0.3)
+        axes[0][0].set_ylabel(LABELS[measure])
+        axes[0][-1].legend(fontsize=7)
+        fig.suptitle(f'{LABELS[measure]}: mean and 95 % interval per terrain and case',
+                     fontsize=9)
+        fig.tight_layout()
+        paths.append(_save_png(fig, out / f'cases_{measure}'))
+    if {'case1', 'case4'} <= set(camp.cases):
+        fig, axes = plt.subplots(1, 3, figsize=(11, 3.4))
+        for ax, measure in zip(axes, ('roll_rms_deg', 'height_rms_mm', 'slippage_mm')):
+            for j, rate in enumerate(camp.rates):
+                for i, family in enumerate(camp.families):
+                    pair: Dict[int, Dict[str, float]] = {}
+                    for r in ok:
+                        if r['family'] == family and r['rate'] == rate and \
+                                r.get(measure) is not None:
+                            pair.setdefault(r['seed'], {})[r['case']] = r[measure]
+                    d = [p['case1'] - p['case4'] for p in pair.values()
+                         if 'case1' in p and 'case4' in p]
+                    x = i + (j - (len(camp.rates) - 1) / 2) * 0.2
+                    ax.plot([x] * len(d), d, '.', alpha=0.5, color=f'C{j}',
+                            label=f'{rate:g} Hz' if i == 0 else None)
+                    m, lo, hi = bootstrap_ci(d)
+                    if math.isfinite(lo):
+                        ax.errorbar([x + 0.07], [m], yerr=[[m - lo], [hi - m]], fmt='s',
+                                    color=f'C{j}', capsize=3)
+            ax.axhline(0, color='k', lw=0.8)
+            ax.set_xticks(range(n), camp.families, rotation=30, fontsize=7, ha='right')
+            ax.set_title(f'{LABELS[measure]}: case 1 - case 4', fontsize=9)
+            ax.grid(True, alpha=0.3)
+        axes[0].legend(fontsize=7)
+        fig.tight_layout()
+        paths.append(_save_png(fig, out / 'paired_case1_minus_case4'))
+    return paths
+
+
+def _save_png(fig, stem: Path) -> Path:
+    import matplotlib.pyplot as plt
+    path = stem.with_suffix('.png')
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

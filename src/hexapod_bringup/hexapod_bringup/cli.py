@@ -92,8 +92,14 @@ def run_many(runs: Sequence[Tuple[Any, Path]], jobs: int, composed: bool = False
             done(k, results[k])
         return [results[k] for k in range(len(runs))]
     import concurrent.futures as cf
+    import functools
     import multiprocessing as mp
-    with cf.ProcessPoolExecutor(max_workers=jobs, mp_context=mp.get_context('spawn')) as pool:
+    import signal
+    from hexapod_description.ros_interface import die_with_parent
+    # a worker whose parent dies gets SIGINT: its run stops its graph as for Ctrl-C
+    init = functools.partial(die_with_parent, os.getpid(), signal.SIGINT)
+    with cf.ProcessPoolExecutor(max_workers=jobs, mp_context=mp.get_context('spawn'),
+                                initializer=init) as pool:
         futures = {pool.submit(fn, run, bag, composed, False): k
                    for k, (run, bag) in enumerate(runs)}
         for future in cf.as_completed(futures):
@@ -105,7 +111,7 @@ def run_many(runs: Sequence[Tuple[Any, Path]], jobs: int, composed: bool = False
 
 def cmd_campaign(args) -> int:
     from .campaign import append_result, estimate_seconds, execute, load_campaign
-    from .campaign import pending, read_results, write_table
+    from .campaign import pending, read_results, write_report, write_table
     from .orchestrator import code_revision
     camp = load_campaign(Path(args.spec), _resolve_config)
     plan = camp.plan(code_revision())
@@ -124,7 +130,9 @@ def cmd_campaign(args) -> int:
     finished: List[str] = []
     failed: List[str] = []
 
-    def on_done(k: int, row: Dict[str, Any]) -> None:
+    def on_done(k: int, row: Optional[Dict[str, Any]]) -> None:
+        if row is None:              # interrupted: no result, a resume runs it again
+            return
         append_result(root, row)     # at once: a kill after this loses nothing of this run
         finished.append(row['name'])
         if not row['ok']:
@@ -137,9 +145,11 @@ def cmd_campaign(args) -> int:
     runs = [(r, root / 'runs' / r.name) for r in todo]
     run_many(runs, args.jobs, composed=not args.processes, progress=False, fn=execute,
              on_done=on_done)
-    table = write_table(root, plan, read_results(root))
+    results = read_results(root)
+    table = write_table(root, plan, results)
+    report = write_report(root, camp, plan, results)
     print(f'campaign {camp.name}: {len(todo)} runs in {time.monotonic() - t0:.0f} s, '
-          f'{len(failed)} failed; table {table}')
+          f'{len(failed)} failed; table {table}; report {report}')
     return 0
 
 

@@ -13,9 +13,10 @@ import argparse
 import sys
 from typing import List, Optional
 
-from hexapod_description.ros_interface import finish_node, make_executor
+from hexapod_description.ros_interface import die_with_parent, finish_node, make_executor
 import rclpy
 from rclpy.executors import ExternalShutdownException
+from rclpy.impl.implementation_singleton import rclpy_implementation
 from rclpy.parameter import Parameter
 import yaml
 
@@ -63,6 +64,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     if recorder:
         nodes_params['recorder'] = ('hexapod_bringup.recorder_node', recorder)
     rclpy.init()
+    die_with_parent()
     executor = make_executor()
     nodes = []
     code = 0
@@ -75,6 +77,9 @@ def main(argv: Optional[List[str]] = None) -> int:
         nodes[0].run(executor)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except rclpy_implementation.RCLError:
+        if rclpy.ok():      # else a publish raced the shutdown (ros_interface.run_node)
+            raise
     except (ValueError, FileExistsError) as e:
         print(f'composed: error: {e}', flush=True)
         code = 2

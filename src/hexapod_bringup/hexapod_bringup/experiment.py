@@ -23,6 +23,7 @@ import math
 from pathlib import Path
 from typing import Any, Dict, List, Mapping, Optional, Union
 
+from hexapod_description.robot import physics_substeps
 import yaml
 
 GAIT_KEYS = {'gait': str, 'swing_period': float, 'stance_period': float,
@@ -133,6 +134,10 @@ def parse_experiment(data: Any, source: Optional[str] = None) -> Experiment:
             if v <= 0:
                 raise ConfigError(f'{key}: must be > 0, got {v}')
             setattr(exp, key, v)
+    try:
+        physics_substeps(1.0 / exp.control_rate, exp.physics_dt)
+    except ValueError as e:
+        raise ConfigError(f'control_rate: {e}') from None
     if 'seed' in data:
         exp.seed = _typed('', 'seed', data['seed'], int)
     if exp.driver not in DRIVERS:

@@ -12,7 +12,6 @@ from pathlib import Path
 import resource
 import subprocess
 import sys
-import tempfile
 import time
 from typing import Dict
 
@@ -148,23 +147,21 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
     env = lock.env()
     env['ROS_LOG_DIR'] = str(logs / 'ros')
     sim = exp.driver == 'sim'
+    logs.mkdir(parents=True, exist_ok=True)
     if not sim and exp.dynamixel.get('emulate'):
-        logs.mkdir(parents=True, exist_ok=True)
         exp.dynamixel.setdefault('port', str(logs / 'dxl'))
         exp.dynamixel.setdefault('sensor_port', str(logs / 'board'))
-    cfg = tempfile.NamedTemporaryFile('w', suffix='.yaml', delete=False)
-    yaml.safe_dump(exp.to_dict(), cfg, sort_keys=False)
-    cfg.close()
+    # the configs the nodes read live with the run's logs (nothing left in /tmp)
+    cfg = logs / 'experiment.yaml'
+    cfg.write_text(yaml.safe_dump(exp.to_dict(), sort_keys=False))
     topics = exp.record_topics or list(RECORDED_TYPES)
     expected = expected_endpoints(1, sim)
     recorder, barrier = recorder_parameters(
-        exp, bag, {t: RECORDED_TYPES[t] for t in topics if t in RECORDED_TYPES}, cfg.name,
+        exp, bag, {t: RECORDED_TYPES[t] for t in topics if t in RECORDED_TYPES}, str(cfg),
         code_revision())
-    rec_file = None
+    rec_file = logs / 'recorder.yaml'
     if composed:     # the recorder is one of the composed process's nodes
-        rec_file = tempfile.NamedTemporaryFile('w', suffix='.yaml', delete=False)
-        yaml.safe_dump(recorder, rec_file)
-        rec_file.close()
+        rec_file.write_text(yaml.safe_dump(recorder))
     group = ProcessGroup(logs, env)
     session = RosSession('orchestrator', lock.domain)
     node, executor = session.node, session.executor
@@ -194,7 +191,7 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
                 time.sleep(0.05)
         if composed:
             group.start('composed', [sys.executable, '-m', 'hexapod_bringup.composed',
-                                     cfg.name, '--recorder', rec_file.name])
+                                     str(cfg), '--recorder', str(rec_file)])
         else:
             for name, argv in graph_commands(exp, extra_subscribers=1, monitors=monitors,
                                              recorder_barrier=barrier).items():
@@ -289,9 +286,6 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
         result.cpu_time['orchestrator'] = sum(resource.getrusage(resource.RUSAGE_SELF)[:2]) \
             - cpu0
         session.close()
-        os.unlink(cfg.name)
-        if rec_file is not None:
-            os.unlink(rec_file.name)
         lock.release()
     if not (bag / 'metadata.yaml').exists() and bag.exists():
         from .bag import recover

@@ -33,6 +33,8 @@ class ProcessGroup:
         full_env = dict(self.env)
         if env:
             full_env.update(env)
+        # the child dies with us (ros_interface.die_with_parent, called by every node's main)
+        full_env['HEXAPOD_PARENT_PID'] = str(os.getpid())
         proc = subprocess.Popen(list(argv), stdout=log, stderr=subprocess.STDOUT,
                                 stdin=subprocess.DEVNULL, env=full_env,
                                 start_new_session=True)

@@ -26,7 +26,8 @@ import time
 from typing import Dict, List
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from hexapod_description.ros_interface import declare, INTERFACE_QOS, make_executor
+from hexapod_description.ros_interface import declare, die_with_parent, INTERFACE_QOS
+from hexapod_description.ros_interface import make_executor
 from hexapod_description.ros_interface import ReadinessGate, READY_TOPIC, RECORDED_TICK_TOPIC
 import rclpy
 from rclpy.clock import Clock, ClockType
@@ -210,6 +211,7 @@ def main(args=None) -> int:
     stop = []
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: stop.append(True))
+    die_with_parent()       # SIGTERM when the orchestrator dies: the bag is closed
     node = None
     code = 0
     try:

@@ -107,17 +107,19 @@ def combine(verdicts: Sequence[str]) -> str:
 
 def evaluate_claims(rows: Sequence[Mapping], group: Optional[str] = None
                     ) -> List[Tuple[str, Claim, str, List[Comparison]]]:
-    """(group value, claim, verdict, comparisons) for every claim whose cases all ran, over
-    all rows, or per value of `group` (e.g. 'family' or 'rate')."""
+    """(group value, claim, verdict, comparisons) for every claim, over all rows or per value
+    of `group` (e.g. 'family' or 'rate'), on the comparisons whose two cases ran (a claim
+    none of whose comparisons can be made is left out)."""
     groups = sorted({r[group] for r in rows}, key=str) if group else [None]
     cases = {r['case'] for r in rows}
     out = []
     for g in groups:
         sel = [r for r in rows if group is None or r[group] == g]
         for claim in CLAIMS:
-            if not all(a in cases and b in cases for a, b in claim.pairs):
+            pairs = [(a, b) for a, b in claim.pairs if a in cases and b in cases]
+            if not pairs:
                 continue
-            comps = [paired(sel, claim.measure, a, b) for a, b in claim.pairs]
+            comps = [paired(sel, claim.measure, a, b) for a, b in pairs]
             out.append((g, claim, combine([c.verdict for c in comps]), comps))
     return out
 

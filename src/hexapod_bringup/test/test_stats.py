@@ -70,7 +70,10 @@ def test_claims_need_all_their_cases_and_combine_their_comparisons():
     assert verdicts['case 5 is worse than cases 2-4 in roll (RMS)'] == FAILS
     assert verdicts['more foot slippage without the reflexes (case 1)'] == HOLDS
     only_two = [r for r in rows if r['case'] in ('case1', 'case4')]
-    assert evaluate_claims(only_two) == []
+    partial = {claim.text: comps for _, claim, _, comps in evaluate_claims(only_two)}
+    assert 'case 5 is worse than cases 2-4 in roll (RMS)' not in partial
+    assert [(c.worse, c.better) for c in partial['more foot slippage without the reflexes '
+                                                 '(case 1)']] == [('case1', 'case4')]
 
 
 def test_summary_counts_failures_and_falls():

@@ -20,6 +20,17 @@ JOINT_SUFFIXES: Tuple[str, ...] = ('tc', 'ctr', 'fti')
 JOINT_NAMES: Tuple[str, ...] = tuple(f'{leg}_{j}' for leg in LEGS for j in JOINT_SUFFIXES)
 
 
+def physics_substeps(control_period: float, physics_dt: float) -> int:
+    """Physics steps per control tick: the period must be a whole multiple (> 0) of the
+    physics step (ValueError otherwise)."""
+    n = control_period / physics_dt if physics_dt > 0 else float('nan')
+    if not (control_period > 0 and physics_dt > 0) or abs(n - round(n)) > 1e-6 * max(1.0, n) \
+            or round(n) < 1:
+        raise ValueError(f'control period {control_period:g} s is not a positive multiple '
+                         f'of the physics step {physics_dt:g} s')
+    return int(round(n))
+
+
 def leg_joint_names(leg: str) -> Tuple[str, str, str]:
     """The TC, CTr and FTi joint names of one leg."""
     check_leg(leg)

@@ -159,6 +159,30 @@ def finish_node(node: Any) -> None:
             getattr(node, final)()
 
 
+PARENT_ENV = 'HEXAPOD_PARENT_PID'
+
+
+def die_with_parent(parent: Optional[int] = None, sig: int = 15) -> None:
+    """Ask Linux to send this process `sig` (SIGTERM: a node shuts down cleanly, a recorder
+    closes its bag) when its parent dies (prctl PR_SET_PDEATHSIG), so that nothing a killed
+    orchestrator started runs on. `parent`: the pid expected as parent (default: the
+    HEXAPOD_PARENT_PID that ProcessGroup sets; neither: nothing to do). If that parent is
+    already gone, the signal is sent at once. Elsewhere than Linux: nothing."""
+    import ctypes
+    import os
+    import signal
+    import sys
+    if parent is None:
+        parent = int(os.environ.get(PARENT_ENV, '0') or 0)
+    if not parent or not sys.platform.startswith('linux'):
+        return
+    libc = ctypes.CDLL(None, use_errno=True)
+    if libc.prctl(1, int(sig), 0, 0, 0) != 0:       # 1: PR_SET_PDEATHSIG
+        return
+    if os.getppid() != parent:                       # it died before the prctl
+        signal.raise_signal(int(sig))
+
+
 EXECUTORS = ('events', 'single')
 
 
@@ -218,6 +242,7 @@ def run_node(factory: Callable[[], Any], label: str, args: Optional[list] = None
     from rclpy.executors import ExternalShutdownException
     from rclpy.impl.implementation_singleton import rclpy_implementation
     rclpy.init(args=args)
+    die_with_parent()
     node = None
     code = 0
     try:

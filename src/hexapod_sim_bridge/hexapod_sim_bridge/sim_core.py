@@ -11,7 +11,8 @@ from pathlib import Path
 from typing import Dict, Optional, Union
 
 from hexapod_description.mjcf import build_mjcf
-from hexapod_description.robot import JOINT_NAMES, LEGS, load_robot, RobotParams
+from hexapod_description.robot import JOINT_NAMES, LEGS, load_robot, physics_substeps
+from hexapod_description.robot import RobotParams
 import mujoco
 import numpy as np
 
@@ -73,14 +74,9 @@ class SimCore:
                  interpolation: str = 'hold') -> None:
         if interpolation not in INTERPOLATIONS:
             raise ValueError(f'interpolation must be one of {INTERPOLATIONS}')
-        dt = model.opt.timestep
-        n = control_period / dt
-        if not control_period > 0 or abs(n - round(n)) > 1e-6 * max(1.0, n) or round(n) < 1:
-            raise ValueError(f'control period {control_period} s is not a positive multiple '
-                             f'of the physics step {dt} s')
         self.model = model
         self.data = mujoco.MjData(model)
-        self.substeps = int(round(n))
+        self.substeps = physics_substeps(control_period, model.opt.timestep)
         self.control_period = control_period
         self.interpolation = interpolation
         m = model

@@ -1,0 +1,104 @@
+"""A campaign end to end: 2 terrains x 2 seeds x 2 cases x 3 s, killed (SIGKILL) part way and
+resumed: the resumed campaign runs only what had no result, leaves nothing running, keeps
+every bag, and gives the table an uninterrupted campaign gives."""
+import csv
+import os
+from pathlib import Path
+import signal
+import subprocess
+import sys
+import time
+
+from hexapod_bringup.campaign import parse_campaign, read_results
+from hexapod_bringup.cli import _resolve_config
+from hexapod_bringup.experiment import ConfigError
+import pytest
+import yaml
+
+CLI = [sys.executable, '-m', 'hexapod_bringup.cli', '-q', 'campaign']
+SPEC = dict(name='tiny', duration=3.0, seeds=2, cases=['case1', 'case4'],
+            families=['rough:difficulty=0.5', 'stairs:direction=0,difficulty=1'])
+MEASURED = ('name', 'ok', 'roll_rms_deg', 'height_rms_mm', 'slippage_mm', 'progress', 'fell')
+
+
+def _table(root: Path):
+    with open(root / 'runs.csv') as f:
+        return [{k: row[k] for k in MEASURED} for row in csv.DictReader(f)]
+
+
+def _graph_processes(root: Path):
+    out = subprocess.run(['pgrep', '-f', str(root)], capture_output=True, text=True).stdout
+    return [int(p) for p in out.split() if int(p) != os.getpid()]
+
+
+@pytest.mark.ros
+def test_a_killed_campaign_resumes_to_the_same_table(tmp_path):
+    spec = tmp_path / 'tiny.yaml'
+    spec.write_text(yaml.safe_dump(SPEC))
+    env = {k: v for k, v in os.environ.items() if k != 'ROS_DOMAIN_ID'}
+    whole = tmp_path / 'whole'
+    out = subprocess.run([*CLI, str(spec), '--out', str(whole)], env=env,
+                         capture_output=True, text=True, timeout=600)
+    assert out.returncode == 0, out.stdout + out.stderr
+    assert len(read_results(whole)) == 8 and (whole / 'report' / 'report.md').exists()
+
+    cut = tmp_path / 'cut'
+    proc = subprocess.Popen([*CLI, str(spec), '--out', str(cut)], env=env,
+                            start_new_session=True, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.monotonic() + 300
+        while time.monotonic() < deadline and len(read_results(cut)) < 3:
+            time.sleep(0.2)
+        os.killpg(proc.pid, signal.SIGKILL)     # the CLI and its workers, not the graphs
+        proc.wait(timeout=30)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    done = len(read_results(cut))
+    assert 3 <= done < 8
+    deadline = time.monotonic() + 30            # the graphs die with their parents
+    while _graph_processes(cut) and time.monotonic() < deadline:
+        time.sleep(0.5)
+    assert not _graph_processes(cut)
+    out = subprocess.run([*CLI, str(spec), '--out', str(cut)], env=env,
+                         capture_output=True, text=True, timeout=600)
+    assert out.returncode == 0, out.stdout + out.stderr
+    assert f'{done} done, {8 - done} to run' in out.stdout
+    assert _table(cut) == _table(whole)
+    # a run killed half way keeps its bag, renamed
+    interrupted = list((cut / 'runs').glob('*.interrupted-*'))
+    assert all(p.is_dir() for p in interrupted)
+
+
+@pytest.mark.parametrize('change,words', [
+    (dict(famlies=['flat']), 'famlies: unknown key'),
+    (dict(families=['moon']), "unknown scene 'moon'"),
+    (dict(families=['rough:hight=1']), "unknown parameter 'hight'"),
+    (dict(cases=['case9']), 'case9'),
+    (dict(rates=[0]), 'rates'),
+    (dict(seeds=0), 'seeds'),
+    (dict(duration=float('nan')), 'duration'),
+    (dict(rates=[33.0]), 'physics step'),
+])
+def test_a_bad_spec_is_refused_by_name_before_anything_runs(change, words):
+    with pytest.raises((ConfigError, ValueError), match=words):
+        parse_campaign({**SPEC, **change}, _resolve_config)
+
+
+def test_the_plan_is_the_product_and_keys_change_with_config_and_revision():
+    camp = parse_campaign(SPEC, _resolve_config)
+    plan = camp.plan('rev1')
+    assert len(plan) == 2 * 2 * 2 and len({r.key for r in plan}) == 8
+    assert plan[0].experiment.scene_spec() == 'rough:difficulty=0.5,seed=0'
+    assert {r.key for r in camp.plan('rev1')} == {r.key for r in plan}
+    assert not {r.key for r in camp.plan('rev2')} & {r.key for r in plan}
+
+
+def test_over_an_hour_needs_yes(tmp_path):
+    spec = tmp_path / 'big.yaml'
+    spec.write_text(yaml.safe_dump({**SPEC, 'seeds': 200, 'duration': 60.0}))
+    out = subprocess.run([*CLI, str(spec), '--out', str(tmp_path / 'big')],
+                         capture_output=True, text=True, timeout=120)
+    assert out.returncode == 2 and '--yes' in out.stderr
+    assert not (tmp_path / 'big').exists()
