@@ -241,12 +241,12 @@ def pending(plan: Iterable[PlannedRun], results: Mapping[str, dict]) -> List[Pla
     return [r for r in plan if r.key not in results]
 
 
-def estimate_seconds(runs: Sequence[PlannedRun], jobs: int, real_time_factor: float = 4.0,
-                     startup: float = 1.5) -> float:
-    """Wall seconds the runs should take, `jobs` at a time (a composed graph's real-time
-    factor at 20 Hz; a faster rate costs proportionally more ticks)."""
-    total = sum(r.experiment.duration * max(r.rate / 20.0, 1.0) / real_time_factor + startup
-                for r in runs)
+def estimate_seconds(runs: Sequence[PlannedRun], jobs: int, tick: float = 0.0045,
+                     physics: float = 0.03, startup: float = 1.5) -> float:
+    """Wall seconds the runs should take, `jobs` at a time, from benchmarks/bench_profile.py
+    (composed graph, 2 cores): about `tick` s of messaging per control tick whatever the
+    rate, `physics` s of MuJoCo per sim second, `startup` s per run."""
+    total = sum(r.experiment.duration * (r.rate * tick + physics) + startup for r in runs)
     return total / max(jobs, 1)
 
 

@@ -41,11 +41,12 @@ def experiments_dir() -> Path:
         return Path(__file__).resolve().parents[1] / 'config' / 'experiments'
 
 
-def _resolve_config(name: str) -> Path:
+def _resolve_config(name: str, kind: str = 'experiments') -> Path:
+    """A YAML file, or the name of a shipped one (config/<kind>/<name>.yaml)."""
     p = Path(name)
     if p.is_file():
         return p
-    shipped = experiments_dir() / f'{name}.yaml'
+    shipped = experiments_dir().parent / kind / f'{name}.yaml'
     if shipped.is_file():
         return shipped
     raise ConfigError(f'config file not found: {name} (nor {shipped})')
@@ -113,7 +114,7 @@ def cmd_campaign(args) -> int:
     from .campaign import append_result, estimate_seconds, execute, load_campaign
     from .campaign import pending, read_results, write_report, write_table
     from .orchestrator import code_revision
-    camp = load_campaign(Path(args.spec), _resolve_config)
+    camp = load_campaign(_resolve_config(args.spec, 'campaigns'), _resolve_config)
     plan = camp.plan(code_revision())
     root = Path(args.out) if args.out else _bags_root(args) / f'campaign_{camp.name}'
     todo = pending(plan, read_results(root))
@@ -278,7 +279,7 @@ def main(argv: Optional[List[str]] = None) -> int:
                        description='Run a campaign spec (hexapod_bringup/campaign.py): every '
                        'run recorded, results keyed by config and code revision so that a '
                        'killed campaign goes on where it stopped.')
-    p.add_argument('spec', help='campaign YAML')
+    p.add_argument('spec', help='campaign YAML, or a shipped one: table1, beyond_paper')
     p.add_argument('--out', help='campaign directory (default: <bags>/campaign_<name>)')
     p.add_argument('--jobs', type=_positive_int, default=os.cpu_count() or 1,
                    help='runs at a time, each on its own ROS domain (default: %(default)s)')

@@ -14,6 +14,9 @@ seed):
   a plateau) or across (2: the lane's left half tilts up sideways).
 - ``stairs``: steps ahead of a flat run-in, ``direction`` up (0) or down (1: from a landing).
 
+The two fixed families take a seed too: it moves their start on by up to ``jitter`` m, so
+that seeds differ in where and when each foot meets an edge.
+
 Every family but the paper's takes ``difficulty`` in [0, 1], mapped to its dimensions as
 legged-robot terrain curricula do (obstacle height, slope angle, step rise grow with it; see
 DIFFICULTY); a parameter given explicitly wins over the mapping. Nothing ever stands inside
@@ -185,15 +188,30 @@ def _slab(name: str, x0: float, x1: float, z0: float, z1: float, width: float,
     return Box(name, (cx, 0.0, cz), (length / 2, width / 2, t), -a)
 
 
+def _start(clear: Footprint, family: str, start: Optional[float], seed: Optional[int],
+           jitter: float) -> float:
+    """Where a fixed family's terrain begins: after the run-in, moved on by U(0, jitter) m
+    drawn from `seed` (so that seeds differ in where the feet meet the edges), or `start`."""
+    if start is None:
+        x0 = clear.x1 + RUN_IN
+        if seed is not None:
+            x0 += random.Random(int(seed)).uniform(0.0, jitter)
+        return x0
+    _check(start >= clear.x1, family, f'start must be beyond the start footprint '
+           f'({clear.x1:.3f})')
+    return start
+
+
 def _slope(foot_xy: FootXY, angle_deg: float = 10.0, direction: int = 0, length: float = 1.0,
-           width: float = 1.0, start: Optional[float] = None) -> Scene:
+           width: float = 1.0, start: Optional[float] = None, seed: Optional[int] = None,
+           jitter: float = 0.1) -> Scene:
     _check(0 < angle_deg < 45, 'slope', 'angle_deg must be in (0, 45)')
     _check(int(direction) in (0, 1, 2), 'slope', 'direction must be 0 (up), 1 (down) or 2 '
            '(across)')
     _check(length > 0 and width > 0, 'slope', 'length and width must be > 0')
+    _check(0 <= jitter <= 1, 'slope', 'jitter in [0, 1]')
     clear = Footprint.of(foot_xy)
-    x0 = clear.x1 + RUN_IN if start is None else start
-    _check(x0 >= clear.x1, 'slope', f'start must be beyond the start footprint ({clear.x1:.3f})')
+    x0 = _start(clear, 'slope', start, seed, jitter)
     a = math.radians(angle_deg)
     rise = length * math.sin(a)
     run = length * math.cos(a)
@@ -218,15 +236,15 @@ def _slope(foot_xy: FootXY, angle_deg: float = 10.0, direction: int = 0, length:
 
 
 def _stairs(foot_xy: FootXY, rise: float = 0.03, tread: float = 0.15, steps: int = 4,
-            direction: int = 0, width: float = 1.0, start: Optional[float] = None) -> Scene:
+            direction: int = 0, width: float = 1.0, start: Optional[float] = None,
+            seed: Optional[int] = None, jitter: float = 0.1) -> Scene:
     _check(0 < rise <= 0.1, 'stairs', 'rise must be in (0, 0.1]')
     _check(tread >= 0.05 and width > 0, 'stairs', 'tread >= 0.05 and width > 0')
     _check(1 <= steps <= 50, 'stairs', 'steps in [1, 50]')
     _check(int(direction) in (0, 1), 'stairs', 'direction must be 0 (up) or 1 (down)')
+    _check(0 <= jitter <= 1, 'stairs', 'jitter in [0, 1]')
     clear = Footprint.of(foot_xy)
-    x0 = clear.x1 + RUN_IN if start is None else start
-    _check(x0 >= clear.x1, 'stairs', f'start must be beyond the start footprint '
-           f'({clear.x1:.3f})')
+    x0 = _start(clear, 'stairs', start, seed, jitter)
     n = int(round(steps))
     up = int(direction) == 0
     boxes = []

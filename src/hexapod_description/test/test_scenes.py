@@ -13,9 +13,9 @@ FEET = {leg: tuple(ROBOT.standing_foot(leg)[:2]) for leg in LEGS}
 SEEDS = range(50)
 # every family, with difficulty spread over [0, 1] along the seeds
 FAMILIES = ['blocks:seed={s},difficulty={d}', 'rough:seed={s},difficulty={d}',
-            'slope:direction=0,difficulty={d}', 'slope:direction=1,difficulty={d}',
+            'slope:direction=0,seed={s},difficulty={d}', 'slope:direction=1,difficulty={d}',
             'slope:direction=2,difficulty={d}', 'stairs:direction=0,difficulty={d}',
-            'stairs:direction=1,difficulty={d}']
+            'stairs:direction=1,seed={s},difficulty={d}']
 
 
 def _keyframe(spec):
@@ -59,7 +59,7 @@ def test_the_robot_stands_on_a_raised_start():
         assert not [c for c in contacts if c[2] < -1e-3], contacts
 
 
-@pytest.mark.parametrize('family', ['blocks', 'rough'])
+@pytest.mark.parametrize('family', ['blocks', 'rough', 'slope', 'stairs'])
 def test_same_seed_same_terrain_other_seed_other_terrain(family):
     a = make_scene(f'{family}:seed=7,difficulty=0.5', FEET)
     assert make_scene(f'{family}:seed=7,difficulty=0.5', FEET) == a
