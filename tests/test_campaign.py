@@ -9,7 +9,7 @@ import subprocess
 import sys
 import time
 
-from hexapod_bringup.campaign import parse_campaign, read_results
+from hexapod_bringup.campaign import estimate_seconds, parse_campaign, read_results
 from hexapod_bringup.cli import _resolve_config
 from hexapod_bringup.experiment import ConfigError
 import pytest
@@ -97,7 +97,11 @@ def test_the_plan_is_the_product_and_keys_change_with_config_and_revision():
 
 def test_over_an_hour_needs_yes(tmp_path):
     spec = tmp_path / 'big.yaml'
-    spec.write_text(yaml.safe_dump({**SPEC, 'seeds': 200, 'duration': 60.0}))
+    big = {**SPEC, 'seeds': 1000, 'duration': 60.0}
+    # checked first: a smaller estimate would start the runs below
+    plan = parse_campaign(big, _resolve_config).plan('x')
+    assert estimate_seconds(plan, os.cpu_count() or 1) > 3600
+    spec.write_text(yaml.safe_dump(big))
     out = subprocess.run([*CLI, str(spec), '--out', str(tmp_path / 'big')],
                          capture_output=True, text=True, timeout=120)
     assert out.returncode == 2 and '--yes' in out.stderr

@@ -99,15 +99,30 @@ def run_many(runs: Sequence[Tuple[Any, Path]], jobs: int, composed: bool = False
     from hexapod_description.ros_interface import die_with_parent
     # a worker whose parent dies gets SIGINT: its run stops its graph as for Ctrl-C
     init = functools.partial(die_with_parent, os.getpid(), signal.SIGINT)
-    with cf.ProcessPoolExecutor(max_workers=jobs, mp_context=mp.get_context('spawn'),
-                                initializer=init) as pool:
-        futures = {pool.submit(fn, run, bag, composed, False): k
+    pool = cf.ProcessPoolExecutor(max_workers=jobs, mp_context=mp.get_context('spawn'),
+                                  initializer=init)
+    try:
+        futures = {pool.submit(_in_worker, os.getpid(), fn, run, bag, composed): k
                    for k, (run, bag) in enumerate(runs)}
         for future in cf.as_completed(futures):
             k = futures[future]
             results[k] = future.result()
             done(k, results[k])
+    finally:
+        # Ctrl-C (or any error): the queued runs are not started; the running ones were
+        # interrupted by the same SIGINT (one process group) and stop their graphs
+        pool.shutdown(wait=True, cancel_futures=True)
     return [results[k] for k in range(len(runs))]
+
+
+def _in_worker(parent: int, fn: Callable[..., Any], run: Any, bag: Path,
+               composed: bool) -> Any:
+    """fn in a pool worker; a worker whose parent died (its run was interrupted by
+    die_with_parent's SIGINT) exits instead of taking the next run."""
+    result = fn(run, bag, composed, False)
+    if os.getppid() != parent:
+        os._exit(1)
+    return result
 
 
 def cmd_campaign(args) -> int:
@@ -325,6 +340,9 @@ def main(argv: Optional[List[str]] = None) -> int:
             yaml.YAMLError, DomainInUse) as e:
         print(f'hexapod: error: {e}', file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        print('hexapod: interrupted', file=sys.stderr)
+        return 130
 
 
 if __name__ == '__main__':
