@@ -165,6 +165,7 @@ class RunMetrics:
     max_tilt_deg: float = 0.0
     progress: float = 0.0             # m along the commanded direction (signed)
     path_length: float = 0.0          # m, horizontal path of the torso
+    touchdown_force_n: float = float('nan')   # median sampled load at early touchdowns (N)
 
     def as_dict(self) -> Dict[str, float]:
         return dict(self.__dict__)
@@ -174,13 +175,17 @@ def run_metrics(t: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray,
                 foot_world: Optional[np.ndarray] = None,
                 foot_contact: Optional[np.ndarray] = None,
                 touchdowns: int = 0, settle: float = 0.0,
-                criteria: FallCriteria = FallCriteria()) -> RunMetrics:
+                criteria: FallCriteria = FallCriteria(),
+                touchdown_forces: Sequence[float] = ()) -> RunMetrics:
     """The report's row for one run. Measures from `settle` s on (the stand-up transient).
 
     Angles are unwrapped (quat_to_rpy, then np.unwrap); `distance` is the net horizontal
     displacement, `progress` the displacement along the commanded direction, `path_length`
     the torso's horizontal path. The stability margin is over the support polygon of the feet
-    MuJoCo reports in contact (ground truth), at ticks with at least three of them."""
+    MuJoCo reports in contact (ground truth), at ticks with at least three of them.
+    touchdown_forces: the load each leg measured on the tick it detected an early touchdown
+    (the threshold is crossed somewhere within the tick before: what the sampled detection
+    sees of the paper's 1.0 N)."""
     t = np.asarray(t, float)
     sel = t >= settle
     pos = np.asarray(base_pos, float)[sel]
@@ -210,6 +215,8 @@ def run_metrics(t: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray,
         fell=not math.isnan(fell_at), fell_at=fell_at, fell_how=fell_how,
         max_tilt_deg=float(np.degrees(tilt(quat)).max()) if len(quat) else 0.0,
         progress=progress, path_length=path,
+        touchdown_force_n=float(np.median(touchdown_forces)) if len(touchdown_forces) else
+        float('nan'),
     )
 
 

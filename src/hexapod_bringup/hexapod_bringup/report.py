@@ -55,8 +55,9 @@ def load_run(bag: Path, settle: float = 0.5, ts=None) -> RunData:
     ft = np.array([_ns(m.header.stamp) * 1e-9 for _, m in feet])
     fw = np.array([[[p.x, p.y, p.z] for p in m.positions] for _, m in feet]).reshape(-1, 6, 3)
     fc = np.array([list(m.contact) for _, m in feet], bool).reshape(-1, 6)
-    touchdowns = sum(int(m.touchdown_event) for leg in LEGS
-                     for _, m in data.get(f'/legs/{leg}/state', []))
+    forces = [m.normal_force for leg in LEGS for _, m in data.get(f'/legs/{leg}/state', [])
+              if m.touchdown_event]
+    touchdowns = len(forces)
     run = RunData(config.get('name', bag.name), bag, config, t, pos, quat, ft, fw, fc,
                   touchdowns)
     # align the feet with the poses (both published every tick)
@@ -65,9 +66,10 @@ def load_run(bag: Path, settle: float = 0.5, ts=None) -> RunData:
         ip = np.isin(np.round(t, 6), common)
         jf = np.isin(np.round(ft, 6), common)
         run.metrics = run_metrics(t[ip], pos[ip], quat[ip], fw[jf], fc[jf], touchdowns,
-                                  settle)
+                                  settle, touchdown_forces=forces)
     else:
-        run.metrics = run_metrics(t, pos, quat, touchdowns=touchdowns, settle=settle)
+        run.metrics = run_metrics(t, pos, quat, touchdowns=touchdowns, settle=settle,
+                                  touchdown_forces=forces)
     return run
 
 

@@ -121,3 +121,11 @@ def test_a_torso_on_the_ground_is_a_fall_whatever_the_terrain_height():
     pos[t > 3, 2] = 0.22                                 # the torso sinks onto the feet
     m = run_metrics(t, pos, quat, feet, fc)
     assert m.fell and m.fell_how == 'height' and m.fell_at == pytest.approx(3.05)
+
+
+def test_the_load_at_detection_is_the_median_over_the_touchdowns():
+    t = np.arange(0, 2, 0.05)
+    pos, quat = _run(t, np.zeros_like(t))
+    assert math.isnan(run_metrics(t, pos, quat).touchdown_force_n)
+    m = run_metrics(t, pos, quat, touchdowns=3, touchdown_forces=[1.8, 5.0, 6.4])
+    assert m.touchdown_force_n == pytest.approx(5.0) and m.early_touchdowns == 3
