@@ -9,7 +9,7 @@ from hexapod_bringup.metrics import quat_to_rpy, tripod_alternation
 from hexapod_bringup.recorder_node import RECORD_QOS
 from hexapod_description.robot import LEGS, TRIPODS
 from hexapod_gait_planner.gait import GaitParams, GaitPlanner
-from hexapod_msgs.msg import FeetGroundTruth, LegState, LegTarget
+from hexapod_msgs.msg import FeetGroundTruth, FootLoads, LegState, LegTarget
 import numpy as np
 import pytest
 from sensor_msgs.msg import Imu, JointState
@@ -32,6 +32,8 @@ def run_graph(procs, probe, **config):
             node.create_subscription(PoseStamped, '/body/pose', rec['pose'].append,
                                      RECORD_QOS),
             node.create_subscription(FeetGroundTruth, '/sim/feet', rec['feet'].append,
+                                     RECORD_QOS),
+            node.create_subscription(FootLoads, '/sim/foot_loads', lambda m: None,
                                      RECORD_QOS),
             node.create_subscription(Imu, '/imu', lambda m: None, RECORD_QOS)]
     for leg in LEGS:

@@ -10,6 +10,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/LegTarget.msg"
   "msg/LegState.msg"
   "msg/FeetGroundTruth.msg"
+  "msg/FootLoads.msg"
   DEPENDENCIES std_msgs geometry_msgs
 )
 

@@ -277,12 +277,14 @@ def execute(run: PlannedRun, bag: Path, composed: bool = True,
 
 # the measures the campaign summarises (RunMetrics fields)
 MEASURES = ('roll_rms_deg', 'pitch_rms_deg', 'height_rms_mm', 'slippage_mm', 'progress',
-            'min_stability_margin_mm', 'early_touchdowns', 'touchdown_force_n')
+            'min_stability_margin_mm', 'early_touchdowns', 'touchdown_force_n',
+            'detection_latency_ms')
 LABELS = {'roll_rms_deg': 'roll RMS (deg)', 'pitch_rms_deg': 'pitch RMS (deg)',
           'height_rms_mm': 'height RMS (mm)', 'slippage_mm': 'slippage (mm)',
           'progress': 'progress (m)', 'min_stability_margin_mm': 'min margin (mm)',
           'early_touchdowns': 'early touchdowns',
-          'touchdown_force_n': 'load at detection (N)'}
+          'touchdown_force_n': 'load at detection (N)',
+          'detection_latency_ms': 'crossing to detection (ms)'}
 
 
 def _fmt(v: Any, digits: int = 2) -> str:

@@ -12,6 +12,7 @@ import time
 from typing import Any, Collection, Dict, List, Mapping, Sequence, Tuple
 
 from hexapod_description.robot import LEGS
+from hexapod_leg_controller.contact import ContactParams
 
 from .experiment import Experiment
 
@@ -84,7 +85,8 @@ def graph_parameters(exp: Experiment, start_paused: bool = True, extra_subscribe
                   wait_for_wrench_subscribers=1 + extra_subscribers,
                   wait_for_sensor_subscribers=extra_subscribers,
                   wait_for_command_publishers=len(LEGS),
-                  wait_for_recorder=recorder_barrier)
+                  wait_for_recorder=recorder_barrier,
+                  load_threshold=exp.legs.get('force_threshold', ContactParams().threshold))
     bridge.update(exp.bridge)
     if sim_time:
         nodes['sim_bridge'] = (NODE_MODULES['sim_bridge'], bridge)
@@ -165,6 +167,7 @@ def expected_endpoints(extra_subscribers: int = 0, sim: bool = True
     if sim:
         e['/clock'] = (1, 0)
         e['/sim/feet'] = (1, extra_subscribers)
+        e['/sim/foot_loads'] = (1, extra_subscribers)
     e['/imu'] = (1, extra_subscribers)
     e['/body/pose'] = (1, extra_subscribers)
     for leg in LEGS:

@@ -166,6 +166,8 @@ class RunMetrics:
     progress: float = 0.0             # m along the commanded direction (signed)
     path_length: float = 0.0          # m, horizontal path of the torso
     touchdown_force_n: float = float('nan')   # median sampled load at early touchdowns (N)
+    detection_latency_ms: float = float('nan')  # median: first crossing -> detecting tick
+    touchdown_peak_n: float = float('nan')    # median peak load in the detecting period (N)
 
     def as_dict(self) -> Dict[str, float]:
         return dict(self.__dict__)
@@ -176,7 +178,8 @@ def run_metrics(t: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray,
                 foot_contact: Optional[np.ndarray] = None,
                 touchdowns: int = 0, settle: float = 0.0,
                 criteria: FallCriteria = FallCriteria(),
-                touchdown_forces: Sequence[float] = ()) -> RunMetrics:
+                touchdown_forces: Sequence[float] = (),
+                detections: Sequence[Tuple[float, float]] = ()) -> RunMetrics:
     """The report's row for one run. Measures from `settle` s on (the stand-up transient).
 
     Angles are unwrapped (quat_to_rpy, then np.unwrap); `distance` is the net horizontal
@@ -185,7 +188,9 @@ def run_metrics(t: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray,
     MuJoCo reports in contact (ground truth), at ticks with at least three of them.
     touchdown_forces: the load each leg measured on the tick it detected an early touchdown
     (the threshold is crossed somewhere within the tick before: what the sampled detection
-    sees of the paper's 1.0 N)."""
+    sees of the paper's 1.0 N); detections: (latency s from the load's first crossing of the
+    threshold to the detecting tick, peak load N over that period), from the simulator's
+    physics steps (/sim/foot_loads)."""
     t = np.asarray(t, float)
     sel = t >= settle
     pos = np.asarray(base_pos, float)[sel]
@@ -215,9 +220,14 @@ def run_metrics(t: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray,
         fell=not math.isnan(fell_at), fell_at=fell_at, fell_how=fell_how,
         max_tilt_deg=float(np.degrees(tilt(quat)).max()) if len(quat) else 0.0,
         progress=progress, path_length=path,
-        touchdown_force_n=float(np.median(touchdown_forces)) if len(touchdown_forces) else
-        float('nan'),
+        touchdown_force_n=_median(touchdown_forces),
+        detection_latency_ms=_median([d[0] * 1e3 for d in detections]),
+        touchdown_peak_n=_median([d[1] for d in detections]),
     )
+
+
+def _median(x: Sequence[float]) -> float:
+    return float(np.median(x)) if len(x) else float('nan')
 
 
 def tripod_alternation(contact: Mapping[str, Sequence[bool]],

@@ -30,6 +30,7 @@ RECORDED_TYPES = {
     '/clock': 'rosgraph_msgs/msg/Clock', '/joint_states': 'sensor_msgs/msg/JointState',
     '/joint_commands': 'sensor_msgs/msg/JointState', '/body/pose': 'geometry_msgs/msg/PoseStamped',
     '/imu': 'sensor_msgs/msg/Imu', '/sim/feet': 'hexapod_msgs/msg/FeetGroundTruth',
+    '/sim/foot_loads': 'hexapod_msgs/msg/FootLoads',
     '/diagnostics': 'diagnostic_msgs/msg/DiagnosticArray',
     **{f'/feet/{leg}/wrench': 'geometry_msgs/msg/WrenchStamped' for leg in LEGS},
     **{f'/legs/{leg}/target': 'hexapod_msgs/msg/LegTarget' for leg in LEGS},

@@ -41,7 +41,8 @@ def load_run(bag: Path, settle: float = 0.5, ts=None) -> RunData:
     ts = ts or typestore()
     info = bag_info(bag)
     config = yaml.safe_load((info['custom_data'] or {}).get('config') or '{}') or {}
-    topics = ['/body/pose', '/sim/feet'] + [f'/legs/{leg}/state' for leg in LEGS]
+    topics = ['/body/pose', '/sim/feet', '/sim/foot_loads'] + [
+        f'/legs/{leg}/state' for leg in LEGS]
     data = decode_topics(bag, [t for t in topics if t in info['topics']], ts)
     poses = data.get('/body/pose', [])
     if not poses:
@@ -55,9 +56,15 @@ def load_run(bag: Path, settle: float = 0.5, ts=None) -> RunData:
     ft = np.array([_ns(m.header.stamp) * 1e-9 for _, m in feet])
     fw = np.array([[[p.x, p.y, p.z] for p in m.positions] for _, m in feet]).reshape(-1, 6, 3)
     fc = np.array([list(m.contact) for _, m in feet], bool).reshape(-1, 6)
-    forces = [m.normal_force for leg in LEGS for _, m in data.get(f'/legs/{leg}/state', [])
-              if m.touchdown_event]
+    events = [(_ns(m.header.stamp), k, m.normal_force) for k, leg in enumerate(LEGS)
+              for _, m in data.get(f'/legs/{leg}/state', []) if m.touchdown_event]
+    forces = [f for _, _, f in events]
     touchdowns = len(forces)
+    # what the physics steps saw of each detected touchdown (sim only)
+    loads = {_ns(m.header.stamp): m for _, m in data.get('/sim/foot_loads', [])}
+    detections = [(ns * 1e-9 - loads[ns].crossing_time[k], loads[ns].peak_load[k])
+                  for ns, k, _ in events
+                  if ns in loads and math.isfinite(loads[ns].crossing_time[k])]
     run = RunData(config.get('name', bag.name), bag, config, t, pos, quat, ft, fw, fc,
                   touchdowns)
     # align the feet with the poses (both published every tick)
@@ -66,10 +73,10 @@ def load_run(bag: Path, settle: float = 0.5, ts=None) -> RunData:
         ip = np.isin(np.round(t, 6), common)
         jf = np.isin(np.round(ft, 6), common)
         run.metrics = run_metrics(t[ip], pos[ip], quat[ip], fw[jf], fc[jf], touchdowns,
-                                  settle, touchdown_forces=forces)
+                                  settle, touchdown_forces=forces, detections=detections)
     else:
         run.metrics = run_metrics(t, pos, quat, touchdowns=touchdowns, settle=settle,
-                                  touchdown_forces=forces)
+                                  touchdown_forces=forces, detections=detections)
     return run
 
 

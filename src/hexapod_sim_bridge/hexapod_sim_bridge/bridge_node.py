@@ -25,7 +25,7 @@ from hexapod_description.ros_interface import RECORDED_TICK_TOPIC, reject_non_fi
 from hexapod_description.ros_interface import run_node, wait_for_acks
 from hexapod_description.command_filter import CommandFilter
 from hexapod_description.robot import JOINT_NAMES, LEGS
-from hexapod_msgs.msg import FeetGroundTruth
+from hexapod_msgs.msg import FeetGroundTruth, FootLoads
 import numpy as np
 import rclpy
 from rclpy.executors import Executor
@@ -94,7 +94,11 @@ class SimBridge(Node):
         self.wait_for_recorder = declare(
             'wait_for_recorder', False, 'lockstep: a tick is done only once the recorder '
             f'acknowledged it on {RECORDED_TICK_TOPIC} (lossless recording at any rate)', **ro)
-        self.ground_truth = declare('publish_ground_truth', True, 'publish /sim/feet', **ro)
+        self.ground_truth = declare('publish_ground_truth', True, 'publish /sim/feet and '
+                                    '/sim/foot_loads', **ro)
+        load_threshold = declare('load_threshold', 1.0, '/sim/foot_loads: the load (N) whose '
+                                 'crossings are reported, the legs\' force_threshold',
+                                 (1e-3, 1000.0), **ro)
         self.stats_period = declare('stats_period', 1.0, 'wall seconds between /diagnostics '
                                     'messages', (0.05, 3600.0), **ro)
         self.add_on_set_parameters_callback(self._on_set_parameters)
@@ -109,6 +113,7 @@ class SimBridge(Node):
                              f'{INTERPOLATIONS}, got {interpolation!r}')
         self.sim = make_sim(self.scene, 1.0 / rate, interpolation, physics_dt,
                             robot_file or None)
+        self.sim.load_threshold = load_threshold
         self.period_ns = int(round(1e9 / rate))
         self.filter = CommandFilter(self.sim.limits)
         self.tick = 0
@@ -131,6 +136,7 @@ class SimBridge(Node):
         self.out = InterfacePublishers(self, LEGS, JOINT_NAMES)
         self.pub_clock = self.create_publisher(Clock, '/clock', qos)
         self.pub_feet = self.create_publisher(FeetGroundTruth, '/sim/feet', qos)
+        self.pub_loads = self.create_publisher(FootLoads, '/sim/foot_loads', qos)
         self.sub_cmd = self.create_subscription(JointState, '/joint_commands',
                                                 self._on_command, COMMAND_READER_QOS)
         self.sub_recorded = self.create_subscription(
@@ -240,6 +246,11 @@ class SimBridge(Node):
             f.contact = s.foot_contact.tolist()
             f.normal_force = s.foot_contact_force.tolist()
             self.pub_feet.publish(f)
+            loads = FootLoads(legs=list(LEGS), threshold=self.sim.load_threshold,
+                              peak_load=self.sim.peak_load.tolist(),
+                              crossing_time=self.sim.crossing_time.tolist())
+            loads.header.stamp = stamp
+            self.pub_loads.publish(loads)
 
     def real_time_factor(self) -> float:
         wall = time.monotonic() - self._wall_start
@@ -288,6 +299,7 @@ class SimBridge(Node):
                         *((p, self.wait_for_wrench_subscribers) for p in self.out.wrench.values()),
                         *((p, sensors) for p in (self.pub_clock, self.out.imu, self.out.pose)),
                         (self.pub_feet, sensors if self.ground_truth else 0),
+                        (self.pub_loads, sensors if self.ground_truth else 0),
                         (self.sub_cmd, self.wait_for_command_publishers),
                         *(((self.sub_recorded, 1),) if self.sub_recorded else ())])
 

@@ -98,6 +98,15 @@ class SimCore:
         self._foot_geom = {mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, f'{leg}_foot_geom'): i
                            for i, leg in enumerate(LEGS)}
         self._foot_site = [m.site(f'{leg}_foot').id for leg in LEGS]
+        # each foot's normal load over the physics steps of a period (FootLoads): the load
+        # cell's force z (sensordata is the foot's force on the leg's parent, negated), one
+        # row per step, the peaks and crossings computed once per period
+        self._load_index = np.array([self._sensor[(leg, 'force')][0] + 2 for leg in LEGS])
+        self._loads = np.zeros((self.substeps, len(LEGS)))
+        self._load_time = np.zeros(self.substeps)
+        self.load_threshold = 1.0     # N: the legs' contact threshold (the bridge sets it)
+        self.peak_load = np.zeros(len(LEGS))
+        self.crossing_time = np.full(len(LEGS), np.nan)
         self._base = m.body('base_link').id
         self._key = m.key('stand').id if m.nkey else None
         self.physics_resets = 0
@@ -128,6 +137,7 @@ class SimCore:
         self.targets = self.data.qpos[self._qadr].copy()
         self.data.ctrl[self._act] = self.targets
         mujoco.mj_forward(self.model, self.data)
+        self._last_load = -self.data.sensordata[self._load_index]
 
     @property
     def time(self) -> float:
@@ -144,12 +154,16 @@ class SimCore:
         then reset to the keyframe and counted in physics_resets)."""
         m, d = self.model, self.data
         start = d.ctrl[self._act].copy()
+        loads, times, sensordata = self._loads, self._load_time, d.sensordata
         for k in range(1, self.substeps + 1):
             if self.interpolation == 'linear':
                 d.ctrl[self._act] = start + (self.targets - start) * (k / self.substeps)
             else:
                 d.ctrl[self._act] = self.targets
+            times[k - 1] = d.time       # the sensors mj_step computes are of this state
             mujoco.mj_step(m, d)
+            loads[k - 1] = sensordata[self._load_index]
+        self._foot_loads()
         diverged = any(d.warning[w].number > 0 for w in _DIVERGENCE)
         if diverged or not (np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all()):
             self.physics_resets += 1
@@ -158,6 +172,17 @@ class SimCore:
             self.reset()
             return False
         return True
+
+    def _foot_loads(self) -> None:
+        """peak_load and crossing_time of the period just stepped (see FootLoads.msg)."""
+        load = -self._loads
+        self.peak_load = load.max(axis=0)
+        above = load > self.load_threshold
+        before = np.vstack([self._last_load[None, :] > self.load_threshold, above[:-1]])
+        rose = above & ~before
+        first = rose.argmax(axis=0)
+        self.crossing_time = np.where(rose.any(axis=0), self._load_time[first], np.nan)
+        self._last_load = load[-1].copy()
 
     def snapshot(self) -> Snapshot:
         d = self.data

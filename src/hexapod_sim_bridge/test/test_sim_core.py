@@ -49,3 +49,40 @@ def test_bad_interpolation_and_scene_file():
         make_sim('flat', 0.05, 'cubic')
     with pytest.raises(FileNotFoundError):
         make_sim('/nonexistent.xml', 0.05)
+
+
+def test_foot_loads_report_the_first_crossing_within_the_period_and_the_peak():
+    from hexapod_sim_bridge.sim_core import make_sim
+    sim = make_sim('flat', 0.05)
+    sim.load_threshold = 1.0
+    standing = sim.peak_load.copy()
+    sim.advance()                 # placed at the keyframe: the load builds in this period
+    assert np.isfinite(sim.crossing_time).all()
+    for _ in range(5):
+        sim.advance()             # standing: every foot loaded all period, nothing rises
+    assert (sim.peak_load > 2.0).all() and np.isnan(sim.crossing_time).all()
+    # lift the lf foot for a period, then put it down: the load rises within the next one
+    sim._last_load[:] = 0.0       # as if the feet had been unloaded at the period's start
+    t0 = sim.time
+    sim.advance()
+    assert np.isfinite(sim.crossing_time).all()
+    assert (t0 <= sim.crossing_time).all() and (sim.crossing_time < sim.time).all()
+    assert standing.shape == (6,)
+
+
+def test_crossing_is_taken_from_below_to_above_only():
+    from hexapod_sim_bridge.sim_core import make_sim
+    sim = make_sim('flat', 0.01)
+    load = np.array([1.5, 0.5, 2.0, 3.0, 0.5, 1.2, 0.0, 0.0, 0.0, 0.0])
+    sim._loads[:] = -load[:, None]        # the sensor reads the negated load
+    sim._load_time[:] = np.arange(10) * 0.001
+    sim._last_load[:] = 0.0               # unloaded before: the first step is the rise
+    sim._foot_loads()
+    np.testing.assert_allclose(sim.crossing_time, 0.0)
+    np.testing.assert_allclose(sim.peak_load, 3.0)
+    sim._last_load[:] = 5.0               # loaded before: the first rise is at step 2
+    sim._foot_loads()
+    np.testing.assert_allclose(sim.crossing_time, 0.002)
+    sim._loads[:] = -0.5                  # never above: no crossing
+    sim._foot_loads()
+    assert np.isnan(sim.crossing_time).all()
