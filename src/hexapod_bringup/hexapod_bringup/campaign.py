@@ -61,12 +61,13 @@ class Campaign:
     case_experiments: Dict[str, Experiment] = field(default_factory=dict)
 
     def plan(self, revision: str) -> List[PlannedRun]:
-        """Every run of the campaign, in a stable order (family, seed, rate, case: the
-        cases of one terrain and seed next to each other)."""
+        """Every run of the campaign, in a stable order: rate, seed, family, case (the cases
+        of one terrain and seed next to each other; a campaign stopped early has whole
+        seeds of every terrain, the first rate first)."""
         runs = []
-        for family in self.families:
+        for rate in self.rates:
             for seed in self.seeds:
-                for rate in self.rates:
+                for family in self.families:
                     for case in self.cases:
                         exp = self._experiment(case, family, seed, rate)
                         key = run_key(exp, revision)
