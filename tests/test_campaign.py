@@ -93,6 +93,10 @@ def test_the_plan_is_the_product_and_keys_change_with_config_and_revision():
     assert plan[0].experiment.scene_spec() == 'rough:difficulty=0.5,seed=0'
     assert {r.key for r in camp.plan('rev1')} == {r.key for r in plan}
     assert not {r.key for r in camp.plan('rev2')} & {r.key for r in plan}
+    # the same experiment under two case names: two runs
+    twin = parse_campaign({**SPEC, 'cases': ['case4', str(_resolve_config('case4'))]},
+                          _resolve_config)
+    assert len({r.key for r in twin.plan('rev1')}) == 8
 
 
 def test_over_an_hour_needs_yes(tmp_path):

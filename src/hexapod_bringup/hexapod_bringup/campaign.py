@@ -29,9 +29,9 @@ import re
 from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence
 
 import numpy as np
-import yaml
 
-from .experiment import ConfigError, Experiment, load_experiment
+from .experiment import ConfigError, Experiment, load_config, load_experiment
+from .experiment import parse_experiment
 
 SPEC_KEYS = {'name', 'duration', 'seeds', 'families', 'cases', 'rates', 'description'}
 RESULTS = 'results.jsonl'
@@ -70,7 +70,7 @@ class Campaign:
                 for family in self.families:
                     for case in self.cases:
                         exp = self._experiment(case, family, seed, rate)
-                        key = run_key(exp, revision)
+                        key = run_key(exp, revision, case)
                         runs.append(PlannedRun(key, exp.name, family, seed, case, rate, exp))
         return runs
 
@@ -79,7 +79,6 @@ class Campaign:
         d = base.to_dict()
         d.update(name=f'{_slug(family)}_s{seed}_{rate:g}hz_{case}', scene=family, seed=seed,
                  control_rate=rate, duration=self.duration)
-        from .experiment import parse_experiment
         return parse_experiment(d, base.source)
 
 
@@ -87,13 +86,14 @@ def _slug(text: str) -> str:
     return re.sub(r'[^A-Za-z0-9.]+', '-', text).strip('-')
 
 
-def run_key(exp: Experiment, revision: str) -> str:
-    """Hash of everything that defines a run's result: the experiment (its name aside) and
-    the code revision."""
+def run_key(exp: Experiment, revision: str, case: str = '') -> str:
+    """Hash of everything that defines a run's result: the experiment (its name aside), the
+    code revision, and the case it stands for (two cases with the same experiment are two
+    runs of the campaign)."""
     d = exp.to_dict()
     d.pop('name', None)
     d.pop('description', None)
-    text = json.dumps({'experiment': d, 'revision': revision}, sort_keys=True)
+    text = json.dumps({'experiment': d, 'revision': revision, 'case': case}, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
@@ -166,17 +166,8 @@ def parse_campaign(spec: Any, resolve_case: Callable[[str], Path]) -> Campaign:
 
 
 def load_campaign(path: Path, resolve_case: Callable[[str], Path]) -> Campaign:
-    p = Path(path)
-    if not p.is_file():
-        raise ConfigError(f'campaign spec not found: {p}')
-    try:
-        data = yaml.safe_load(p.read_text())
-    except yaml.YAMLError as e:
-        raise ConfigError(f'{p}: not valid YAML: {e}') from None
-    try:
-        return parse_campaign(data, resolve_case)
-    except ConfigError as e:
-        raise ConfigError(f'{p}: {e}') from None
+    return load_config(path, lambda data: parse_campaign(data, resolve_case),
+                       'campaign spec')
 
 
 def read_results(directory: Path) -> Dict[str, dict]:

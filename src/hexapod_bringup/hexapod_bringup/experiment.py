@@ -21,7 +21,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 import math
 from pathlib import Path
-from typing import Any, Dict, List, Mapping, Optional, Union
+from typing import Any, Callable, Dict, List, Mapping, Optional, TypeVar, Union
 
 from hexapod_description.robot import physics_substeps
 import yaml
@@ -166,15 +166,24 @@ def parse_experiment(data: Any, source: Optional[str] = None) -> Experiment:
     return exp
 
 
-def load_experiment(path: Union[str, Path]) -> Experiment:
+T = TypeVar('T')
+
+
+def load_config(path: Union[str, Path], parse: Callable[[Any], T],
+                what: str = 'config file') -> T:
+    """Read a YAML file and parse it; every ConfigError names the file."""
     p = Path(path)
     if not p.is_file():
-        raise ConfigError(f'config file not found: {p}')
+        raise ConfigError(f'{what} not found: {p}')
     try:
         data = yaml.safe_load(p.read_text())
     except yaml.YAMLError as e:
         raise ConfigError(f'{p}: not valid YAML: {e}') from None
     try:
-        return parse_experiment(data, str(p))
+        return parse(data)
     except ConfigError as e:
         raise ConfigError(f'{p}: {e}') from None
+
+
+def load_experiment(path: Union[str, Path]) -> Experiment:
+    return load_config(path, lambda data: parse_experiment(data, str(path)))
