@@ -110,3 +110,12 @@ def test_over_an_hour_needs_yes(tmp_path):
                          capture_output=True, text=True, timeout=120)
     assert out.returncode == 2 and '--yes' in out.stderr
     assert not (tmp_path / 'big').exists()
+
+
+def test_every_shipped_spec_is_valid():
+    from hexapod_bringup.cli import experiments_dir
+    specs = sorted((experiments_dir().parent / 'campaigns').glob('*.yaml'))
+    assert {p.stem for p in specs} >= {'table1', 'beyond_paper', 'difficulty_rough'}
+    for p in specs:
+        from hexapod_bringup.campaign import load_campaign
+        assert load_campaign(p, _resolve_config).plan('x')
