@@ -238,8 +238,11 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
                 alone()
             if bar:
                 bar.update(watch.sim_time)
+            # the dead first, then the driver's code: a driver that ends on its own between
+            # the two calls is then never reported as dead (it was, once in 400 runs)
+            dead = group.dead()
             rc = group.poll(bridge)
-            dead = [n for n in group.dead() if n != bridge or rc != 0]
+            dead = [n for n in dead if n != bridge or rc != 0]
             if dead:
                 name = dead[0]
                 raise RunFailed(f'node {name} died at sim time {watch.sim_time:.2f} s (exit '
