@@ -189,3 +189,21 @@ def test_a_publish_racing_the_shutdown_is_a_clean_exit(ros_env):
     bad = subprocess.run(run + ['error'], env=ros_env, capture_output=True, text=True,
                          timeout=60)
     assert bad.returncode != 0 and 'Traceback' in bad.stderr
+
+
+@pytest.mark.ros
+@pytest.mark.parametrize('jobs', ['1', '2'])
+def test_the_sweep_end_to_end(tmp_path, jobs):
+    """The README's main command, shortened: five cases, every run complete, the report."""
+    env = {k: v for k, v in os.environ.items() if k != 'ROS_DOMAIN_ID'}
+    out = subprocess.run([sys.executable, '-m', 'hexapod_bringup.cli', '-q', '--bags-dir',
+                          str(tmp_path), 'sweep', '--duration', '1.5', '--jobs', jobs],
+                         env=env, capture_output=True, text=True, timeout=600)
+    assert out.returncode == 0, out.stdout + out.stderr
+    [root] = tmp_path.glob('sweep_*')
+    report = (root / 'report' / 'report.md').read_text()
+    for case in ('case1', 'case2', 'case3', 'case4', 'case5'):
+        assert f'| {case} (' in report
+        stamps = list(message_stamps(root / case))
+        assert len([s for t, s in stamps if t == '/clock']) == 31
+        assert check_bag(stamps, tick_topics(list(RECORDED_TYPES))) == []

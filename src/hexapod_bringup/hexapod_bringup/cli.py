@@ -74,7 +74,7 @@ def cmd_run(args) -> int:
 def run_many(runs: Sequence[Tuple[Any, Path]], jobs: int, composed: bool = False,
              progress: bool = True, fn: Optional[Callable[..., Any]] = None,
              on_done: Optional[Callable[[int, Any], None]] = None) -> List[Any]:
-    """fn(run, bag, composed, progress) for each (run, bag), `jobs` at a time (each run has
+    """fn(run, bag, composed=, progress=) for each (run, bag), `jobs` at a time (each run has
     its own ROS domain and processes; with jobs > 1 each is driven from a spawned worker
     process). fn defaults to orchestrator.run_experiment (runs: Experiments). Results in the
     order of `runs`; on_done(index, result) as each one ends (default: print its message)."""
@@ -89,7 +89,7 @@ def run_many(runs: Sequence[Tuple[Any, Path]], jobs: int, composed: bool = False
     results: Dict[int, Any] = {}
     if jobs <= 1 or len(runs) <= 1:
         for k, (run, bag) in enumerate(runs):
-            results[k] = fn(run, bag, composed, progress)
+            results[k] = fn(run, bag, composed=composed, progress=progress)
             done(k, results[k])
         return [results[k] for k in range(len(runs))]
     import concurrent.futures as cf
@@ -119,7 +119,7 @@ def _in_worker(parent: int, fn: Callable[..., Any], run: Any, bag: Path,
                composed: bool) -> Any:
     """fn in a pool worker; a worker whose parent died (its run was interrupted by
     die_with_parent's SIGINT) exits instead of taking the next run."""
-    result = fn(run, bag, composed, False)
+    result = fn(run, bag, composed=composed, progress=False)
     if os.getppid() != parent:
         os._exit(1)
     return result
