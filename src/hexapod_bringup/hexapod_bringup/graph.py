@@ -15,6 +15,7 @@ from hexapod_description.robot import LEGS
 from hexapod_leg_controller.contact import ContactParams
 
 from .experiment import Experiment
+from .ticks import format_counts
 
 
 def _param(key: str, value: Any) -> List[str]:
@@ -139,9 +140,9 @@ def recorder_parameters(exp: Experiment, bag: Any, topic_types: Mapping[str, str
                   revision=revision,
                   topic_types=[f'{t}:{m}' for t, m in topic_types.items()] or [''],
                   # ready once it hears every publisher the graph will have on its topics
-                  wait_for_publishers=[f'{t}:{expected[t][0]}' for t in topic_types
-                                       if t in expected] or [''],
-                  tick_topics=[f'{t}:{n}' for t, n in ticks.items()] or [''])
+                  wait_for_publishers=format_counts(
+                      {t: expected[t][0] for t in topic_types if t in expected}) or [''],
+                  tick_topics=format_counts(ticks) or [''])
     if exp.record_topics:
         params['topics'] = list(exp.record_topics)
     return params, bool(ticks)

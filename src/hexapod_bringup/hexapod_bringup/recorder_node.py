@@ -91,7 +91,10 @@ class Recorder(Node):
                               f'{RECORDED_TICK_TOPIC}', **ro)
         if not output:
             raise ValueError('parameter output (the bag directory) is required')
-        self.ledger = TickLedger(parse_counts(tick_topics)) if any(tick_topics) else None
+        try:
+            self.ledger = TickLedger(parse_counts(tick_topics)) if any(tick_topics) else None
+        except ValueError as e:
+            raise ValueError(f'parameter tick_topics: {e}') from None
         self._reported = 0
         config = ''
         if config_file:
@@ -112,19 +115,17 @@ class Recorder(Node):
         self.create_timer(discovery, self._discover, clock=steady)
         self.create_timer(min(flush_period, 0.25), self.writer.flush_if_due, clock=steady)
         self._discover()
-        needs = []
-        for item in wait:
-            topic, _, n = item.rpartition(':')
-            if not topic or not n.isdigit():
-                raise ValueError(f"wait_for_publishers entry {item!r} is not 'topic:n'")
-            needs.append((topic, int(n)))
+        try:
+            needs = parse_counts(wait)
+        except ValueError as e:
+            raise ValueError(f'parameter wait_for_publishers: {e}') from None
         self.pub_tick = self.create_publisher(Header, RECORDED_TICK_TOPIC, INTERFACE_QOS) \
             if self.ledger else None
         self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
         self.create_timer(1.0, self._publish_diagnostics, clock=steady)
         own = [(self.pub_tick, 1)] if self.pub_tick else []
-        self.gate = ReadinessGate(self, lambda: [(self.subs.get(t), n) for t, n in needs]
-                                  + own)
+        self.gate = ReadinessGate(self, lambda: [(self.subs.get(t), n)
+                                                 for t, n in needs.items()] + own)
         self.get_logger().info(f'recording to {output}')
 
     def _wanted(self, topic: str) -> bool:

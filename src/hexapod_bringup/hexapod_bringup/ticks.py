@@ -30,6 +30,7 @@ def parse_counts(entries: Iterable[str]) -> Dict[str, int]:
 
 
 def format_counts(counts: Mapping[str, int]) -> List[str]:
+    """{topic: n} -> 'topic:n' entries (the inverse of parse_counts)."""
     return [f'{t}:{n}' for t, n in counts.items()]
 
 
