@@ -115,7 +115,26 @@ def test_over_an_hour_needs_yes(tmp_path):
 def test_every_shipped_spec_is_valid():
     from hexapod_bringup.cli import experiments_dir
     specs = sorted((experiments_dir().parent / 'campaigns').glob('*.yaml'))
-    assert {p.stem for p in specs} >= {'table1', 'beyond_paper', 'difficulty_rough'}
+    assert {p.stem for p in specs} >= {'table1', 'beyond_paper', 'difficulty'}
     for p in specs:
         from hexapod_bringup.campaign import load_campaign
         assert load_campaign(p, _resolve_config).plan('x')
+
+
+def test_the_report_gives_falls_against_difficulty(tmp_path):
+    from hexapod_bringup.campaign import result_row, write_report
+    camp = parse_campaign({**SPEC, 'families': ['rough:difficulty=0.25', 'rough:difficulty=1',
+                                                'flat']}, _resolve_config)
+    plan = camp.plan('x')
+    results = {}
+    for r in plan:                              # case 1 falls on seed 1 at difficulty 1
+        fell = r.case == 'case1' and r.family == 'rough:difficulty=1' and r.seed == 1
+        results[r.key] = result_row(r, True, '', '', '', dict(fell=fell, roll_rms_deg=1.0))
+    report = write_report(tmp_path, camp, plan, results).read_text()
+    assert '## Falls against difficulty' in report
+    assert '| rough | 20 | case1 | 1 | 0/2 [0.00, 0.66] | 1/2 [0.09, 0.91] |' in report
+    assert '| rough | 20 | case4 | none fell | 0/2' in report
+    assert 'flat' not in report.split('## Falls against difficulty')[1].split('![')[0]
+    with open(tmp_path / 'report' / 'falls.csv') as f:
+        assert len(list(csv.DictReader(f))) == 4
+    assert (tmp_path / 'report' / 'falls_vs_difficulty.png').stat().st_size > 10000

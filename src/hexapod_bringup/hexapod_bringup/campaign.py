@@ -268,11 +268,13 @@ def execute(run: PlannedRun, bag: Path, composed: bool = True,
 
 
 # the measures the campaign summarises (RunMetrics fields)
-MEASURES = ('roll_rms_deg', 'pitch_rms_deg', 'height_rms_mm', 'slippage_mm', 'progress',
+MEASURES = ('roll_rms_deg', 'pitch_rms_deg', 'height_rms_mm', 'relative_height_rms_mm',
+            'slippage_mm', 'progress',
             'min_stability_margin_mm', 'early_touchdowns', 'touchdown_force_n',
             'detection_latency_ms')
 LABELS = {'roll_rms_deg': 'roll RMS (deg)', 'pitch_rms_deg': 'pitch RMS (deg)',
-          'height_rms_mm': 'height RMS (mm)', 'slippage_mm': 'slippage (mm)',
+          'height_rms_mm': 'height RMS (mm)',
+          'relative_height_rms_mm': 'height above feet RMS (mm)', 'slippage_mm': 'slippage (mm)',
           'progress': 'progress (m)', 'min_stability_margin_mm': 'min margin (mm)',
           'early_touchdowns': 'early touchdowns',
           'touchdown_force_n': 'load at detection (N)',
@@ -336,10 +338,67 @@ def write_report(directory: Path, camp: Campaign, plan: Sequence[PlannedRun],
                  for m in MEASURES]
         lines.append(f'| {s["family"]} | {s["rate"]:g} | {s["case"]} | {s["runs"]} | '
                      f'{s["failed"]} | {s["fell"]} | ' + ' | '.join(cells) + ' |')
+    lines += _fall_section(out, camp, rows, plots)
     lines += [''] + [f'![{p.stem}]({p.name})' for p in plots]
     report = out / 'report.md'
     report.write_text('\n'.join(lines) + '\n')
     return report
+
+
+def _fall_section(out: Path, camp: Campaign, rows: Sequence[Mapping[str, Any]],
+                  plots: List[Path]) -> List[str]:
+    """Where a terrain ran at several difficulties: falls / runs per difficulty with the
+    Wilson 95 % interval, the difficulty of the first fall per case (falls.csv, a plot)."""
+    from hexapod_description.scenes import split_difficulty
+    from .stats import fall_curves, fall_onset
+    curves = fall_curves(rows, {f: split_difficulty(f) for f in camp.families})
+    if not curves:
+        return []
+    table = [dict(terrain=t, rate=rate, case=case, difficulty=p.difficulty, runs=p.runs,
+                  falls=p.falls, low=p.low, high=p.high)
+             for (t, rate, case), pts in curves.items() for p in pts]
+    _csv(out / 'falls.csv', table)
+    diffs = sorted({p.difficulty for pts in curves.values() for p in pts})
+    lines = ['', '## Falls against difficulty (falls / runs [Wilson 95 % interval])', '',
+             '| terrain | rate | case | first fall at | ' +
+             ' | '.join(f'difficulty {d:g}' for d in diffs) + ' |',
+             '| --- | ---: | --- | ---: |' + ' ---: |' * len(diffs)]
+    for (t, rate, case), pts in curves.items():
+        at = {p.difficulty: p for p in pts}
+        onset = fall_onset(pts)
+        cells = [f'{at[d].falls}/{at[d].runs} [{at[d].low:.2f}, {at[d].high:.2f}]'
+                 if d in at else '-' for d in diffs]
+        lines.append(f'| {t} | {rate:g} | {case} | '
+                     f'{"none fell" if onset is None else f"{onset:g}"} | ' +
+                     ' | '.join(cells) + ' |')
+    plots.append(_fall_plot(out, curves))
+    return lines
+
+
+def _fall_plot(out: Path, curves: Mapping) -> Path:
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    terrains = sorted({k[0] for k in curves})
+    fig, axes = plt.subplots(1, len(terrains), figsize=(3.4 * len(terrains), 3.2),
+                             squeeze=False)
+    for ax, terrain in zip(axes[0], terrains):
+        for j, ((t, rate, case), pts) in enumerate(
+                (k, v) for k, v in curves.items() if k[0] == terrain):
+            d = np.array([p.difficulty for p in pts])
+            f = np.array([p.falls / p.runs for p in pts])
+            err = np.array([[fi - p.low, p.high - fi] for fi, p in zip(f, pts)]).T
+            ax.errorbar(d + (j - 1) * 0.008, f, yerr=err, fmt='o-', capsize=3,
+                        label=f'{case}, {rate:g} Hz')
+        ax.set_title(terrain, fontsize=8)
+        ax.set_xlabel('difficulty')
+        ax.set_ylim(-0.05, 1.05)
+        ax.grid(True, alpha=0.3)
+    axes[0][0].set_ylabel('fraction of runs that fell')
+    axes[0][-1].legend(fontsize=7)
+    fig.suptitle('Falls against difficulty (Wilson 95 % intervals)', fontsize=9)
+    fig.tight_layout()
+    return _save_png(fig, out / 'falls_vs_difficulty')
 
 
 def _csv(path: Path, rows: Sequence[Mapping[str, Any]]) -> None:

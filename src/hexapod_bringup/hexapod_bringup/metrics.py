@@ -93,6 +93,20 @@ def peak_to_peak(x: np.ndarray) -> float:
     return float(x.max() - x.min()) if len(x) else float('nan')
 
 
+def height_above_feet(base_pos: np.ndarray, foot_world: np.ndarray,
+                      in_contact: np.ndarray) -> np.ndarray:
+    """Torso height above the mean height of its feet in contact (m, per tick; nan at a tick
+    with no foot in contact): the terrain-relative height. On a slope or stairs the torso's
+    world height grows with the climb; its height above its own support does not."""
+    z = np.asarray(base_pos, float)[:, 2]
+    fz = np.asarray(foot_world, float)[:, :, 2]
+    fc = np.asarray(in_contact, bool)
+    n = fc.sum(axis=1)
+    with np.errstate(invalid='ignore', divide='ignore'):
+        ground = np.where(n > 0, (fz * fc).sum(axis=1) / np.maximum(n, 1), np.nan)
+    return z - ground
+
+
 def stance_slippage(foot_world: np.ndarray, in_contact: np.ndarray) -> np.ndarray:
     """Horizontal foot travel in world while in contact, per foot (m), summed over ticks.
 
@@ -168,6 +182,7 @@ class RunMetrics:
     touchdown_force_n: float = float('nan')   # median sampled load at early touchdowns (N)
     detection_latency_ms: float = float('nan')  # median: first crossing -> detecting tick
     touchdown_peak_n: float = float('nan')    # median peak load in the detecting period (N)
+    relative_height_rms_mm: float = float('nan')  # RMS of the height above the stance feet
 
     def as_dict(self) -> Dict[str, float]:
         return dict(self.__dict__)
@@ -184,8 +199,11 @@ def run_metrics(t: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray,
 
     Angles are unwrapped (quat_to_rpy, then np.unwrap); `distance` is the net horizontal
     displacement, `progress` the displacement along the commanded direction, `path_length`
-    the torso's horizontal path. The stability margin is over the support polygon of the feet
-    MuJoCo reports in contact (ground truth), at ticks with at least three of them.
+    the torso's horizontal path; `relative_height_rms_mm` the RMS of the torso's height above
+    its feet in contact (height_above_feet: the height measure for slopes and stairs,
+    where the world height grows with the climb). The stability margin is over the support
+    polygon of the feet MuJoCo reports in contact (ground truth), at ticks with at least three
+    of them.
     touchdown_forces: the load each leg measured on the tick it detected an early touchdown
     (the threshold is crossed somewhere within the tick before: what the sampled detection
     sees of the paper's 1.0 N); detections: (latency s from the load's first crossing of the
@@ -196,7 +214,7 @@ def run_metrics(t: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray,
     pos = np.asarray(base_pos, float)[sel]
     quat = np.asarray(base_quat, float)[sel]
     rpy = np.degrees(unwrapped_rpy(quat))
-    slip, margin = float('nan'), float('nan')
+    slip, margin, rel = float('nan'), float('nan'), float('nan')
     fw = None
     if foot_world is not None and foot_contact is not None:
         fw = np.asarray(foot_world, float)[sel]
@@ -205,6 +223,8 @@ def run_metrics(t: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray,
         margins = [support_polygon_margin(fw[k][fc[k]], pos[k]) for k in range(len(fw))]
         valid = [m for m in margins if not np.isnan(m)]
         margin = float(np.min(valid) * 1e3) if valid else float('nan')
+        h = height_above_feet(pos, fw, fc)
+        rel = rms_about_mean(h[np.isfinite(h)]) * 1e3
     fell_at, fell_how = fall(t[sel], pos, quat, fw, criteria) if len(pos) else (
         float('nan'), '')
     progress, path, net = travel(pos, quat)
@@ -223,6 +243,7 @@ def run_metrics(t: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray,
         touchdown_force_n=_median(touchdown_forces),
         detection_latency_ms=_median([d[0] * 1e3 for d in detections]),
         touchdown_peak_n=_median([d[1] for d in detections]),
+        relative_height_rms_mm=rel,
     )
 
 

@@ -88,6 +88,9 @@ CLAIMS: Tuple[Claim, ...] = tuple(
      for m, what in (('roll_rms_deg', 'roll (RMS)'), ('pitch_rms_deg', 'pitch (RMS)'),
                      ('height_rms_mm', 'height variation (RMS)'))]
     + [Claim('case 4 has the lowest height variation (RMS)', 'height_rms_mm',
+             tuple((c, 'case4') for c in ('case1', 'case2', 'case3', 'case5'))),
+       Claim('case 4 has the lowest height variation above its feet (terrain-relative RMS)',
+             'relative_height_rms_mm',
              tuple((c, 'case4') for c in ('case1', 'case2', 'case3', 'case5')))]
     + [Claim(f'case 5 is worse than cases 2-4 in {what}', m,
              tuple(('case5', c) for c in ('case2', 'case3', 'case4')))
@@ -142,3 +145,47 @@ def summary(rows: Sequence[Mapping], measures: Sequence[str],
             row.update({m: mean, f'{m}_low': lo, f'{m}_high': hi})
         out.append(row)
     return out
+
+
+def wilson(k: int, n: int, z: float = 1.959964) -> Tuple[float, float]:
+    """The Wilson score 95 % interval of a proportion k / n ((nan, nan) when n = 0): unlike
+    the normal approximation it stays within [0, 1] and is not empty at k = 0 or k = n."""
+    if n <= 0:
+        return float('nan'), float('nan')
+    p = k / n
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+    return max(0.0, centre - half), min(1.0, centre + half)
+
+
+@dataclass(frozen=True)
+class FallPoint:
+    difficulty: float
+    runs: int               # finished runs (a run whose node died is not counted)
+    falls: int
+    low: float              # Wilson 95 % interval of falls / runs
+    high: float
+
+
+def fall_curves(rows: Sequence[Mapping],
+                terrain_of: Mapping[str, Tuple[str, Optional[float]]]
+                ) -> Dict[Tuple[str, float, str], List[FallPoint]]:
+    """(terrain without difficulty, rate, case) -> its fall fraction at each difficulty the
+    campaign ran, in increasing difficulty; only terrains run at two difficulties or more.
+    terrain_of: family spec -> (terrain, difficulty), as scenes.split_difficulty gives."""
+    counts: Dict[Tuple[str, float, str], Dict[float, List[int]]] = {}
+    for r in rows:
+        terrain, d = terrain_of.get(r['family'], (r['family'], None))
+        if d is None or not r.get('ok'):
+            continue
+        c = counts.setdefault((terrain, r['rate'], r['case']), {}).setdefault(d, [0, 0])
+        c[0] += 1
+        c[1] += bool(r.get('fell'))
+    return {key: [FallPoint(d, n, k, *wilson(k, n)) for d, (n, k) in sorted(per.items())]
+            for key, per in sorted(counts.items(), key=lambda kv: tuple(map(str, kv[0])))
+            if len(per) >= 2}
+
+
+def fall_onset(points: Sequence[FallPoint]) -> Optional[float]:
+    """The lowest difficulty at which a run fell (None: none fell)."""
+    return next((p.difficulty for p in points if p.falls), None)

@@ -129,3 +129,23 @@ def test_the_load_at_detection_is_the_median_over_the_touchdowns():
     assert math.isnan(run_metrics(t, pos, quat).touchdown_force_n)
     m = run_metrics(t, pos, quat, touchdowns=3, touchdown_forces=[1.8, 5.0, 6.4])
     assert m.touchdown_force_n == pytest.approx(5.0) and m.early_touchdowns == 3
+
+
+def test_on_a_slope_the_relative_height_ignores_the_climb():
+    # torso and feet climb a 10 % grade together; the torso bobs 2 mm above its feet
+    t = np.arange(0, 10, 0.05)
+    x = 0.015 * t
+    ground = 0.1 * x
+    pos = np.stack([x, 0 * t, ground + 0.12 + 0.002 * np.sin(2 * math.pi * t / 5)], 1)
+    quat = np.array([_quat(0.0, 0.0, 0.0) for _ in t])
+    feet = np.zeros((len(t), 6, 3))
+    feet[:, :, 0] = x[:, None]
+    feet[:, :, 2] = ground[:, None]
+    contact = np.ones((len(t), 6), bool)
+    contact[:, :3] = (np.arange(len(t)) // 10 % 2 == 0)[:, None]   # a tripod in swing,
+    feet[:, :3, 2] += np.where(contact[:, :3], 0.0, 0.03)           # feet lifted 3 cm
+    m = run_metrics(t, pos, quat, feet, contact)
+    assert m.height_rms_mm > 3.0            # the climb: 15 mm over the run
+    assert m.relative_height_rms_mm == pytest.approx(math.sqrt(2), rel=0.05)  # 2 mm sine
+    contact[:] = False
+    assert math.isnan(run_metrics(t, pos, quat, feet, contact).relative_height_rms_mm)

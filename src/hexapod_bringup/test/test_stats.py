@@ -83,3 +83,34 @@ def test_summary_counts_failures_and_falls():
     [s] = summary(rows, ['x'])
     assert (s['runs'], s['failed'], s['fell']) == (3, 1, 1)
     assert s['x'] == pytest.approx(2.0)
+
+
+def test_wilson_interval_covers_the_true_proportion_and_stays_in_0_1():
+    from hexapod_bringup.stats import wilson
+    rng = np.random.default_rng(2)
+    p, n = 0.2, 10
+    hits = sum(lo <= p <= hi for lo, hi in (wilson(int(k), n) for k in rng.binomial(n, p, 2000)))
+    assert 0.92 <= hits / 2000 <= 0.99
+    lo, hi = wilson(0, 5)
+    assert lo == 0.0 and 0.4 < hi < 0.5     # 0 of 5 still allows up to ~43 %
+    lo, hi = wilson(5, 5)
+    assert 0.5 < lo < 0.6 and hi == 1.0
+    assert all(math.isnan(v) for v in wilson(0, 0))
+
+
+def test_fall_curves_count_falls_per_difficulty_and_give_the_onset():
+    from hexapod_bringup.stats import fall_curves, fall_onset
+    terrain_of = {'rough:difficulty=0.25': ('rough', 0.25), 'rough:difficulty=1': ('rough', 1.0),
+                  'slope': ('slope', None)}
+    rows = []
+    for s in range(4):
+        rows.append(dict(family='rough:difficulty=0.25', seed=s, rate=20.0, case='case1',
+                         ok=True, fell=False))
+        rows.append(dict(family='rough:difficulty=1', seed=s, rate=20.0, case='case1',
+                         ok=s != 3, fell=s < 2 or s == 3))   # the dead run is not counted
+        rows.append(dict(family='slope', seed=s, rate=20.0, case='case1', ok=True, fell=True))
+    curves = fall_curves(rows, terrain_of)
+    assert list(curves) == [('rough', 20.0, 'case1')]        # slope has no difficulty
+    pts = curves['rough', 20.0, 'case1']
+    assert [(p.difficulty, p.falls, p.runs) for p in pts] == [(0.25, 0, 4), (1.0, 2, 3)]
+    assert fall_onset(pts) == 1.0 and fall_onset(pts[:1]) is None

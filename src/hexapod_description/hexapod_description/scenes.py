@@ -315,6 +315,18 @@ def parse_scene_spec(spec: str) -> Tuple[str, Dict[str, float]]:
     return name, params
 
 
+def split_difficulty(spec: str) -> Tuple[str, Optional[float]]:
+    """'rough:seed=3,difficulty=0.5' -> ('rough:seed=3', 0.5): the terrain without its
+    difficulty, and the difficulty (None when the spec gives none). The spec is validated."""
+    parse_scene_spec(spec)
+    name, _, rest = spec.strip().partition(':')
+    items = [s.strip() for s in rest.split(',') if s.strip()]
+    d = [float(i.partition('=')[2]) for i in items if i.partition('=')[0].strip() ==
+         'difficulty']
+    others = [i for i in items if i.partition('=')[0].strip() != 'difficulty']
+    return name + (':' + ','.join(others) if others else ''), (d[-1] if d else None)
+
+
 def make_scene(spec: str, foot_xy: FootXY) -> Scene:
     """Build a scene from its spec; foot_xy: standing foot positions (x, y) per leg."""
     name, params = parse_scene_spec(spec)

@@ -100,3 +100,12 @@ def test_the_paper_scene_is_unchanged():
     boxes = make_scene('paper_blocks', FEET).boxes
     assert len(boxes) == 6 and all(b.quat() == (1.0, 0.0, 0.0, -0.0) for b in boxes)
     np.testing.assert_allclose([b.pos[2] for b in boxes], 0.01)
+
+
+def test_split_difficulty_separates_the_terrain_from_its_difficulty():
+    from hexapod_description.scenes import split_difficulty
+    assert split_difficulty('rough:seed=3,difficulty=0.5') == ('rough:seed=3', 0.5)
+    assert split_difficulty('slope:difficulty=1') == ('slope', 1.0)
+    assert split_difficulty('paper_blocks') == ('paper_blocks', None)
+    with pytest.raises(ValueError, match='difficulty'):
+        split_difficulty('rough:difficulty=2')
