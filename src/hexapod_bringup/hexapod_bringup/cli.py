@@ -294,7 +294,8 @@ def main(argv: Optional[List[str]] = None) -> int:
                        description='Run a campaign spec (hexapod_bringup/campaign.py): every '
                        'run recorded, results keyed by config and code revision so that a '
                        'killed campaign goes on where it stopped.')
-    p.add_argument('spec', help='campaign YAML, or a shipped one: table1, beyond_paper')
+    shipped = sorted(f.stem for f in (experiments_dir().parent / 'campaigns').glob('*.yaml'))
+    p.add_argument('spec', help=f'campaign YAML, or a shipped one: {", ".join(shipped)}')
     p.add_argument('--out', help='campaign directory (default: <bags>/campaign_<name>)')
     p.add_argument('--jobs', type=_positive_int, default=os.cpu_count() or 1,
                    help='runs at a time, each on its own ROS domain (default: %(default)s)')
