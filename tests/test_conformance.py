@@ -34,7 +34,7 @@ def test_suite_fails_a_driver_missing_topics(tmp_path):
 
 def test_suite_fails_a_driver_ignoring_the_watchdog(tmp_path):
     _, driver = driver_commands('sim', str(tmp_path))
-    driver = driver + ['-p', 'command_timeout:=3600.0']
+    driver = driver + ['-p', 'command_timeout:=5.0']    # the longest a driver accepts
     checks = _by_name(run_suite(driver, log_dir=str(tmp_path / 'logs')))
     wd = checks['watchdog trips when commands stop, and the driver holds or disables torque']
     assert not wd.ok and 'watchdog_trips 0 -> 0' in wd.detail

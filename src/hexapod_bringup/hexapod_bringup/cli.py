@@ -27,7 +27,7 @@ from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 import yaml
 
-from .experiment import ConfigError, load_experiment
+from .experiment import ConfigError, DURATION, load_experiment
 from .session import DomainInUse
 
 TABLE1 = [f'case{i}' for i in range(1, 6)]
@@ -52,6 +52,14 @@ def _resolve_config(name: str, kind: str = 'experiments') -> Path:
     raise ConfigError(f'config file not found: {name} (nor {shipped})')
 
 
+def _duration(text: str) -> float:
+    """--duration: a number within the config's bounds for `duration`."""
+    try:
+        return DURATION.check(float(text))
+    except ValueError as e:
+        raise argparse.ArgumentTypeError(str(e)) from None
+
+
 def _bags_root(args) -> Path:
     root = os.environ.get('HEXAPOD_ROOT')
     return Path(args.bags_dir) if args.bags_dir else Path(root or '.') / 'bags'
@@ -60,7 +68,7 @@ def _bags_root(args) -> Path:
 def cmd_run(args) -> int:
     from .orchestrator import default_bag_path, run_experiment
     exp = load_experiment(_resolve_config(args.config))
-    if args.duration:
+    if args.duration is not None:
         exp.duration = args.duration
     bag = Path(args.bag) if args.bag else default_bag_path(_bags_root(args), exp.name)
     res = run_experiment(exp, bag, composed=args.composed, progress=not args.quiet)
@@ -176,7 +184,7 @@ def cmd_sweep(args) -> int:
     runs = []
     for case in TABLE1:
         exp = load_experiment(_resolve_config(case))
-        if args.duration:
+        if args.duration is not None:
             exp.duration = args.duration
         runs.append((exp, root / case))
     t0 = time.monotonic()
@@ -277,11 +285,11 @@ def main(argv: Optional[List[str]] = None) -> int:
     p = sub.add_parser('run', help='run one experiment')
     p.add_argument('config', help='experiment YAML, or a shipped name (case1..5, flat_demo)')
     p.add_argument('--bag', help='bag directory to create')
-    p.add_argument('--duration', type=float, help='override the sim duration (s)')
+    p.add_argument('--duration', type=_duration, help='override the sim duration (s)')
     p.add_argument('--composed', action='store_true', help='all nodes in one process')
     p.set_defaults(func=cmd_run)
     p = sub.add_parser('sweep', help="the paper's five configurations + report")
-    p.add_argument('--duration', type=float, help='override the sim duration (s)')
+    p.add_argument('--duration', type=_duration, help='override the sim duration (s)')
     p.add_argument('--out', help='report directory')
     p.add_argument('--processes', action='store_true',
                    help="one process per node (default: each run's nodes composed in one "

@@ -21,20 +21,22 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 import math
 from pathlib import Path
-from typing import Any, Callable, Dict, List, Mapping, Optional, TypeVar, Union
+from typing import Any, Callable, Dict, List, Mapping, Optional, Tuple, TypeVar, Union
 
+from hexapod_description.parameters import check_values, CONTROL_RATE, Param
 from hexapod_description.robot import physics_substeps
+from hexapod_description.scenes import parse_scene_spec
+from hexapod_gait_planner.parameters import GAIT_PARAMETERS, gait_params
+from hexapod_leg_controller.parameters import LEG_PARAMETERS, leg_params
+from hexapod_sim_bridge.parameters import BRIDGE_PARAMETERS, PHYSICS_DT
 import yaml
 
-GAIT_KEYS = {'gait': str, 'swing_period': float, 'stance_period': float,
-             'step_height': float, 'stroke': float, 'start_time': float}
-LEG_KEYS = {'adaptive': bool, 'omega_n': float, 'zeta': float, 'virtual_mass': float,
-            'force_threshold': float, 'hysteresis': float, 'min_swing_progress': float,
-            'normal_axis': str, 'ground_search_depth': float, 'ground_search_speed': float,
-            'input_timeout': float}
-BRIDGE_KEYS = {'lockstep_timeout': float, 'command_timeout': float,
-               'command_interpolation': str, 'publish_ground_truth': bool,
-               'stats_period': float}
+# the node parameters each section sets: the nodes declare exactly these, with these bounds
+SECTIONS: Dict[str, Tuple[Param, ...]] = {'gait': GAIT_PARAMETERS, 'legs': LEG_PARAMETERS,
+                                          'bridge': BRIDGE_PARAMETERS}
+# top-level numbers: the nodes' own bounds, and a run of at most a day
+DURATION = Param('duration', 30.0, 'sim seconds', (1e-3, 86400.0))
+TOP_NUMBERS = (DURATION, CONTROL_RATE, PHYSICS_DT)
 DYNAMIXEL_KEYS = {'port': str, 'sensor_port': str, 'emulate': bool, 'servo_config': str}
 TOP_KEYS = {'name', 'scene', 'duration', 'seed', 'driver', 'mode', 'control_rate',
             'physics_dt', 'gait', 'legs', 'bridge', 'dynamixel', 'record', 'description'}
@@ -114,6 +116,27 @@ def _section(data: Mapping[str, Any], name: str, keys: Mapping[str, type]) -> Di
     return out
 
 
+def _params_section(data: Mapping[str, Any], name: str) -> Dict[str, Any]:
+    sec = data.get(name) or {}
+    if not isinstance(sec, Mapping):
+        raise ConfigError(f'{name}: must be a mapping, got {type(sec).__name__}')
+    try:
+        return check_values(SECTIONS[name], sec)
+    except ValueError as e:
+        raise ConfigError(f'{name}.{e}') from None
+
+
+def _check_scene(exp: Experiment) -> None:
+    if exp.scene.endswith('.xml'):
+        if not Path(exp.scene).is_file():
+            raise ConfigError(f'scene: MJCF file not found: {exp.scene}')
+        return
+    try:
+        parse_scene_spec(exp.scene_spec())
+    except ValueError as e:
+        raise ConfigError(f'scene: {e}') from None
+
+
 def parse_experiment(data: Any, source: Optional[str] = None) -> Experiment:
     if not isinstance(data, Mapping):
         raise ConfigError('the config must be a YAML mapping')
@@ -128,12 +151,12 @@ def parse_experiment(data: Any, source: Optional[str] = None) -> Experiment:
             setattr(exp, key, _typed('', key, data[key], str))
     if data.get('description'):
         exp.description = _typed('', 'description', data['description'], str)
-    for key in ('duration', 'control_rate', 'physics_dt'):
-        if key in data:
-            v = _typed('', key, data[key], float)
-            if v <= 0:
-                raise ConfigError(f'{key}: must be > 0, got {v}')
-            setattr(exp, key, v)
+    for param in TOP_NUMBERS:
+        if param.name in data:
+            try:
+                setattr(exp, param.name, param.check(data[param.name]))
+            except ValueError as e:
+                raise ConfigError(str(e)) from None
     try:
         physics_substeps(1.0 / exp.control_rate, exp.physics_dt)
     except ValueError as e:
@@ -144,9 +167,16 @@ def parse_experiment(data: Any, source: Optional[str] = None) -> Experiment:
         raise ConfigError(f'driver: must be one of {", ".join(DRIVERS)}, got {exp.driver!r}')
     if exp.mode not in MODES:
         raise ConfigError(f'mode: must be one of {", ".join(MODES)}, got {exp.mode!r}')
-    exp.gait = _section(data, 'gait', GAIT_KEYS)
-    exp.legs = _section(data, 'legs', LEG_KEYS)
-    exp.bridge = _section(data, 'bridge', BRIDGE_KEYS)
+    exp.gait = _params_section(data, 'gait')
+    exp.legs = _params_section(data, 'legs')
+    exp.bridge = _params_section(data, 'bridge')
+    for name, check in (('gait', lambda: gait_params(exp.gait)),
+                        ('legs', lambda: leg_params(exp.legs, 1.0 / exp.control_rate))):
+        try:               # the constraints between parameters, as the node checks them
+            check()
+        except ValueError as e:
+            raise ConfigError(f'{name}: {e}') from None
+    _check_scene(exp)
     exp.dynamixel = _section(data, 'dynamixel', DYNAMIXEL_KEYS)
     if exp.driver == 'dynamixel':
         if exp.mode != 'realtime':

@@ -1,4 +1,6 @@
 """Experiment configs (no ROS)."""
+import re
+
 from hexapod_bringup.experiment import ConfigError, load_experiment, parse_experiment
 from hexapod_bringup.graph import graph_commands, graph_parameters
 import pytest
@@ -20,7 +22,8 @@ def test_shipped_table1_configs():
 
 def test_graph_parameters_carry_the_config():
     exp = parse_experiment(dict(name='x', scene='rough:max_height=0.02', seed=7,
-                                legs=dict(omega_n=240.0), gait=dict(gait='wave')))
+                                legs=dict(omega_n=240.0),
+                                gait=dict(gait='wave', stance_period=5.0)))
     params = graph_parameters(exp)
     assert params['sim_bridge'][1]['scene'] == 'rough:max_height=0.02,seed=7'
     assert params['leg_rm'][1]['omega_n'] == 240.0 and params['leg_rm'][1]['leg'] == 'rm'
@@ -34,9 +37,62 @@ def test_graph_parameters_carry_the_config():
     (dict(name='x', bridge=dict(mode='x')), 'bridge.mode'),
     (dict(name='x', record=dict(topics=['joint_states'])), 'record.topics'),
     (dict(name='x', seed=1.5), 'seed'),
-    (dict(name='x', driver='dynamixel'), 'driver'),
-    ([1, 2], 'mapping'),
+    (dict(name='x', driver='dynamixel'), 'mode'),
+    (dict(name='x', driver='robot'), 'driver'),
+    (dict(name='x', scene='moon'), 'scene'),
+    (dict(name='x', scene='rough:hight=1'), 'scene'),
+    (dict(name='x', scene='missing.xml'), 'scene'),
+    (dict(name='x', gait=dict(gait='ripple', stance_period=1.0)), 'gait'),
+    (dict(name='x', legs=dict(force_threshold=1.0, hysteresis=2.0)), 'legs'),
+    ([1, 2], 'the config must be a YAML mapping'),
 ])
 def test_bad_configs(data, key):
-    with pytest.raises(ConfigError, match=key):
+    # the message starts with the key (a key named inside another key's message is no match)
+    with pytest.raises(ConfigError, match=f'^{re.escape(key)}'):
         parse_experiment(data)
+
+
+def _bad_values(param):
+    """Values every node refuses for `param`: outside its bounds, of the wrong type, NaN."""
+    d = param.default
+    if isinstance(d, bool):
+        return [1, 'yes']
+    if isinstance(d, str):
+        return [5] + (['not-a-choice'] if param.choices else [])
+    bad = ['1', float('nan'), float('inf')] if isinstance(d, float) else ['1', 1.5]
+    if param.range:
+        lo, hi = param.range
+        bad += [lo - max(1e-3, abs(lo) * 0.5), hi * 10 + 1]
+    return bad
+
+
+def _every_key():
+    from hexapod_bringup.experiment import SECTIONS, TOP_NUMBERS
+    for section, params in SECTIONS.items():
+        for p in params:
+            yield section, p
+    for p in TOP_NUMBERS:
+        yield None, p
+
+
+@pytest.mark.parametrize('section,param', list(_every_key()),
+                         ids=[f'{s or "top"}.{p.name}' for s, p in _every_key()])
+def test_every_config_key_refuses_its_bad_values_by_name(section, param):
+    key = f'{section}.{param.name}' if section else param.name
+    for value in _bad_values(param):
+        data = dict(name='x', **({section: {param.name: value}} if section else
+                                 {param.name: value}))
+        with pytest.raises(ConfigError, match=f'^{re.escape(key)}: '):
+            parse_experiment(data)
+    good = dict(name='x', **({section: {param.name: param.default}} if section else
+                             {param.name: param.default}))
+    parse_experiment(good)      # the default itself is accepted
+
+
+def test_a_duration_override_is_checked_on_the_command_line():
+    import subprocess
+    import sys
+    for bad in ('-5', 'nan', '1e12'):
+        out = subprocess.run([sys.executable, '-m', 'hexapod_bringup.cli', 'run', 'case4',
+                              '--duration', bad], capture_output=True, text=True, timeout=60)
+        assert out.returncode == 2 and 'duration' in out.stderr, out.stderr

@@ -14,6 +14,8 @@ from typing import Any, Callable, Iterable, Optional, Sequence, Tuple
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
+from .parameters import Param
+
 # Sensor, command, target and state topics: reliable, keep last 10 (lockstep loses nothing).
 INTERFACE_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
                            history=HistoryPolicy.KEEP_LAST, durability=DurabilityPolicy.VOLATILE)
@@ -46,19 +48,33 @@ Endpoints = Sequence[Tuple[Any, int]]
 
 def declare(node: Any, name: str, default: Any, description: str,
             value_range: Optional[Tuple[float, float]] = None, read_only: bool = False) -> Any:
-    """Declare a parameter with its descriptor and return its (possibly overridden) value.
+    """Declare a parameter with its descriptor and return its (possibly overridden) value."""
+    return declare_param(node, Param(name, default, description, value_range,
+                                     read_only=read_only))
 
-    A float with a range is checked by rclpy against the range; NaN/inf raise ValueError here
-    (rclpy's range check lets NaN through).
-    """
-    d = ParameterDescriptor(description=description, read_only=read_only)
-    if value_range is not None:
-        d.floating_point_range = [FloatingPointRange(from_value=float(value_range[0]),
-                                                     to_value=float(value_range[1]))]
-    value = node.declare_parameter(name, default, d).value
-    if isinstance(value, float) and not math.isfinite(value):
-        raise ValueError(f'parameter {name} must be finite, got {value}')
-    return value
+
+def declare_param(node: Any, param: Param) -> Any:
+    """Declare `param` (hexapod_description.parameters) with its descriptor (description,
+    range, read-only) and return its value, checked by the Param: rclpy checks the range but
+    lets NaN through and knows no choices; a bad value raises ValueError naming it."""
+    d = ParameterDescriptor(description=param.description, read_only=param.read_only)
+    if param.range is not None and isinstance(param.default, float):
+        d.floating_point_range = [FloatingPointRange(from_value=float(param.range[0]),
+                                                     to_value=float(param.range[1]))]
+    if param.choices:
+        d.additional_constraints = f'one of {", ".join(param.choices)}'
+    value = node.declare_parameter(param.name, param.default, d).value
+    try:
+        return param.check(value)
+    except ValueError as e:
+        raise ValueError(f'parameter {e}') from None
+
+
+def log_parameter_changes(node: Any) -> None:
+    """Log every accepted parameter change of `node` (who changed what is not known to a
+    node; that a safety-relevant value changed must at least be on record, in /rosout)."""
+    node.add_post_set_parameters_callback(lambda params: node.get_logger().warning(
+        'parameters changed: ' + ', '.join(f'{p.name}={p.value!r}' for p in params)))
 
 
 def reject_non_finite(params: Iterable[Any]) -> SetParametersResult:

@@ -22,8 +22,9 @@ from typing import Dict, List, Optional
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from hexapod_description.command_filter import CommandFilter
+from hexapod_description.parameters import COMMAND_TIMEOUT
 from hexapod_description.robot import JOINT_NAMES, LEGS, load_robot
-from hexapod_description.ros_interface import COMMAND_READER_QOS, declare
+from hexapod_description.ros_interface import COMMAND_READER_QOS, declare, declare_param
 from hexapod_description.ros_interface import InterfacePublishers
 from hexapod_description.ros_interface import run_node, wait_for_acks
 import numpy as np
@@ -58,8 +59,7 @@ class DynamixelDriver(Node):
         servo_config = declare(self, 'servo_config', '', 'servos.yaml; empty: packaged', **ro)
         rate = declare(self, 'control_rate', 20.0, 'ticks per second (Hz)', (1.0, 200.0),
                        **ro)
-        self.command_timeout = declare(self, 'command_timeout', 0.5, 'seconds without a '
-                                       'command before torque goes off', (0.01, 60.0))
+        self.command_timeout = declare_param(self, COMMAND_TIMEOUT)
         self.max_failed_ticks = declare(self, 'max_failed_ticks', 5, 'consecutive failed bus '
                                         'ticks before going safe (torque off)', **ro)
         self.max_time = declare(self, 'max_time', 0.0, 'exit cleanly this many seconds after '

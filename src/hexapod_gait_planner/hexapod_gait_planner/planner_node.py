@@ -13,14 +13,16 @@ matched to its subscribers; once /joint_states is matched too, the planner says 
 from __future__ import annotations
 
 from geometry_msgs.msg import Twist
-from hexapod_description.ros_interface import declare, Endpoints, INTERFACE_QOS as QOS
+from hexapod_description.ros_interface import declare, declare_param, Endpoints
+from hexapod_description.ros_interface import INTERFACE_QOS as QOS, log_parameter_changes
 from hexapod_description.ros_interface import ReadinessGate, reject_non_finite, run_node
 from hexapod_description.robot import LEGS, load_robot
 from hexapod_msgs.msg import LegTarget
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
-from .gait import GaitParams, GaitPlanner, GAITS
+from .gait import GaitPlanner
+from .parameters import GAIT_PARAMETERS, gait_params
 
 
 class GaitPlannerNode(Node):
@@ -28,19 +30,7 @@ class GaitPlannerNode(Node):
     def __init__(self, **node_kwargs) -> None:
         super().__init__(node_kwargs.pop('node_name', 'gait_planner'), **node_kwargs)
         ro = dict(read_only=True)
-        d = GaitParams()
-        params = GaitParams(
-            gait=declare(self, 'gait', d.gait, f'gait: {", ".join(GAITS)}', **ro),
-            swing_period=declare(self, 'swing_period', d.swing_period, 'swing duration (s)',
-                                 (0.05, 60.0), **ro),
-            stance_period=declare(self, 'stance_period', d.stance_period, 'stance duration '
-                                  '(s); 0: (groups - 1) x swing_period', (0.0, 600.0), **ro),
-            step_height=declare(self, 'step_height', d.step_height, 'swing apex above '
-                                'lift-off (m)', (0.0, 0.15), **ro),
-            stroke=declare(self, 'stroke', d.stroke, 'step stroke of the default straight walk '
-                           '(m); body speed = stroke / stance_period', (0.0, 0.1), **ro),
-            start_time=declare(self, 'start_time', d.start_time, 'sim time at which the gait '
-                               'starts; feet stand at home before (s)', (0.0, 1e6), **ro))
+        params = gait_params({p.name: declare_param(self, p) for p in GAIT_PARAMETERS})
         self.cmd_vel_timeout = declare(self, 'cmd_vel_timeout', 0.5, 'seconds after which a '
                                        '/cmd_vel is stale and the walk stops', (0.01, 1e6))
         robot_file = declare(self, 'robot_file', '', 'robot parameter YAML; empty: packaged',
@@ -53,6 +43,7 @@ class GaitPlannerNode(Node):
                                           'matched subscriptions each target topic needs (the '
                                           'leg, plus e.g. a recorder)', **ro)
         self.add_on_set_parameters_callback(self._on_set_parameters)
+        log_parameter_changes(self)
         robot = load_robot(robot_file or None)
         self.planner = GaitPlanner(params, {leg: robot.standing_foot(leg) for leg in LEGS})
         self.default_velocity = self.planner.velocity
@@ -67,7 +58,7 @@ class GaitPlannerNode(Node):
                                   self._subscribe_ticks)
         self.get_logger().info(
             f'{params.gait} gait: swing {params.swing_period:g} s, stance '
-            f'{params.validate().stance:g} s, step height {params.step_height:g} m, stroke '
+            f'{params.stance:g} s, step height {params.step_height:g} m, stroke '
             f'{params.stroke:g} m, start at {params.start_time:g} s')
 
     def _subscribe_ticks(self) -> Endpoints:

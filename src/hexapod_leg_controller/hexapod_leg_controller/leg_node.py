@@ -21,8 +21,10 @@ from typing import Dict, Optional
 
 from geometry_msgs.msg import WrenchStamped
 from hexapod_description.kinematics import LegKinematics
+from hexapod_description.parameters import CONTROL_RATE
 from hexapod_description.robot import check_leg, leg_joint_names, load_robot
-from hexapod_description.ros_interface import declare, Endpoints, INTERFACE_QOS, ReadinessGate
+from hexapod_description.ros_interface import declare, declare_param, Endpoints, INTERFACE_QOS
+from hexapod_description.ros_interface import log_parameter_changes, ReadinessGate
 from hexapod_description.ros_interface import reject_non_finite, run_node
 from hexapod_msgs.msg import LegState, LegTarget
 import numpy as np
@@ -32,11 +34,8 @@ from rclpy.node import Node
 from rcl_interfaces.msg import SetParametersResult
 from sensor_msgs.msg import JointState
 
-from .contact import ContactParams
-from .leg import LegController, LegParams, LegTick, NORMAL_AXES
-
-DYNAMIC = ('omega_n', 'zeta', 'force_threshold', 'hysteresis', 'min_swing_progress',
-           'adaptive', 'ground_search_depth', 'ground_search_speed')
+from .leg import LegController, LegParams, LegTick
+from .parameters import DYNAMIC, LEG_PARAMETERS, leg_params
 
 
 class LegControllerNode(Node):
@@ -45,33 +44,9 @@ class LegControllerNode(Node):
         super().__init__(node_kwargs.pop('node_name', 'leg_controller'), **node_kwargs)
         ro = dict(read_only=True)
         self.leg = check_leg(declare(self, 'leg', 'lf', 'leg name: lf lm lr rf rm rr', **ro))
-        d = LegParams()
-        self.adaptive = declare(self, 'adaptive', d.adaptive, 'reactive contact behaviour and '
-                                'impedance (false: the paper case 1)')
-        self.omega_n = declare(self, 'omega_n', d.omega_n, 'impedance natural frequency, eq. 7 '
-                               '(rad/s)', (1.0, 5000.0))
-        self.zeta = declare(self, 'zeta', d.zeta, 'impedance damping ratio, eq. 8',
-                            (0.0, 10.0))
-        self.virtual_mass = declare(self, 'virtual_mass', d.virtual_mass, 'M of eq. 6 (kg); '
-                                    'the paper: a third of the robot mass', (1e-3, 100.0), **ro)
-        self.force_threshold = declare(self, 'force_threshold', d.contact.threshold,
-                                       'normal load that ends a swing (N)', (1e-3, 1000.0))
-        self.hysteresis = declare(self, 'hysteresis', d.contact.hysteresis, 'touchdown / '
-                                  'lift-off hysteresis (N); 0 off', (0.0, 1000.0))
-        self.min_swing_progress = declare(self, 'min_swing_progress',
-                                          d.contact.min_swing_progress, 'earliest swing '
-                                          'progress at which a touchdown counts', (0.0, 0.99))
-        self.normal_axis = declare(self, 'normal_axis', d.normal_axis, 'normal load: tibia '
-                                   '(sensor force z) or base_z (vertical in base_link)', **ro)
-        self.ground_search_depth = declare(self, 'ground_search_depth', d.ground_search_depth,
-                                           'late-touchdown search depth (m); 0 off',
-                                           (0.0, 0.1))
-        self.ground_search_speed = declare(self, 'ground_search_speed', d.ground_search_speed,
-                                           'late-touchdown search speed (m/s)', (1e-3, 1.0))
-        rate = declare(self, 'control_rate', 20.0, 'control ticks per second (Hz)',
-                       (1.0, 2000.0), **ro)
-        self.input_timeout = declare(self, 'input_timeout', 0.25, 'wall seconds to wait for a '
-                                     "tick's missing inputs before holding", (1e-3, 60.0))
+        for param in LEG_PARAMETERS:
+            setattr(self, param.name, declare_param(self, param))
+        rate = declare_param(self, CONTROL_RATE)
         robot_file = declare(self, 'robot_file', '', 'robot parameter YAML; empty: packaged',
                              **ro)
         wait_for_driver = declare(self, 'wait_for_driver', True, 'subscribe /joint_states only '
@@ -83,13 +58,12 @@ class LegControllerNode(Node):
                                            'recorder)', **ro)
         self.state_subscribers = declare(self, 'state_subscribers', 0, 'with wait_for_driver: '
                                          'and the state topic', **ro)
-        if self.normal_axis not in NORMAL_AXES:
-            raise ValueError(f'parameter normal_axis must be one of {NORMAL_AXES}')
         self.dt = 1.0 / rate
         self.kin = LegKinematics(load_robot(robot_file or None), self.leg)
         self.joints = leg_joint_names(self.leg)
         self.controller = LegController(self.kin, self._leg_params(), self.dt)
         self.add_on_set_parameters_callback(self._on_set_parameters)
+        log_parameter_changes(self)
 
         self._inputs: Dict[int, dict] = {}          # stamp ns -> target / wrench / joints
         self._first_seen: Dict[int, float] = {}     # stamp ns -> wall time of its first input
@@ -124,15 +98,8 @@ class LegControllerNode(Node):
 
     # ------------------------------------------------------------------------ parameters
     def _leg_params(self, **override) -> LegParams:
-        v = {k: getattr(self, k) for k in DYNAMIC}
-        v.update(override)
-        return LegParams(
-            adaptive=v['adaptive'], omega_n=v['omega_n'], zeta=v['zeta'],
-            virtual_mass=self.virtual_mass,
-            contact=ContactParams(v['force_threshold'], v['hysteresis'],
-                                  v['min_swing_progress']),
-            normal_axis=self.normal_axis, ground_search_depth=v['ground_search_depth'],
-            ground_search_speed=v['ground_search_speed'])
+        return leg_params({**{p.name: getattr(self, p.name) for p in LEG_PARAMETERS},
+                           **override}, self.dt)
 
     def _on_set_parameters(self, params) -> SetParametersResult:
         result = reject_non_finite(params)
@@ -147,8 +114,6 @@ class LegControllerNode(Node):
             setattr(self, k, v)
         # takes effect from the next tick, from a fresh controller state
         self.controller = controller
-        self.get_logger().info('parameters changed: ' + ', '.join(
-            f'{k}={v}' for k, v in values.items()))
         return result
 
     # ---------------------------------------------------------------------------- inputs

@@ -11,19 +11,20 @@ from __future__ import annotations
 
 from collections import deque
 import gc
-import math
 import time
 from typing import Dict, Optional
 
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Point
-from hexapod_description.ros_interface import declare as declare_parameter
+from hexapod_description.ros_interface import declare as declare_parameter, declare_param
 from hexapod_description.ros_interface import COMMAND_READER_QOS, INTERFACE_QOS
-from hexapod_description.ros_interface import InterfacePublishers, matched
+from hexapod_description.ros_interface import InterfacePublishers, log_parameter_changes
+from hexapod_description.ros_interface import matched
 from hexapod_description.ros_interface import RECORDED_TICK_TOPIC, reject_non_finite
 from hexapod_description.ros_interface import run_node, wait_for_acks
 from hexapod_description.command_filter import CommandFilter
+from hexapod_description.parameters import CONTROL_RATE
 from hexapod_description.robot import JOINT_NAMES, LEGS
 from hexapod_msgs.msg import FeetGroundTruth, FootLoads
 import numpy as np
@@ -36,7 +37,8 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Header
 from std_srvs.srv import SetBool, Trigger
 
-from .sim_core import INTERPOLATIONS, make_sim
+from .parameters import BRIDGE_PARAMETERS, PHYSICS_DT
+from .sim_core import make_sim
 
 MODES = ('lockstep', 'realtime')
 
@@ -62,18 +64,13 @@ class SimBridge(Node):
                              'max_height=H, slope:angle_deg=A) or path to an MJCF .xml', **ro)
         robot_file = declare('robot_file', '', 'robot parameter YAML; empty: the packaged '
                              'hexapod_description robot.yaml', **ro)
-        physics_dt = declare('physics_dt', 0.001, 'MuJoCo time step (s)', **ro)
-        rate = declare('control_rate', 20.0, 'control ticks per second (Hz); 1/rate must be a '
-                       'multiple of physics_dt', **ro)
+        physics_dt = declare_param(self, PHYSICS_DT)
+        rate = declare_param(self, CONTROL_RATE)
         self.mode = declare('mode', 'lockstep', 'lockstep or realtime', **ro)
-        interpolation = declare('command_interpolation', 'hold', 'hold: a target applies for '
-                                'the whole tick; linear: ramps from the previous target', **ro)
-        self.lockstep_timeout = declare('lockstep_timeout', 1.0, 'wall seconds to wait for a '
-                                        "tick's commands before advancing anyway (counted)",
-                                        (1e-3, 3600.0))
-        self.command_timeout = declare('command_timeout', 0.5, 'realtime watchdog: wall '
-                                       'seconds without a command before holding posture',
-                                       (1e-3, 3600.0))
+        v = {p.name: declare_param(self, p) for p in BRIDGE_PARAMETERS}
+        self.lockstep_timeout, self.command_timeout = v['lockstep_timeout'], v['command_timeout']
+        interpolation = v['command_interpolation']
+        self.ground_truth, self.stats_period = v['publish_ground_truth'], v['stats_period']
         self.paused = declare('start_paused', False, 'start paused; resume with /sim/pause '
                               '(data: false)', **ro)
         self.max_sim_time = declare('max_sim_time', 0.0, 'exit cleanly after this much sim '
@@ -94,23 +91,14 @@ class SimBridge(Node):
         self.wait_for_recorder = declare(
             'wait_for_recorder', False, 'lockstep: a tick is done only once the recorder '
             f'acknowledged it on {RECORDED_TICK_TOPIC} (lossless recording at any rate)', **ro)
-        self.ground_truth = declare('publish_ground_truth', True, 'publish /sim/feet and '
-                                    '/sim/foot_loads', **ro)
         load_threshold = declare('load_threshold', 1.0, '/sim/foot_loads: the load (N) whose '
                                  'crossings are reported, the legs\' force_threshold',
                                  (1e-3, 1000.0), **ro)
-        self.stats_period = declare('stats_period', 1.0, 'wall seconds between /diagnostics '
-                                    'messages', (0.05, 3600.0), **ro)
         self.add_on_set_parameters_callback(self._on_set_parameters)
+        log_parameter_changes(self)
 
-        for value, name in ((physics_dt, 'physics_dt'), (rate, 'control_rate')):
-            if not (isinstance(value, float) and math.isfinite(value) and value > 0):
-                raise ValueError(f'parameter {name} must be a finite number > 0, got {value}')
         if self.mode not in MODES:
             raise ValueError(f'parameter mode must be one of {MODES}, got {self.mode!r}')
-        if interpolation not in INTERPOLATIONS:
-            raise ValueError(f'parameter command_interpolation must be one of '
-                             f'{INTERPOLATIONS}, got {interpolation!r}')
         self.sim = make_sim(self.scene, 1.0 / rate, interpolation, physics_dt,
                             robot_file or None)
         self.sim.load_threshold = load_threshold
@@ -155,7 +143,7 @@ class SimBridge(Node):
         result = reject_non_finite(params)
         if result.successful:
             for p in params:
-                if p.name in ('lockstep_timeout', 'command_timeout', 'max_sim_time'):
+                if p.name in ('lockstep_timeout', 'max_sim_time'):
                     setattr(self, p.name, p.value)
         return result
 

@@ -231,8 +231,10 @@ def test_realtime_watchdog_holds_posture_when_commands_stop(procs, ros_probe):
 @pytest.mark.parametrize('params,message', [
     (dict(scene='/nonexistent/scene.xml'), 'scene file not found'),
     (dict(scene='moon'), 'unknown scene'),
-    (dict(physics_dt=0.0), 'physics_dt must be'),
-    (dict(physics_dt=-0.001), 'physics_dt must be'),
+    (dict(physics_dt=0.0), 'physics_dt'),
+    (dict(physics_dt=-0.001), 'physics_dt'),
+    (dict(command_timeout=3600.0), 'command_timeout'),
+    (dict(command_interpolation='cubic'), 'command_interpolation: must be one of hold, linear'),
     (dict(control_rate=30.0), 'not a positive multiple'),
     (dict(mode='fast'), 'mode must be one of'),
 ])
@@ -240,3 +242,25 @@ def test_invalid_parameters_fail_at_start(procs, params, message):
     proc = _bridge(procs, **params)
     assert proc.wait(timeout=30) != 0
     assert message in procs.log_text('bridge')
+
+
+def test_the_watchdog_cannot_be_disabled_and_every_change_is_logged(procs, ros_probe):
+    from rclpy.parameter import Parameter
+    from rclpy.parameter_client import AsyncParameterClient
+    _bridge(procs, mode='realtime')
+    client = AsyncParameterClient(ros_probe.node, 'sim_bridge')
+    assert client.wait_for_services(timeout_sec=30)
+
+    def set_(name, value):
+        future = client.set_parameters([Parameter(name, value=value)])
+        assert ros_probe.spin_until(future.done, 10)
+        return future.result().results[0]
+
+    assert not set_('command_timeout', 3600.0).successful      # read-only: refused
+    assert not set_('lockstep_timeout', 1e6).successful        # beyond its bounds: refused
+    assert set_('lockstep_timeout', 2.5).successful
+    assert ros_probe.spin_until(
+        lambda: 'parameters changed: lockstep_timeout=2.5' in procs.log_text('bridge'), 10)
+    future = client.get_parameters(['command_timeout'])
+    assert ros_probe.spin_until(future.done, 10)
+    assert future.result().values[0].double_value == 0.5

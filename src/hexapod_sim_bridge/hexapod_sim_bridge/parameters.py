@@ -1,0 +1,22 @@
+"""The sim bridge's parameters an experiment config may set (its `bridge:` section) and their
+bounds; no ROS. bridge_node declares exactly these (and its own wiring parameters)."""
+from __future__ import annotations
+
+from typing import Tuple
+
+from hexapod_description.parameters import COMMAND_TIMEOUT, Param
+
+from .sim_core import INTERPOLATIONS
+
+PHYSICS_DT = Param('physics_dt', 0.001, 'MuJoCo time step (s)', (1e-5, 0.01), read_only=True)
+BRIDGE_PARAMETERS: Tuple[Param, ...] = (
+    Param('lockstep_timeout', 1.0, "wall seconds to wait for a tick's commands before "
+          'advancing anyway (counted)', (1e-3, 3600.0)),
+    COMMAND_TIMEOUT,
+    Param('command_interpolation', 'hold', 'hold: a target applies for the whole tick; '
+          'linear: ramps from the previous target', choices=INTERPOLATIONS, read_only=True),
+    Param('publish_ground_truth', True, 'publish /sim/feet and /sim/foot_loads',
+          read_only=True),
+    Param('stats_period', 1.0, 'wall seconds between /diagnostics messages', (0.05, 3600.0),
+          read_only=True),
+)
