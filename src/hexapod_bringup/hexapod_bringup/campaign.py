@@ -250,11 +250,15 @@ def execute(run: PlannedRun, bag: Path, composed: bool = True,
     from .orchestrator import run_experiment
     from .report import load_run
     bag = Path(bag)
-    if bag.exists():    # left by a killed campaign: kept, renamed, never overwritten
-        k = 1
-        while bag.with_name(f'{bag.name}.interrupted-{k}').exists():
+    logs = bag.with_name(f'{bag.name}.logs')
+    if bag.exists() or logs.exists():   # left by a killed campaign: kept, renamed, never
+        k = 1                           # overwritten (the bag and its logs alike)
+        while any(p.with_name(f'{bag.name}.interrupted-{k}{x}').exists()
+                  for p, x in ((bag, ''), (logs, '.logs'))):
             k += 1
-        bag.rename(bag.with_name(f'{bag.name}.interrupted-{k}'))
+        for p, x in ((bag, ''), (logs, '.logs')):
+            if p.exists():
+                p.rename(p.with_name(f'{bag.name}.interrupted-{k}{x}'))
     res = run_experiment(run.experiment, bag, composed=composed, progress=progress)
     if res.culprit == 'user':
         return None

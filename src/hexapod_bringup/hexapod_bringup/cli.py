@@ -18,6 +18,7 @@ ROS_DOMAIN_ID (a free one, or the one you set) and localhost discovery.
 from __future__ import annotations
 
 import argparse
+import fcntl
 import os
 from pathlib import Path
 import sys
@@ -66,12 +67,13 @@ def _bags_root(args) -> Path:
 
 
 def cmd_run(args) -> int:
-    from .orchestrator import default_bag_path, run_experiment
+    from .orchestrator import run_experiment, run_to_new_bag
     exp = load_experiment(_resolve_config(args.config))
     if args.duration is not None:
         exp.duration = args.duration
-    bag = Path(args.bag) if args.bag else default_bag_path(_bags_root(args), exp.name)
-    res = run_experiment(exp, bag, composed=args.composed, progress=not args.quiet)
+    kwargs = dict(composed=args.composed, progress=not args.quiet)
+    res = run_experiment(exp, Path(args.bag), **kwargs) if args.bag else \
+        run_to_new_bag(exp, _bags_root(args), **kwargs)
     print(res.message)
     print(f'bag: {res.bag}' + ('' if res.ok else f'  (logs: {res.logs})'))
     if not res.ok:
@@ -150,6 +152,14 @@ def cmd_campaign(args) -> int:
         print('campaign: over an hour; run again with --yes to start it', file=sys.stderr)
         return 2
     root.mkdir(parents=True, exist_ok=True)
+    lock = open(root / 'campaign.lock', 'a')     # held while this campaign runs; the kernel
+    try:                                         # drops it when the process dies
+        fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        print(f'campaign: {root} is in use by another campaign (it holds '
+              f'{root / "campaign.lock"}); wait for it or give --out', file=sys.stderr)
+        return 2
+    todo = pending(plan, read_results(root))     # as of now that the directory is ours
     t0 = time.monotonic()
     finished: List[str] = []
     failed: List[str] = []
@@ -179,14 +189,13 @@ def cmd_campaign(args) -> int:
 
 def cmd_sweep(args) -> int:
     from .report import write_report
-    stamp = time.strftime('%Y%m%d-%H%M%S')
-    root = _bags_root(args) / f'sweep_{stamp}'
-    runs = []
-    for case in TABLE1:
-        exp = load_experiment(_resolve_config(case))
+    from .orchestrator import new_directory
+    exps = [load_experiment(_resolve_config(case)) for case in TABLE1]
+    for exp in exps:
         if args.duration is not None:
             exp.duration = args.duration
-        runs.append((exp, root / case))
+    root = new_directory(_bags_root(args), f'sweep_{time.strftime("%Y%m%d-%H%M%S")}')
+    runs = [(exp, root / case) for exp, case in zip(exps, TABLE1)]
     t0 = time.monotonic()
     results = run_many(runs, args.jobs, composed=not args.processes, progress=not args.quiet)
     wall = time.monotonic() - t0

@@ -44,6 +44,42 @@ class RunFailed(RuntimeError):
         self.culprit = culprit
 
 
+class BagTaken(FileExistsError):
+    """The bag path is taken: the bag exists, or another run holds the name."""
+
+
+def claim_bag(bag: Path) -> Path:
+    """Claim `bag` for one run and return its log directory <bag>.logs, created exclusively
+    (mkdir is atomic): of two runs given the same path, one claims it and the other gets
+    BagTaken before it starts anything, so no run ever writes, recovers or deletes a bag
+    another run holds."""
+    bag = Path(bag)
+    if bag.exists():
+        raise BagTaken(f'bag exists already: {bag}')
+    bag.parent.mkdir(parents=True, exist_ok=True)
+    logs = bag.parent / f'{bag.name}.logs'
+    try:
+        logs.mkdir()
+    except FileExistsError:
+        raise BagTaken(f'bag {bag} is taken: {logs} exists (another run holds it, or held '
+                       'it)') from None
+    return logs
+
+
+def new_directory(parent: Path, stem: str) -> Path:
+    """parent/stem, or parent/stem_2, _3 ...: the first that this call creates (exclusive
+    mkdir), so two runs started in the same second never share it."""
+    Path(parent).mkdir(parents=True, exist_ok=True)
+    for k in range(1, 10000):
+        p = Path(parent) / (stem + (f'_{k}' if k > 1 else ''))
+        try:
+            p.mkdir()
+            return p
+        except FileExistsError:
+            continue
+    raise FileExistsError(f'no free directory name {stem}_<n> in {parent}')
+
+
 @dataclass
 class RunResult:
     bag: Path
@@ -138,17 +174,13 @@ class Progress:
 def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
                    hang_timeout: float = 10.0, startup_timeout: float = 90.0,
                    progress: bool = True) -> RunResult:
-    """Run one experiment into the bag directory `bag` (must not exist)."""
+    """Run one experiment into the bag directory `bag` (claimed first: claim_bag)."""
     bag = Path(bag)
-    if bag.exists():
-        raise FileExistsError(f'bag exists already: {bag}')
-    bag.parent.mkdir(parents=True, exist_ok=True)
-    logs = bag.parent / f'{bag.name}.logs'
+    logs = claim_bag(bag)
     lock = DomainLock()
     env = lock.env()
     env['ROS_LOG_DIR'] = str(logs / 'ros')
     sim = exp.driver == 'sim'
-    logs.mkdir(parents=True, exist_ok=True)
     if not sim and exp.dynamixel.get('emulate'):
         exp.dynamixel.setdefault('port', str(logs / 'dxl'))
         exp.dynamixel.setdefault('sensor_port', str(logs / 'board'))
@@ -298,11 +330,24 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
     return result
 
 
-def default_bag_path(root: Path, name: str) -> Path:
+def default_bag_path(root: Path, name: str, attempt: int = 1) -> Path:
+    """<root>/<local time>_<name>, with _<n> from the second free candidate on; a run claims
+    it (claim_bag), and on BagTaken the caller tries the next attempt."""
     stamp = time.strftime('%Y%m%d-%H%M%S')
-    p = Path(root) / f'{stamp}_{name}'
-    k = 2
-    while p.exists():
-        p = Path(root) / f'{stamp}_{name}_{k}'
+    k = attempt
+    while True:
+        p = Path(root) / (f'{stamp}_{name}' + (f'_{k}' if k > 1 else ''))
+        if not p.exists() and not p.with_name(p.name + '.logs').exists():
+            return p
         k += 1
-    return p
+
+
+def run_to_new_bag(exp: Experiment, root: Path, **kwargs) -> RunResult:
+    """run_experiment into a new bag under `root` named by default_bag_path; a name another
+    run claimed meanwhile is passed over."""
+    for attempt in range(1, 1000):
+        try:
+            return run_experiment(exp, default_bag_path(root, exp.name, attempt), **kwargs)
+        except BagTaken:
+            continue
+    raise BagTaken(f'no free bag name under {root} for {exp.name}')
