@@ -26,6 +26,9 @@ GAITS: Dict[str, Tuple[Tuple[str, ...], ...]] = {
 }
 
 
+MAX_STROKE = 0.1    # m, the longest step stroke (the stroke parameter's bound and /cmd_vel's)
+
+
 @dataclass(frozen=True)
 class GaitParams:
     """Gait timing and step shape (s, m). stance_period 0 means (n_groups - 1) *
@@ -164,9 +167,18 @@ class GaitPlanner:
             for leg, h in self.home.items()}
 
     def set_body_velocity(self, vx: float, vy: float, wz: float) -> None:
+        """Walk at (vx, vy) m/s and wz rad/s; refused (ValueError) when not finite or when a
+        foot's stroke at it would exceed MAX_STROKE (the command is outside what this gait can
+        step)."""
         if not all(math.isfinite(v) for v in (vx, vy, wz)):
             raise ValueError('body velocity must be finite')
-        self.velocity = (vx, vy, wz)
+        old, self.velocity = self.velocity, (vx, vy, wz)
+        longest = max(float(np.linalg.norm(self._stroke_of(leg))) for leg in self.home)
+        if longest > MAX_STROKE:
+            self.velocity = old
+            raise ValueError(f'body velocity ({vx:g}, {vy:g}, {wz:g}) needs a {longest:.3g} m '
+                             f'stroke; at most {MAX_STROKE:g} m (stance {self.params.stance:g} '
+                             's)')
 
     def _stroke_of(self, leg: str) -> np.ndarray:
         vx, vy, wz = self.velocity

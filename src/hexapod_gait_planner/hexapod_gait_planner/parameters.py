@@ -6,7 +6,7 @@ from typing import Any, Mapping, Tuple
 
 from hexapod_description.parameters import defaults, Param
 
-from .gait import GaitParams, GAITS
+from .gait import GaitParams, GAITS, MAX_STROKE
 
 _D = GaitParams()
 GAIT_PARAMETERS: Tuple[Param, ...] = tuple(Param(*a, read_only=True) for a in (
@@ -16,7 +16,7 @@ GAIT_PARAMETERS: Tuple[Param, ...] = tuple(Param(*a, read_only=True) for a in (
      (0.0, 600.0)),
     ('step_height', _D.step_height, 'swing apex above lift-off (m)', (0.0, 0.15)),
     ('stroke', _D.stroke, 'step stroke of the default straight walk (m); body speed = '
-     'stroke / stance_period', (0.0, 0.1)),
+     'stroke / stance_period', (0.0, MAX_STROKE)),
     ('start_time', _D.start_time, 'sim time at which the gait starts; feet stand at home '
      'before (s)', (0.0, 1e6)),
 ))

@@ -48,6 +48,7 @@ class GaitPlannerNode(Node):
         self.planner = GaitPlanner(params, {leg: robot.standing_foot(leg) for leg in LEGS})
         self.default_velocity = self.planner.velocity
         self._last_cmd_vel = None
+        self.rejected_cmd_vel = 0
         self._last_t = None
         self.pubs = {leg: self.create_publisher(LegTarget, f'/legs/{leg}/target', QOS)
                      for leg in LEGS}
@@ -78,7 +79,9 @@ class GaitPlannerNode(Node):
         try:
             self.planner.set_body_velocity(msg.linear.x, msg.linear.y, msg.angular.z)
         except ValueError as e:
-            self.get_logger().warning(f'/cmd_vel ignored: {e}', throttle_duration_sec=2.0)
+            self.rejected_cmd_vel += 1
+            self.get_logger().warning(f'/cmd_vel ignored: {e} (count {self.rejected_cmd_vel})',
+                                      throttle_duration_sec=2.0)
             return
         self._last_cmd_vel = self.get_clock().now().nanoseconds
 

@@ -124,3 +124,15 @@ def test_invalid_params(kw, match):
 def test_nominal_distance():
     planner = GaitPlanner(PAPER, HOME)
     assert planner.nominal_body_distance(10.0) == pytest.approx(0.15)
+
+
+def test_a_body_velocity_the_gait_cannot_step_is_refused_and_the_walk_goes_on():
+    from hexapod_gait_planner.gait import MAX_STROKE
+    planner = GaitPlanner(GaitParams(), HOME)
+    before = planner.velocity
+    too_fast = MAX_STROKE / planner.params.stance * 1.01
+    for v in ((1e308, 0.0, 0.0), (0.0, 0.0, 1e6), (too_fast, 0.0, 0.0)):
+        with pytest.raises(ValueError, match='stroke'):
+            planner.set_body_velocity(*v)
+        assert planner.velocity == before
+    planner.set_body_velocity(MAX_STROKE / planner.params.stance * 0.99, 0.0, 0.0)

@@ -84,6 +84,21 @@ def smoothstep(s: float) -> float:
     return s * s * (3.0 - 2.0 * s)
 
 
+@dataclass(frozen=True)
+class InputLimits:
+    """The physical range of a leg's inputs (docs/robot_interface.md): an input outside it is
+    refused whole and counted, as a NaN is; a finite but absurd value (1e308) would overflow
+    the stance integration and the impedance state. A foot target lies within `reach_margin`
+    m of the leg's workspace sphere (l1 + l2 + l3 around the mount), moves at most
+    `max_speed` m/s in stance, with a phase progress in [0, 1]; a foot force is at most
+    `max_force` N (the robot weighs 13 N); a joint angle is within `max_angle` rad."""
+
+    max_speed: float = 1.0
+    max_force: float = 1000.0
+    max_angle: float = 2 * math.pi
+    reach_margin: float = 0.1
+
+
 class LegController:
 
     def __init__(self, kinematics: LegKinematics, params: LegParams, dt: float) -> None:
@@ -102,6 +117,37 @@ class LegController:
         self._searching = False
         self._search_floor = 0.0
 
+    def input_problem(self, tick: Optional[LegTick] = None, force: Optional[np.ndarray] = None,
+                      joints: Optional[np.ndarray] = None,
+                      limits: InputLimits = InputLimits()) -> str:
+        """Why an input is outside its physical range ('' when it is not), per InputLimits."""
+        if tick is not None:
+            pos = np.asarray(tick.position, float)
+            vel = np.asarray(tick.stance_velocity, float)
+            if not (np.isfinite(pos).all() and np.isfinite(vel).all()
+                    and math.isfinite(tick.progress)):
+                return 'non-finite target'
+            reach = self.kin.l1 + self.kin.r_max + limits.reach_margin
+            if np.linalg.norm(pos - self.kin.mount) > reach:
+                return f'target foot position beyond the leg\'s reach ({reach:.2f} m)'
+            if np.linalg.norm(vel) > limits.max_speed:
+                return f'stance velocity above {limits.max_speed:g} m/s'
+            if not -1e-6 <= tick.progress <= 1.0 + 1e-6:     # to rounding
+                return 'phase progress outside [0, 1]'
+        if force is not None:
+            f = np.asarray(force, float)
+            if not np.isfinite(f).all():
+                return 'non-finite foot force'
+            if np.abs(f).max() > limits.max_force:
+                return f'foot force above {limits.max_force:g} N'
+        if joints is not None:
+            q = np.asarray(joints, float)
+            if not np.isfinite(q).all():
+                return 'non-finite joint angles'
+            if np.abs(q).max() > limits.max_angle:
+                return f'joint angle beyond {limits.max_angle:g} rad'
+        return ''
+
     def normal_load(self, force: np.ndarray, joints: np.ndarray) -> float:
         """The foot's normal load (N, > 0 pressing) from its sensor force (foot frame)."""
         if self.params.normal_axis == 'tibia':
@@ -112,9 +158,9 @@ class LegController:
         """One control tick. force: foot sensor force (3,) in {leg}_foot; joints (3,)."""
         force = np.asarray(force, float)
         joints = np.asarray(joints, float)
-        if not (np.isfinite(force).all() and np.isfinite(joints).all()
-                and np.isfinite(tick.position).all()):
-            raise ValueError('non-finite leg input')
+        problem = self.input_problem(tick, force, joints)
+        if problem:
+            raise ValueError(f'leg input refused: {problem}')
         normal = self.normal_load(force, joints)
         ev = self.contact.update(tick.phase, tick.index, tick.progress, normal)
         nominal = np.asarray(tick.position, float)

@@ -15,7 +15,6 @@ publishers, each from this side; once /joint_states is matched too, the leg says
 """
 from __future__ import annotations
 
-import math
 import time
 from typing import Dict, Optional
 
@@ -134,17 +133,22 @@ class LegControllerNode(Node):
     def _on_target(self, msg: LegTarget) -> None:
         pos = np.array([msg.foot_position.x, msg.foot_position.y, msg.foot_position.z])
         vel = np.array([msg.stance_velocity.x, msg.stance_velocity.y, msg.stance_velocity.z])
-        if msg.leg != self.leg or not (np.isfinite(pos).all() and np.isfinite(vel).all()
-                                       and math.isfinite(msg.phase_progress)):
-            self._invalid(f'target for {msg.leg!r} with non-finite or foreign content')
+        if msg.leg != self.leg:
+            self._invalid(f'target for {msg.leg!r}')
+            return
+        tick = LegTick(0.0, msg.phase, msg.phase_progress, msg.phase_index, pos, vel)
+        problem = self.controller.input_problem(tick=tick)
+        if problem:
+            self._invalid(problem)
             return
         self._store(msg.header.stamp, 'target', (msg, pos, vel))
 
     def _on_wrench(self, msg: WrenchStamped) -> None:
         f = msg.wrench.force
         force = np.array([f.x, f.y, f.z])
-        if not np.isfinite(force).all():
-            self._invalid('non-finite foot wrench')
+        problem = self.controller.input_problem(force=force)
+        if problem:
+            self._invalid(problem)
             return
         self._store(msg.header.stamp, 'wrench', force)
 
@@ -161,8 +165,9 @@ class LegControllerNode(Node):
             self._invalid('/joint_states with mismatched lengths')
             return
         q = np.array([msg.position[i] for i in self._joint_index])
-        if not np.isfinite(q).all():
-            self._invalid('non-finite joint states')
+        problem = self.controller.input_problem(joints=q)
+        if problem:
+            self._invalid(f'/joint_states: {problem}')
             return
         self._last_joints = q
         self._store(msg.header.stamp, 'joints', q)
@@ -179,6 +184,11 @@ class LegControllerNode(Node):
         msg, pos, vel = slot['target']
         tick = LegTick(ns * 1e-9, msg.phase, msg.phase_progress, msg.phase_index, pos, vel)
         out = self.controller.step(tick, slot['wrench'], slot['joints'])
+        if not np.isfinite(out.joint_targets).all():   # never sent: the last command is held
+            self._invalid(f'tick {ns * 1e-9:.3f} s gave a non-finite command')
+            hold = self._last_command if self._last_command is not None else slot['joints']
+            self._publish(ns, msg.header.stamp, hold, None, missing=True)
+            return
         self._last_command = out.joint_targets
         self._publish(ns, msg.header.stamp, out.joint_targets, out, missing=False)
 

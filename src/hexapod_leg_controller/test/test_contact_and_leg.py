@@ -116,9 +116,57 @@ def test_ground_search_descends_by_a_bounded_depth():
 
 def test_unreachable_command_is_flagged_not_nan():
     leg = _leg(adaptive=False)
-    o = leg.step(LegTick(0.0, STANCE, 0.0, 0, np.array([0.0, 1.0, -0.5]), np.zeros(3)),
-                 [0, 0, 0], [0, 0, -1.5])
+    kin = LegKinematics(ROBOT, 'lm')
+    out = kin.mount + np.array([0.0, 1.0, -0.5]) / np.hypot(1.0, 0.5) * (kin.l1 + kin.r_max +
+                                                                         0.05)
+    o = leg.step(LegTick(0.0, STANCE, 0.0, 0, out, np.zeros(3)), [0, 0, 0], [0, 0, -1.5])
     assert not o.ik_reachable and np.isfinite(o.joint_targets).all()
     with pytest.raises(ValueError):
         leg.step(LegTick(0.05, STANCE, 0.0, 0, np.array([0.0, np.nan, -0.1]), np.zeros(3)),
                  [0, 0, 0], [0, 0, -1.5])
+
+
+@pytest.mark.parametrize('tick,force,joints,words', [
+    (dict(stance_velocity=[1e308, 0, 0]), None, None, 'stance velocity'),
+    (dict(position=[1e3, 0, 0]), None, None, 'reach'),
+    (dict(progress=1.5), None, None, 'phase progress'),
+    (dict(position=[np.nan, 0, 0]), None, None, 'non-finite'),
+    ({}, [0, 0, 1.7e308], None, 'foot force'),
+    ({}, [0, np.inf, 0], None, 'non-finite'),
+    ({}, None, [0, 1e9, 0], 'joint angle'),
+])
+def test_inputs_beyond_their_physical_range_are_refused_whole(tick, force, joints, words):
+    leg = _leg()
+    home = ROBOT.standing_foot('lm')
+    kin = LegKinematics(ROBOT, 'lm')
+    good = dict(time=0.0, phase=SWING, progress=0.5, index=1, position=home,
+                stance_velocity=np.array([-0.015, 0.0, 0.0]))
+    t = LegTick(**{**good, **{k: np.asarray(v, float) if isinstance(v, list) else v
+                              for k, v in tick.items()}})
+    f = np.array([0.0, 0.0, 0.5]) if force is None else np.asarray(force, float)
+    q = kin.ik(home).angles if joints is None else np.asarray(joints, float)
+    assert words in leg.input_problem(t, f, q)
+    with pytest.raises(ValueError, match=words):
+        leg.step(t, f, q)
+    assert leg.input_problem(LegTick(**good), [0, 0, 0.5], kin.ik(home).angles) == ''
+
+
+def test_an_early_touchdown_then_a_huge_stance_velocity_never_makes_a_non_finite_foot():
+    # the case: after an early touchdown the foot moves on at the target's stance
+    # velocity; 1e308 m/s is refused, so the next good tick's command stays finite and near
+    leg = _leg()
+    home = ROBOT.standing_foot('lm')
+    kin = LegKinematics(ROBOT, 'lm')
+    q = kin.ik(home).angles
+    v = np.array([-0.015, 0.0, 0.0])
+    for k in range(2):      # unloaded swing ticks (the first one's load predates lift-off)
+        leg.step(LegTick(-0.1 + 0.05 * k, SWING, 0.3 + 0.1 * k, 1, home + [0, 0, 0.02], v),
+                 [0, 0, 0.0], q)
+    out = leg.step(LegTick(0.05, SWING, 0.5, 1, home + [0, 0, 0.01], v), [0, 0, 3.0], q)
+    assert out.early_touchdown
+    with pytest.raises(ValueError):
+        leg.step(LegTick(0.1, SWING, 0.55, 1, home, np.array([1e308, 0, 0])), [0, 0, 3.0], q)
+    out = leg.step(LegTick(0.15, SWING, 0.6, 1, home, v), [0, 0, 3.0], q)
+    assert np.isfinite(out.joint_targets).all()
+    assert np.linalg.norm(out.commanded_position - out.commanded_position.round(9)) < 1e-8
+    assert abs(out.commanded_position[0] - home[0]) < 0.01
