@@ -16,12 +16,16 @@
   <exec_depend>std_srvs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>ament_index_python</exec_depend>
+  <exec_depend>hexapod_dynamixel</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
-  <!-- rosbags, mcap, mcap-ros2-support come from pip (requirements/python.txt) -->
+  <exec_depend>python3-numpy</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
+  <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <!-- not resolvable by rosdep, installed from PyPI (pinned in requirements/python.txt):
+       mujoco (the simulator), rosbags, mcap and mcap-ros2-support (bags) -->
 
   <test_depend>python3-pytest</test_depend>
 

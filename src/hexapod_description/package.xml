@@ -16,6 +16,8 @@
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <!-- mujoco (mjcf.py compiles the model) comes from pip (requirements/python.txt); there
+       is no rosdep key for it -->
 
   <test_depend>python3-pytest</test_depend>
 

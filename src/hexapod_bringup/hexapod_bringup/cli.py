@@ -19,7 +19,9 @@ from __future__ import annotations
 
 import argparse
 import fcntl
+import math
 import os
+import shutil
 from pathlib import Path
 import sys
 import tempfile
@@ -59,6 +61,16 @@ def _duration(text: str) -> float:
         return DURATION.check(float(text))
     except ValueError as e:
         raise argparse.ArgumentTypeError(str(e)) from None
+
+
+def _positive_float(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        v = float('nan')
+    if not (math.isfinite(v) and v > 0):
+        raise argparse.ArgumentTypeError(f'must be a finite number > 0, got {text!r}')
+    return v
 
 
 def _bags_root(args) -> Path:
@@ -233,7 +245,13 @@ def cmd_redrive(args) -> int:
 def cmd_report(args) -> int:
     from .report import write_report
     out = Path(args.out) if args.out else Path(args.bags[0]).parent / 'report'
-    print(f'report: {write_report([Path(b) for b in args.bags], out)}')
+    existed = out.exists()
+    try:
+        print(f'report: {write_report([Path(b) for b in args.bags], out)}')
+    except BaseException:
+        if not existed:         # what this command created, and only that
+            shutil.rmtree(out, ignore_errors=True)
+        raise
     return 0
 
 
@@ -285,12 +303,26 @@ def _positive_int(text: str) -> int:
     return value
 
 
-def main(argv: Optional[List[str]] = None) -> int:
+def build_parser() -> argparse.ArgumentParser:
+    """The `hexapod` command line; --bags-dir and -q go before or after the subcommand."""
+    def common(suppress: bool) -> argparse.ArgumentParser:
+        c = argparse.ArgumentParser(add_help=False)
+        default = dict(default=argparse.SUPPRESS) if suppress else {}
+        c.add_argument('--bags-dir', help='where runs are recorded (default: <repo>/bags)',
+                       **default)
+        c.add_argument('-q', '--quiet', action='store_true', help='no progress bar',
+                       **default)
+        return c
     parser = argparse.ArgumentParser(prog='hexapod', description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument('--bags-dir', help='where runs are recorded (default: <repo>/bags)')
-    parser.add_argument('-q', '--quiet', action='store_true', help='no progress bar')
-    sub = parser.add_subparsers(dest='cmd', required=True)
+                                     formatter_class=argparse.RawDescriptionHelpFormatter,
+                                     parents=[common(False)])
+    subparsers = parser.add_subparsers(dest='cmd', required=True)
+
+    class Sub:
+        def add_parser(self, name: str, **kw) -> argparse.ArgumentParser:
+            kw.setdefault('description', kw.get('help'))
+            return subparsers.add_parser(name, parents=[common(True)], **kw)
+    sub = Sub()
     p = sub.add_parser('run', help='run one experiment')
     p.add_argument('config', help='experiment YAML, or a shipped name (case1..5, flat_demo)')
     p.add_argument('--bag', help='bag directory to create')
@@ -321,34 +353,45 @@ def main(argv: Optional[List[str]] = None) -> int:
     p.add_argument('--yes', action='store_true', help='start even if it takes over an hour')
     p.set_defaults(func=cmd_campaign)
     p = sub.add_parser('replay', help='publish a bag with its timing')
-    p.add_argument('bag')
-    p.add_argument('--rate', type=float, default=1.0)
-    p.add_argument('--topics', nargs='+')
-    p.add_argument('--loop', action='store_true')
+    p.add_argument('bag', help='bag directory')
+    p.add_argument('--rate', type=_positive_float, default=1.0,
+                   help='playback speed, 1 = the recorded timing (default: %(default)s)')
+    p.add_argument('--topics', nargs='+', metavar='TOPIC',
+                   help='publish only these topics (default: every recorded topic)')
+    p.add_argument('--loop', action='store_true', help='start again at the end, until Ctrl-C')
     p.add_argument('--wait-subscribers', type=int, default=0, metavar='N',
                    help='start once every topic has N subscribers (30 s at most)')
     p.add_argument('--wait-ready', nargs='+', metavar='NODE',
                    help='and once these nodes (e.g. /leg_lf) announced on /graph/ready')
     p.set_defaults(func=cmd_replay)
     p = sub.add_parser('redrive', help='recorded sensors into fresh controllers; compare')
-    p.add_argument('bag')
+    p.add_argument('bag', help='bag directory recorded by `hexapod run`')
     p.set_defaults(func=cmd_redrive)
     p = sub.add_parser('report', help='figures and tables from bags')
-    p.add_argument('bags', nargs='+')
-    p.add_argument('--out')
+    p.add_argument('bags', nargs='+', metavar='BAG', help='bag directories')
+    p.add_argument('--out', help='report directory (default: report/ beside the first bag)')
     p.set_defaults(func=cmd_report)
     p = sub.add_parser('conformance', help='check a driver against the robot interface')
     p.add_argument('--driver', default='sim', help='sim or dynamixel (on the emulator)')
-    p.add_argument('--scene', default='flat')
+    p.add_argument('--scene', default='flat',
+                   help='scene of the simulated driver (default: %(default)s)')
     p.add_argument('--rate', type=float, default=20.0, help='expected tick rate (Hz)')
     p.add_argument('--tolerance', type=float, default=0.05, help='rad')
     p.add_argument('--command-timeout', type=float, default=0.5, help="the driver's (s)")
     p.add_argument('argv', nargs=argparse.REMAINDER, help='-- then a driver command line')
     p.set_defaults(func=cmd_conformance)
-    for name, func in (('info', cmd_info), ('recover', cmd_recover)):
-        p = sub.add_parser(name)
-        p.add_argument('bag')
+    for name, func, text in (
+            ('info', cmd_info, 'topics, types, message counts, duration and config of a bag'),
+            ('recover', cmd_recover, 'rebuild the intact part of a bag whose recorder was '
+             'killed or whose file is damaged; the original is kept')):
+        p = sub.add_parser(name, help=text)
+        p.add_argument('bag', help='bag directory')
         p.set_defaults(func=func)
+    return parser
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    parser = build_parser()
     args = parser.parse_args(argv)
     if getattr(args, 'argv', None) and args.argv[0] == '--':
         args.argv = args.argv[1:]

@@ -71,12 +71,21 @@ class DomainLock:
             return 0
 
     def _try(self, domain: int) -> bool:
-        f = open(self.path(domain), 'a+')
+        path = self.path(domain)
+        f = open(path, 'a+')
         try:
             fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except OSError:
             f.close()
             return False
+        try:                    # the holder before us may have unlinked it meanwhile
+            same = os.stat(path).st_ino == os.fstat(f.fileno()).st_ino
+        except FileNotFoundError:
+            same = False
+        if not same:
+            f.close()
+            return self._try(domain)
+        self._path = path
         f.seek(0)
         f.truncate()
         f.write(f'{os.getpid()}\n')
@@ -92,7 +101,13 @@ class DomainLock:
         return env
 
     def release(self) -> None:
+        """Unlock, and remove the lock file (while still holding it: a run that opened it
+        meanwhile sees it unlinked and opens a fresh one), so no lock file is left behind."""
         if self._file is not None:
+            try:
+                os.unlink(self._path)
+            except FileNotFoundError:
+                pass
             fcntl.flock(self._file, fcntl.LOCK_UN)
             self._file.close()
             self._file = None

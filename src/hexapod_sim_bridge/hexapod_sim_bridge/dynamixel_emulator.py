@@ -23,7 +23,7 @@ import struct
 import sys
 import time
 import tty
-from typing import List
+from typing import List, Tuple
 
 from hexapod_description.robot import JOINT_NAMES
 from hexapod_dynamixel import protocol as P
@@ -38,14 +38,26 @@ MODEL_XM430_W350 = 1020
 PHYSICS_CHUNK = 0.005   # s of physics per step of the emulator loop
 
 
-def _pty(link: Path) -> int:
+def _check_link(link: Path) -> None:
+    """Only a link to a pseudo-terminal (an earlier emulator's) may be replaced; any other
+    file at `link` is the user's: refused (SystemExit), before anything is created."""
+    if (link.exists() or link.is_symlink()) and not (
+            link.is_symlink() and os.readlink(link).startswith('/dev/pts/')):
+        raise SystemExit(f'emulator: {link} exists and is not an emulator link; not '
+                         'touched (choose another path)')
+
+
+def _pty(link: Path) -> Tuple[int, str]:
+    """A pseudo-terminal whose slave `link` points to (_check_link first)."""
+    _check_link(link)
+    if link.is_symlink():
+        link.unlink()
     master, slave = os.openpty()
     tty.setraw(master)
     link.parent.mkdir(parents=True, exist_ok=True)
-    if link.is_symlink() or link.exists():
-        link.unlink()
-    link.symlink_to(os.ttyname(slave))
-    return master
+    name = os.ttyname(slave)
+    link.symlink_to(name)
+    return master, name
 
 
 class ServoBus:
@@ -184,8 +196,10 @@ def main(argv: List[str] = None) -> int:
     config = load_servo_config(args.servo_config or default_servo_config())
     sim = make_sim(args.scene, PHYSICS_CHUNK)
     bus = ServoBus(config, sim, args)
-    servo_fd = _pty(args.servo_link)
-    sensor_fd = _pty(args.sensor_link)
+    for link in (args.servo_link, args.sensor_link):
+        _check_link(link)
+    servo_fd, servo_tty = _pty(args.servo_link)
+    sensor_fd, sensor_tty = _pty(args.sensor_link)
     frames = FrameParser()
     stop: List[bool] = []
     for sig in (signal.SIGINT, signal.SIGTERM):
@@ -221,9 +235,9 @@ def main(argv: List[str] = None) -> int:
             if now - next_step > 0.5:      # far behind (machine busy): do not race to catch up
                 next_step = now
                 lag_resets += 1
-    for link in (args.servo_link, args.sensor_link):
-        if link.is_symlink():
-            link.unlink()
+    for link, name in ((args.servo_link, servo_tty), (args.sensor_link, sensor_tty)):
+        if link.is_symlink() and os.readlink(link) == name:
+            link.unlink()       # ours, still: removed (a link made since is someone else's)
     print(f'emulator: stopped at sim time {sim.time:.2f} s (CRC errors seen '
           f'{bus.parser.crc_errors}, sensor frames dropped {frames.dropped}, lag resets '
           f'{lag_resets})', flush=True)

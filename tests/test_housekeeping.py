@@ -1,0 +1,53 @@
+"""Housekeeping (issue 13.9): the project cleans up what it creates and never deletes a
+user's file."""
+import os
+import subprocess
+import sys
+
+from hexapod_bringup.session import DomainInUse, DomainLock
+import pytest
+
+
+def test_a_released_domain_lock_leaves_no_file_and_the_domain_is_free_again(monkeypatch):
+    monkeypatch.delenv('ROS_DOMAIN_ID', raising=False)
+    lock = DomainLock()
+    path = DomainLock.path(lock.domain)
+    assert path.is_file() and DomainLock.holder(lock.domain) == os.getpid()
+    monkeypatch.setenv('ROS_DOMAIN_ID', str(lock.domain))
+    lock.release()
+    assert not path.exists()
+    again = DomainLock()                 # the same domain, from the environment
+    assert again.domain == lock.domain and path.is_file()
+    again.release()
+    assert not path.exists()
+
+
+def test_a_domain_held_by_an_unrelated_process_is_refused(monkeypatch, tmp_path):
+    monkeypatch.delenv('ROS_DOMAIN_ID', raising=False)
+    holder = subprocess.Popen(
+        [sys.executable, '-c', 'import sys, time\nfrom hexapod_bringup.session import '
+         'DomainLock\nl = DomainLock()\nprint(l.domain, flush=True)\ntime.sleep(60)'],
+        stdout=subprocess.PIPE, text=True, start_new_session=True)
+    try:
+        domain = int(holder.stdout.readline())
+        monkeypatch.setenv('ROS_DOMAIN_ID', str(domain))
+        with pytest.raises(DomainInUse, match=str(holder.pid)):
+            DomainLock()
+    finally:
+        holder.kill()
+        holder.wait()
+    lock = DomainLock()                  # the kernel dropped the dead holder's lock
+    assert lock.domain == domain
+    lock.release()
+    assert not DomainLock.path(domain).exists()
+
+
+def test_the_emulator_never_deletes_a_file_given_as_its_link(tmp_path):
+    precious = tmp_path / 'notes.txt'
+    precious.write_text('my data\n')
+    out = subprocess.run([sys.executable, '-m', 'hexapod_sim_bridge.dynamixel_emulator',
+                          '--servo-link', str(tmp_path / 'dxl'), '--sensor-link',
+                          str(precious)], capture_output=True, text=True, timeout=60)
+    assert out.returncode != 0 and 'not touched' in out.stderr
+    assert precious.read_text() == 'my data\n'
+    assert not (tmp_path / 'dxl').exists()       # nothing half made either

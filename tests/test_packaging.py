@@ -1,0 +1,95 @@
+"""Packaging and the command line (issue 13.10): every package declares what it imports
+(rosdep keys in package.xml; what rosdep cannot resolve named there as coming from PyPI),
+every entry point names a module that exists, and every option of `hexapod` has help."""
+import argparse
+import ast
+import importlib.util
+from pathlib import Path
+import re
+import subprocess
+import sys
+
+from hexapod_bringup.cli import build_parser
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+PACKAGES = sorted(p.parent for p in (ROOT / 'src').glob('*/package.xml')
+                  if (p.parent / p.parent.name).is_dir())
+ROSDEP = {'numpy': 'python3-numpy', 'yaml': 'python3-yaml', 'matplotlib': 'python3-matplotlib',
+          'serial': 'python3-serial'}
+PYPI_ONLY = {'mujoco', 'rosbags', 'mcap', 'mcap_ros2'}
+
+
+def _imports(package: Path):
+    names = set()
+    for f in (package / package.name).rglob('*.py'):
+        for node in ast.walk(ast.parse(f.read_text())):
+            if isinstance(node, ast.Import):
+                names |= {a.name.split('.')[0] for a in node.names}
+            elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+                names.add(node.module.split('.')[0])
+    return names
+
+
+def _is_ros(name: str) -> bool:
+    return name in ('rclpy', 'builtin_interfaces', 'ament_index_python') or \
+        name.startswith('hexapod_') or re.search(r'_(msgs|srvs|interfaces)$', name) is not None
+
+
+@pytest.mark.parametrize('package', PACKAGES, ids=[p.name for p in PACKAGES])
+def test_every_import_is_declared_in_package_xml(package):
+    xml = (package / 'package.xml').read_text()
+    declared = set(re.findall(r'<(?:exec_)?depend>([^<]+)</', xml))
+    missing = []
+    for name in sorted(_imports(package) - {package.name}):
+        if _is_ros(name) and name not in declared:
+            missing.append(name)
+        elif name in ROSDEP and ROSDEP[name] not in declared:
+            missing.append(ROSDEP[name])
+        elif name in PYPI_ONLY and name.replace('_', '-') not in xml and name not in xml:
+            missing.append(f'{name} (a comment naming it as a PyPI dependency)')
+    assert not missing, f'{package.name}/package.xml lacks {missing}'
+
+
+@pytest.mark.parametrize('package', PACKAGES, ids=[p.name for p in PACKAGES])
+def test_every_entry_point_names_a_module_with_its_function(package):
+    setup = (package / 'setup.py').read_text()
+    for script, module, func in re.findall(r"'([\w-]+) = ([\w.]+):(\w+)'", setup):
+        spec = importlib.util.find_spec(module)
+        assert spec is not None, f'{package.name}: {script} names {module}, which is missing'
+        assert re.search(rf'^def {func}\(', Path(spec.origin).read_text(), re.M), \
+            f'{package.name}: {script}: {module} has no {func}()'
+
+
+def _subparsers(parser):
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            return action.choices
+    return {}
+
+
+def test_every_option_and_subcommand_of_hexapod_has_help():
+    parser = build_parser()
+    for name, sub in _subparsers(parser).items():
+        assert sub.description, f'hexapod {name} has no description'
+        for action in sub._actions:
+            if isinstance(action, argparse._HelpAction):
+                continue
+            assert action.help, f'hexapod {name} {action.option_strings or action.dest}: no help'
+
+
+def test_quiet_and_bags_dir_go_before_or_after_the_subcommand():
+    parser = build_parser()
+    for argv in (['-q', '--bags-dir', 'b', 'info', 'x'], ['info', 'x', '-q', '--bags-dir', 'b']):
+        args = parser.parse_args(argv)
+        assert args.quiet is True and args.bags_dir == 'b'
+    args = parser.parse_args(['info', 'x'])
+    assert args.quiet is False and args.bags_dir is None
+
+
+@pytest.mark.parametrize('module', ['hexapod_bringup.composed', 'hexapod_bringup.cli',
+                                    'hexapod_sim_bridge.dynamixel_emulator'])
+def test_help_of_every_python_entry_prints_usage_not_a_traceback(module):
+    out = subprocess.run([sys.executable, '-m', module, '--help'], capture_output=True,
+                         text=True, timeout=60)
+    assert out.returncode == 0 and 'usage' in out.stdout and 'Traceback' not in out.stderr
