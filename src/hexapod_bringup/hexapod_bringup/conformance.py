@@ -52,6 +52,8 @@ class Probe:
         self.states: List = []
         self.last: Dict[str, object] = {}
         self.diag: Dict[str, str] = {}
+        self.changed: Dict[str, float] = {}     # key -> monotonic time its value last changed
+        self.sent_at = 0.0                      # monotonic time of the last command sent
         node.create_subscription(JointState, '/joint_states', self._on_state, INTERFACE_QOS)
         for topic, cls in [('/body/pose', PoseStamped), ('/imu', Imu)] + [
                 (f'/feet/{leg}/wrench', WrenchStamped) for leg in LEGS]:
@@ -66,8 +68,12 @@ class Probe:
         del self.states[:-400]
 
     def _on_diag(self, msg) -> None:
+        now = time.monotonic()
         for st in msg.status:
-            self.diag.update({kv.key: kv.value for kv in st.values})
+            for kv in st.values:
+                if self.diag.get(kv.key) != kv.value:
+                    self.changed[kv.key] = now
+                self.diag[kv.key] = kv.value
 
     def counter(self, key: str) -> int:
         try:
@@ -89,6 +95,7 @@ class Probe:
                               velocity=list(velocity))
         msg.header.stamp = self.s.node.get_clock().now().to_msg()
         self.pub.publish(msg)
+        self.sent_at = time.monotonic()
 
     def positions(self) -> List[float]:
         return list(self.states[-1][1].position) if self.states else []
@@ -159,18 +166,32 @@ def run_suite(driver: Sequence[str], setup: Sequence[Sequence[str]] = (), rate: 
         err = max(abs(a - b) for a, b in zip(probe.positions(), goal))
         check(f'commands obeyed within {tolerance:g} rad', err <= tolerance,
               f'max error {err:.3f} rad')
-        # malformed commands: rejected and counted, nothing reaches the joints
+        # malformed commands: rejected whole and counted. Each carries a valid entry that
+        # would move lf_tc by 0.4 rad and follows a valid command holding it: a driver that
+        # applied the valid entries of a malformed message would move it.
         r0 = probe.counter('rejected_commands')
-        for names, pos, vel in [(['lf_tc'], [float('nan')], ()), (['lf_knee'], [0.0], ()),
-                                (['lf_tc', 'lf_ctr'], [0.0], ()),
-                                (['lf_tc'], [0.0], [1.0, 2.0])]:
-            probe.send(names, pos, vel)
-        probe.spin(2.5, lambda: probe.send(JOINT_NAMES, goal))
+        jt = JOINT_NAMES.index('lf_tc')
+        lure = goal[jt] + 0.4
+        malformed = [(['lf_tc', 'lf_knee'], [lure, 0.0], ()),
+                     (['lf_tc', 'lf_ctr'], [lure, float('nan')], ()),
+                     (['lf_tc', 'lf_ctr'], [lure], ()),
+                     (['lf_tc'], [lure], [1.0, 2.0]),
+                     (['lf_tc', 'lf_tc'], [lure, lure], ())]
+        moved = [0.0]
+
+        def valid_then_malformed() -> None:
+            probe.send(JOINT_NAMES, goal)
+            for names, pos, vel in malformed:
+                probe.send(names, pos, vel)
+            if probe.states:
+                moved[0] = max(moved[0], abs(probe.positions()[jt] - goal[jt]))
+        probe.spin(2.5, valid_then_malformed)
         r1 = probe.counter('rejected_commands')
         finite = all(math.isfinite(x) for x in probe.positions())
-        check('malformed commands rejected and counted', r1 - r0 >= 4 and finite and
-              drv.poll() is None, f'rejected_commands {r0} -> {r1}, state finite {finite}, '
-              f'alive {drv.poll() is None}')
+        check('malformed commands rejected whole and counted', r1 - r0 >= len(malformed) and
+              finite and moved[0] <= tolerance and drv.poll() is None,
+              f'rejected_commands {r0} -> {r1}, lf_tc moved {moved[0]:.3f} rad (a malformed '
+              f'message asked for +0.4), state finite {finite}, alive {drv.poll() is None}')
         # out of range: clamped, counted, never reached
         limits = load_robot().limits['tc']
         c0 = probe.counter('clamped_joints')
@@ -183,10 +204,13 @@ def run_suite(driver: Sequence[str], setup: Sequence[Sequence[str]] = (), rate: 
         check('out-of-range commands clamped and counted', c1 > c0 and
               pos <= limits.upper + tolerance, f'clamped_joints {c0} -> {c1}, rr_tc at '
               f'{pos:.3f} rad (limit {limits.upper:.3f})')
-        # watchdog: commands stop
+        # watchdog: commands stop; it trips after command_timeout (reported on /diagnostics
+        # at once), and re-arms when commands resume
         w0 = probe.counter('watchdog_trips')
-        probe.spin(command_timeout + 2.0)
+        stopped = probe.sent_at
+        probe.spin(command_timeout * 1.5 + 1.5)
         w1 = probe.counter('watchdog_trips')
+        latency = probe.changed.get('watchdog_trips', 0.0) - stopped
         torque = probe.diag.get('torque_enabled')
         last = list(beyond)
         last[k] = limits.upper          # the posture last commanded, as clamped
@@ -195,6 +219,18 @@ def run_suite(driver: Sequence[str], setup: Sequence[Sequence[str]] = (), rate: 
         check('watchdog trips when commands stop, and the driver holds or disables torque',
               w1 > w0 and held, f'watchdog_trips {w0} -> {w1}, torque_enabled {torque}, '
               f'drift from the last posture {drift:.3f} rad')
+        slow = command_timeout * 1.5 + 0.15
+        check('watchdog trips on time: command_timeout after the last command',
+              w1 > w0 and command_timeout * 0.8 <= latency <= slow,
+              f'tripped {latency:.3f} s after the last command (command_timeout '
+              f'{command_timeout:g} s: {command_timeout * 0.8:.2f}-{slow:.2f} s expected)'
+              if w1 > w0 else 'no trip')
+        probe.spin(2.5, lambda: probe.send(JOINT_NAMES, goal))
+        err = max(abs(a - b) for a, b in zip(probe.positions(), goal))
+        check('watchdog re-arms: commands obeyed again once they resume',
+              err <= tolerance and probe.counter('watchdog_trips') == w1,
+              f'max error {err:.3f} rad, watchdog_trips {w1} -> '
+              f'{probe.counter("watchdog_trips")}')
         # clean shutdown
         drv.send_signal(signal.SIGINT)
         try:
@@ -226,7 +262,7 @@ def driver_commands(kind: str, links_dir: str, scene: str = 'flat') -> tuple:
 
 def report(checks: List[Check]) -> int:
     for c in checks:
-        print(f'{"PASS" if c.ok else "FAIL"}  {c.name}' + ('' if c.ok else f': {c.detail}'))
+        print(f'{"PASS" if c.ok else "FAIL"}  {c.name}' + (f': {c.detail}' if c.detail else ''))
     passed = sum(c.ok for c in checks)
     print(f'{passed} passed, {len(checks) - passed} failed')
     return 0 if checks and passed == len(checks) else 1

@@ -226,6 +226,7 @@ class DynamixelDriver(Node):
             self.get_logger().warning(f'no command for {now - self._last_cmd:.2f} s: torque '
                                       'off')
             self._torque(False)
+            self.publish_stats()        # a trip is on /diagnostics at once
         elif not stale and not self.torque_on:
             self.targets = list(q)
             self._torque(True)

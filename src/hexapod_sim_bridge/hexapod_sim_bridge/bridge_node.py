@@ -377,6 +377,7 @@ class SimBridge(Node):
             self.get_logger().warning(
                 f'no command for {now - self._last_command_wall:.2f} s (> command_timeout '
                 f'{self.command_timeout:g} s): holding the last commanded posture')
+            self.publish_stats()        # a trip is on /diagnostics at once
 
     def log_stats(self) -> None:
         self.get_logger().info('stats: ' + ', '.join(f'{k}={v}' for k, v in
