@@ -217,7 +217,7 @@ def test_recorder_sigkill_leaves_a_recoverable_bag(tmp_path, procs, ros_probe):
     t_kill = clock[-1].clock.sec + clock[-1].clock.nanosec * 1e-9
     assert not (bag / 'metadata.yaml').exists()
     assert not scan_mcap(next(bag.glob('*.mcap'))).complete
-    _, n, what = recover(bag)
+    n = recover(bag).messages
     assert n > 0
     info = bag_info(bag)
     # everything older than about a second before the kill is in the bag (the recorder may

@@ -11,14 +11,14 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 import struct
+import tempfile
 import time
 from typing import Any, Dict, Iterator, List, Optional, Sequence, Tuple, Union
 
-from mcap.exceptions import McapError
-from mcap.stream_reader import StreamReader
 from mcap.writer import CompressionType, Writer as McapWriter
-from mcap.records import Channel, Message, Metadata, Schema
 import yaml
+
+from .mcap_scan import scan_mcap
 
 PROJECT_MSG_PACKAGES = ('hexapod_msgs',)
 BAG_METADATA_KEY = 'hexapod_experiment'
@@ -101,7 +101,7 @@ class BagWriter:
         self.path = self.dir / f'{self.dir.name}_0.mcap'
         self._file = open(self.path, 'wb')
         self._mcap = McapWriter(self._file, chunk_size=256 * 1024,
-                                compression=CompressionType.ZSTD)
+                                compression=CompressionType.ZSTD, enable_data_crcs=True)
         self._mcap.start(profile='ros2', library='hexapod_bringup')
         self.custom_data = dict(custom_data or {})
         if self.custom_data:
@@ -195,74 +195,153 @@ def write_metadata(bag_dir: Path, file_name: str, topics: Sequence[_Topic],
 
 
 @dataclass
-class ScanResult:
-    schemas: Dict[int, Schema] = field(default_factory=dict)
-    channels: Dict[int, Channel] = field(default_factory=dict)
-    messages: List[Message] = field(default_factory=list)
-    metadata: Dict[str, Dict[str, str]] = field(default_factory=dict)
-    complete: bool = True
-    error: str = ''
+class Recovery:
+    """What recover() did: the messages kept and dropped per topic, the damage found, and
+    where the input was set aside (None: the bag was complete and nothing changed)."""
+
+    bag: Path
+    kept: Dict[str, int] = field(default_factory=dict)
+    dropped: Dict[str, int] = field(default_factory=dict)
+    dropped_times: Dict[str, Tuple[int, int]] = field(default_factory=dict)  # ns, when known
+    damage: List[str] = field(default_factory=list)
+    set_aside: List[Path] = field(default_factory=list)
+
+    @property
+    def messages(self) -> int:
+        return sum(self.kept.values())
+
+    def summary(self) -> str:
+        if not self.set_aside and not self.damage:
+            return f'{self.bag}: complete ({self.messages} messages); nothing changed'
+        lines = [f'{self.bag}: kept {self.messages} messages']
+        if self.dropped:
+            lines.append('dropped: ' + ', '.join(
+                f'{t} {n}' + (' ({:.3f}-{:.3f} s)'.format(*(x * 1e-9 for x in
+                                                          self.dropped_times[t]))
+                              if t in self.dropped_times else '')
+                for t, n in sorted(self.dropped.items())))
+        else:
+            lines.append('dropped: none known')
+        lines += [f'damage: {d}' for d in self.damage]
+        lines += [f'original kept as {p}' for p in self.set_aside]
+        return '\n'.join(lines)
 
 
-def scan_mcap(path: Union[str, Path]) -> ScanResult:
-    """Read every record that is intact, in file order, tolerating a truncated end (a file
-    whose writer was killed)."""
-    res = ScanResult()
-    with open(path, 'rb') as f:
-        reader = StreamReader(f, skip_magic=False, emit_chunks=False)
-        try:
-            for rec in reader.records:
-                if isinstance(rec, Schema):
-                    res.schemas[rec.id] = rec
-                elif isinstance(rec, Channel):
-                    res.channels[rec.id] = rec
-                elif isinstance(rec, Message):
-                    res.messages.append(rec)
-                elif isinstance(rec, Metadata):
-                    res.metadata[rec.name] = dict(rec.metadata)
-        except (McapError, EOFError, struct.error, ValueError) as e:
-            res.complete = False
-            res.error = f'{type(e).__name__}: {e}'
-    return res
+def _free(path: Path, suffix: str) -> Path:
+    """path + suffix, or + suffix-2, -3 ...: the first name that does not exist."""
+    k = 1
+    while True:
+        p = path.with_name(path.name + suffix + (f'-{k}' if k > 1 else ''))
+        if not p.exists():
+            return p
+        k += 1
 
 
-def recover(bag_dir: Union[str, Path]) -> Tuple[Path, int, str]:
-    """Rebuild a bag whose recorder died: rewrite the intact messages of its .mcap into a
-    complete file with a summary, write metadata.yaml, keep the damaged file as .mcap.damaged.
-
-    Returns (bag dir, messages recovered, what was wrong).
-    """
+def recover(bag_dir: Union[str, Path]) -> Recovery:
+    """Rebuild a bag from the intact part of its .mcap (mcap_scan: every chunk's CRC checked,
+    damage skipped): a complete file with a summary and metadata.yaml, and recovery.yaml
+    saying what was kept and dropped. Nothing is destroyed: the original .mcap (and
+    metadata.yaml, if any) are set aside under free names (.damaged, .damaged-2 ...); a bag
+    that is complete is left as it is."""
     bag = Path(bag_dir)
     files = sorted(bag.glob('*.mcap'))
     if not files:
         raise FileNotFoundError(f'no .mcap file in {bag}')
     src = files[0]
     scan = scan_mcap(src)
-    damaged = src.with_suffix('.mcap.damaged')
-    src.replace(damaged)
+    meta = bag / 'metadata.yaml'
+    out = Recovery(bag)
+    topic = {cid: ch.topic for cid, ch in scan.channels.items()}
+    kept: Dict[int, int] = {}
+    for m in scan.messages:
+        kept[m.channel_id] = kept.get(m.channel_id, 0) + 1
+    if scan.complete and meta.is_file():
+        out.kept = {topic.get(c, f'channel {c}'): n for c, n in kept.items()}
+        return out
+    out.damage = [f'{d.what} at byte {d.offset}' + (
+        ' ({:.3f}-{:.3f} s)'.format(d.start_ns * 1e-9, d.end_ns * 1e-9)
+        if d.start_ns is not None and d.end_ns is not None else '') for d in scan.damage]
+    if scan.truncated:
+        out.damage.append('file truncated (the writer did not finish it)')
     ts = typestore()
-    tmp_dir = bag.with_name(bag.name + '.recovering')
+    tmp_dir = Path(tempfile.mkdtemp(prefix=f'{bag.name}.recovering-', dir=bag.parent))
+    tmp_dir.rmdir()                 # BagWriter creates it (and refuses an existing one)
     writer = BagWriter(tmp_dir, custom_data=scan.metadata.get(BAG_METADATA_KEY), ts=ts)
     by_channel = {}
     for cid, ch in scan.channels.items():
         schema = scan.schemas.get(ch.schema_id)
         if schema is None:
             continue
-        qos = yaml.safe_load(ch.metadata.get('offered_qos_profiles', '') or '[]') or []
-        by_channel[cid] = writer.add_topic(ch.topic, schema.name, qos).name
-    n = 0
-    for m in scan.messages:
+        try:
+            qos = yaml.safe_load(ch.metadata.get('offered_qos_profiles', '') or '[]') or []
+            by_channel[cid] = writer.add_topic(ch.topic, schema.name, qos).name
+        except Exception:  # noqa: BLE001 - a type this project cannot describe: dropped
+            continue
+    written: Dict[int, int] = {}
+    for m in sorted(scan.messages, key=lambda m: m.log_time):
         if m.channel_id in by_channel:
             writer.write(by_channel[m.channel_id], m.log_time, m.data, m.publish_time)
-            n += 1
+            written[m.channel_id] = written.get(m.channel_id, 0) + 1
     writer.close()
-    new = tmp_dir / writer.path.name
-    new.replace(src)
+    for cid in set(kept) | set(scan.expected) | {c for d in scan.damage for c in d.lost}:
+        name = topic.get(cid, f'channel {cid} (definition lost)')
+        lost = [t for d in scan.damage for t in d.lost.get(cid, [])]
+        n = (scan.expected[cid] - written.get(cid, 0)) if cid in scan.expected else \
+            len(lost) + kept.get(cid, 0) - written.get(cid, 0)
+        if n > 0:
+            out.dropped[name] = n
+            if lost:
+                out.dropped_times[name] = (min(lost), max(lost))
+        if written.get(cid):
+            out.kept[name] = written[cid]
+    out.set_aside.append(_free(src, '.damaged'))
+    src.replace(out.set_aside[-1])
+    if meta.exists():
+        out.set_aside.append(_free(meta, '.damaged'))
+        meta.replace(out.set_aside[-1])
+    (tmp_dir / writer.path.name).replace(src)
     write_metadata(bag, src.name, list(writer.topics.values()), writer.start_ns,
                    writer.end_ns, writer.custom_data)
-    tmp_dir.joinpath('metadata.yaml').unlink()
+    (tmp_dir / 'metadata.yaml').unlink()
     tmp_dir.rmdir()
-    return bag, n, scan.error or 'file was complete'
+    report = dict(kept=out.kept, dropped=out.dropped,
+                  dropped_times_s={t: [a * 1e-9, b * 1e-9] for t, (a, b) in
+                                   out.dropped_times.items()},
+                  damage=out.damage, original=[str(p) for p in out.set_aside])
+    _free(bag / 'recovery', '.yaml').write_text(yaml.safe_dump(report, sort_keys=False))
+    return out
+
+
+class BagError(ValueError):
+    """A bag that cannot be read as it is; the message names the defect (one line)."""
+
+
+def check_bag(bag_dir: Union[str, Path]) -> None:
+    """Raise BagError naming the first defect of a bag (not a directory, no metadata.yaml, a
+    metadata.yaml that does not parse, a missing or damaged .mcap), with the hint to run
+    `hexapod recover`; return if it reads."""
+    bag = Path(bag_dir)
+    hint = f'; try: hexapod recover {bag}'
+    if not bag.is_dir():
+        raise BagError(f'{bag}: not a bag directory (a rosbag2 directory with metadata.yaml '
+                       'and an .mcap file)')
+    files = sorted(bag.glob('*.mcap'))
+    meta = bag / 'metadata.yaml'
+    if not meta.is_file():
+        raise BagError(f'{bag}: no metadata.yaml' + (hint if files else
+                                                     ' and no .mcap file: not a bag'))
+    try:
+        info = yaml.safe_load(meta.read_text())['rosbag2_bagfile_information']
+        listed = [Path(p).name for p in info['relative_file_paths']]
+    except Exception as e:  # noqa: BLE001 - any malformed YAML or structure
+        raise BagError(f'{meta}: not a rosbag2 metadata file ({type(e).__name__}){hint}'
+                       ) from None
+    for name in listed:
+        if not (bag / name).is_file():
+            raise BagError(f'{bag}: {name} listed in metadata.yaml is missing{hint}')
+        scan = scan_mcap(bag / name)
+        if not scan.complete:
+            raise BagError(f'{bag / name}: {scan.error}{hint}')
 
 
 @dataclass

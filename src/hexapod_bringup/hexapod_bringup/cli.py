@@ -30,6 +30,7 @@ from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 import yaml
 
+from .bag import check_bag
 from .experiment import ConfigError, DURATION, load_experiment
 from .session import DomainInUse
 
@@ -227,12 +228,14 @@ def cmd_sweep(args) -> int:
 
 def cmd_replay(args) -> int:
     from .replay import main_replay
+    check_bag(args.bag)
     return main_replay(args.bag, args.rate, args.topics, args.loop, args.wait_subscribers,
                        args.wait_ready)
 
 
 def cmd_redrive(args) -> int:
     from .replay import redrive
+    check_bag(args.bag)
     with tempfile.TemporaryDirectory() as logs:
         res = redrive(Path(args.bag), Path(logs))
     print(f'redrive: {res.ticks} ticks, {res.compared} recorded commands compared, '
@@ -244,6 +247,8 @@ def cmd_redrive(args) -> int:
 
 def cmd_report(args) -> int:
     from .report import write_report
+    for bag in args.bags:
+        check_bag(bag)
     out = Path(args.out) if args.out else Path(args.bags[0]).parent / 'report'
     existed = out.exists()
     try:
@@ -257,6 +262,7 @@ def cmd_report(args) -> int:
 
 def cmd_info(args) -> int:
     from .bag import bag_info
+    check_bag(args.bag)
     info = bag_info(Path(args.bag))
     print(f'bag:      {info["path"]}')
     print(f'duration: {info["duration"]:.3f} s (from {info["start"]:.3f} s)')
@@ -276,8 +282,10 @@ def cmd_info(args) -> int:
 
 def cmd_recover(args) -> int:
     from .bag import recover
-    bag, n, what = recover(Path(args.bag))
-    print(f'recovered {n} messages into {bag} ({what})')
+    bag = Path(args.bag)
+    if not bag.is_dir():
+        raise FileNotFoundError(f'{bag}: not a bag directory')
+    print(recover(bag).summary())
     return 0
 
 

@@ -58,11 +58,16 @@ def test_a_writer_killed_mid_file_is_recovered(tmp_path):
         f.truncate(size - 7)
     assert not (tmp_path / 'k' / 'metadata.yaml').exists()
     scan = scan_mcap(w.path)
-    assert not scan.complete and len(scan.messages) >= 190
-    bag, n, what = recover(tmp_path / 'k')
-    assert n == len(scan.messages) and what
+    assert not scan.complete and scan.truncated and len(scan.messages) >= 190
+    rec = recover(tmp_path / 'k')
+    n = rec.messages
+    assert n == len(scan.messages) and 'truncated' in rec.summary()
+    bag = rec.bag
     assert bag_info(bag)['message_count'] == n
     assert (bag / 'k_0.mcap.damaged').exists()
+    # the payloads are what was written (read back with another reader than recover's)
+    got = [d for _, d in _raw(bag / 'k_0.mcap')]
+    assert got == [_joint_state(TS, k) for k in range(n)]
 
 
 def test_existing_bag_is_never_overwritten(tmp_path):
@@ -75,3 +80,144 @@ def test_stamp_reader_only_for_stamped_types():
     assert stamp_reader(TS, 'sensor_msgs/msg/JointState') is not None
     assert stamp_reader(TS, 'rosgraph_msgs/msg/Clock') is not None
     assert stamp_reader(TS, 'std_msgs/msg/String') is None
+
+
+def _raw(path: Path):
+    """(log time, payload) of every message, read with the mcap library's indexed reader."""
+    from mcap.reader import make_reader
+    with open(path, 'rb') as f:
+        return [(m.log_time, bytes(m.data)) for _, _, m in make_reader(f).iter_messages()]
+
+
+def _flip(path: Path, pos: int) -> None:
+    data = bytearray(path.read_bytes())
+    data[pos] ^= 0xFF
+    path.write_bytes(bytes(data))
+
+
+def test_recover_checks_every_crc_keeps_what_is_intact_and_reports_the_rest(tmp_path):
+    """One byte flipped at each of ~150 positions of a 200-message bag (a chunk per message):
+    recover never fails, never returns an altered payload, keeps every intact message, says
+    what it dropped per topic, and keeps the damaged original; `check_bag` refuses every
+    flipped file, and the recovered bag opens with two other readers."""
+    import shutil
+    from hexapod_bringup.bag import BagError, check_bag
+    _write(tmp_path / 'good', 200)
+    good = tmp_path / 'good' / 'good_0.mcap'
+    written = {(0.05 * k, _joint_state(TS, k)) for k in range(200)}
+    size = good.stat().st_size
+    for pos in sorted(set(range(0, size, max(1, size // 150))) | {size - 1, size - 20}):
+        bag = tmp_path / f'f{pos}'
+        shutil.copytree(tmp_path / 'good', bag)
+        f = bag / 'good_0.mcap'
+        _flip(f, pos)
+        flipped = f.read_bytes()
+        with pytest.raises(BagError, match='hexapod recover'):
+            check_bag(bag)
+        rec = recover(bag)
+        assert (bag / 'good_0.mcap.damaged').read_bytes() == flipped     # input kept
+        assert (bag / 'metadata.yaml.damaged').is_file()
+        kept = [(round(t * 1e-9, 6), d) for t, d in _raw(f)]
+        assert len(kept) == sum(1 for _ in read_ros2_messages(str(f)))   # and it decodes
+        assert {(round(t, 6), d) for t, d in kept} <= {(round(t, 6), d) for t, d in written}
+        assert rec.messages == len(kept) >= 199, rec.summary()  # a chunk holds one message
+        assert rec.messages + rec.dropped.get('/joint_states', 0) == 200, rec.summary()
+        assert bag_info(bag)['message_count'] == len(kept)
+        check_bag(bag)                                             # whole again
+        shutil.rmtree(bag)
+
+
+def test_recover_never_destroys_its_input(tmp_path):
+    import os
+    _write(tmp_path / 'b', 50)
+    meta = (tmp_path / 'b' / 'metadata.yaml').read_text()
+    # a complete bag: nothing changes
+    before = sorted(p.name for p in (tmp_path / 'b').iterdir())
+    rec = recover(tmp_path / 'b')
+    assert 'nothing changed' in rec.summary() and not rec.set_aside
+    assert sorted(p.name for p in (tmp_path / 'b').iterdir()) == before
+    # a random file where the .mcap was, beside a valid metadata.yaml
+    junk = os.urandom(5000)
+    (tmp_path / 'b' / 'b_0.mcap').write_bytes(junk)
+    rec = recover(tmp_path / 'b')
+    assert rec.messages == 0 and any('not an MCAP' in d for d in rec.damage)
+    assert (tmp_path / 'b' / 'b_0.mcap.damaged').read_bytes() == junk
+    assert (tmp_path / 'b' / 'metadata.yaml.damaged').read_text() == meta
+    # damaged again and recovered again: the first originals stay, the new ones go beside
+    (tmp_path / 'b' / 'b_0.mcap').write_bytes(junk[::-1])
+    recover(tmp_path / 'b')
+    assert (tmp_path / 'b' / 'b_0.mcap.damaged').read_bytes() == junk
+    assert (tmp_path / 'b' / 'b_0.mcap.damaged-2').read_bytes() == junk[::-1]
+    assert (tmp_path / 'b' / 'recovery.yaml').is_file()
+    assert (tmp_path / 'b' / 'recovery.yaml-2').is_file()
+
+
+def test_a_bit_flipped_chunk_is_reported_with_its_topic_count_and_times(tmp_path):
+    import struct
+    _write(tmp_path / 'c', 200)
+    f = tmp_path / 'c' / 'c_0.mcap'
+    data = f.read_bytes()
+    pos, chunks = 8, []                      # the records: opcode u8, length u64, content
+    while data[pos] != 0x0F:                 # to DataEnd
+        if data[pos] == 0x06:
+            chunks.append(pos)
+        pos += 9 + struct.unpack_from('<Q', data, pos + 1)[0]
+    assert len(chunks) == 200
+    _flip(f, chunks[7] + 9 + 44 + 20)        # a byte of the 8th chunk's compressed records
+    rec = recover(tmp_path / 'c')
+    assert rec.dropped == {'/joint_states': 1} and rec.messages == 199, rec.summary()
+    assert '/joint_states 1 (0.350-0.350 s)' in rec.summary()
+    assert 'chunk' in rec.summary() and '(0.350-0.350 s)' in rec.summary()
+
+
+def test_a_file_cut_anywhere_keeps_every_chunk_before_the_cut(tmp_path):
+    import shutil
+    _write(tmp_path / 'good', 200)
+    good = (tmp_path / 'good' / 'good_0.mcap').read_bytes()
+    written = [_joint_state(TS, k) for k in range(200)]
+    for cut in range(9, len(good), len(good) // 40):
+        bag = tmp_path / f'c{cut}'
+        shutil.copytree(tmp_path / 'good', bag)
+        (bag / 'metadata.yaml').unlink()          # as a killed recorder leaves it
+        (bag / 'good_0.mcap').write_bytes(good[:cut])
+        rec = recover(bag)
+        kept = [d for _, d in _raw(bag / 'good_0.mcap')]
+        assert kept == written[:len(kept)]         # a prefix, unaltered
+        assert len(kept) >= 200 * cut / len(good) - 6, (cut, len(kept))
+        assert 'truncated' in rec.summary() or len(kept) == 200
+        shutil.rmtree(bag)
+
+
+@pytest.mark.parametrize('damage', ['truncated', 'random', 'flipped', 'no metadata',
+                                    'bad metadata', 'not a directory'])
+@pytest.mark.parametrize('command', ['info', 'report', 'replay', 'redrive'])
+def test_reading_a_damaged_bag_says_what_is_wrong_in_one_line(tmp_path, damage, command):
+    import os
+    import subprocess
+    import sys
+    bag = tmp_path / 'b'
+    _write(bag, 100)
+    f = bag / 'b_0.mcap'
+    if damage == 'truncated':
+        f.write_bytes(f.read_bytes()[:len(f.read_bytes()) // 2])
+    elif damage == 'random':
+        f.write_bytes(os.urandom(4000))
+    elif damage == 'flipped':
+        _flip(f, f.stat().st_size // 2)
+    elif damage == 'no metadata':
+        (bag / 'metadata.yaml').unlink()
+    elif damage == 'bad metadata':
+        (bag / 'metadata.yaml').write_text('rosbag2_bagfile_information: [1, 2\n')
+    else:
+        bag = f
+    argv = [sys.executable, '-m', 'hexapod_bringup.cli', '-q', command, str(bag)]
+    if command == 'report':
+        argv += ['--out', str(tmp_path / 'out')]
+    out = subprocess.run(argv, capture_output=True, text=True, timeout=60)
+    assert out.returncode == 2, out.stdout + out.stderr
+    lines = out.stderr.strip().splitlines()
+    assert len(lines) == 1 and 'Traceback' not in out.stderr, out.stderr
+    assert str(bag) in lines[0]
+    if damage != 'not a directory':
+        assert 'hexapod recover' in lines[0], lines[0]
+    assert not (tmp_path / 'out').exists()
