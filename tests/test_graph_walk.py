@@ -8,7 +8,6 @@ from hexapod_bringup.graph import wait_for_graph
 from hexapod_bringup.metrics import quat_to_rpy, tripod_alternation
 from hexapod_bringup.recorder_node import RECORD_QOS
 from hexapod_description.robot import LEGS, TRIPODS
-from hexapod_gait_planner.gait import GaitParams, GaitPlanner
 from hexapod_msgs.msg import FeetGroundTruth, FootLoads, LegState, LegTarget
 import numpy as np
 import pytest
@@ -75,8 +74,7 @@ def test_walks_forward_on_flat_ground_with_alternating_tripods(procs, ros_probe)
                     for p in rec['pose']])
     quat = np.array([[p.pose.orientation.w, p.pose.orientation.x, p.pose.orientation.y,
                       p.pose.orientation.z] for p in rec['pose']])
-    nominal = GaitPlanner(GaitParams(start_time=0.0), {
-        leg: np.zeros(3) for leg in LEGS}).nominal_body_distance(exp.duration)
+    nominal = 0.015 / 1.0 * exp.duration   # the paper's stroke, 15 mm per 1 s stance
     walked = pos[-1, 0] - pos[0, 0]
     assert walked == pytest.approx(nominal, rel=0.2), (walked, nominal)
     rpy = np.degrees(quat_to_rpy(quat))

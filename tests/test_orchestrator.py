@@ -126,7 +126,14 @@ def test_redrive_reproduces_the_recorded_commands(short_bag, ros_env):
 def test_redrive_detects_a_changed_controller(short_bag, tmp_path):
     from hexapod_bringup.replay import redrive
     res = redrive(short_bag, tmp_path / 'logs', legs_config=dict(adaptive=False))
-    assert not res.ok and res.differences
+    assert not res.ok and res.differences and res.identical > 0
+    # standing, the only difference is the impedance: the loaded feet of the adaptive run
+    # yield upwards by F / K (a fraction of a mm), which moves the ctr and fti joints of every
+    # leg by under a milliradian and no tc joint
+    import ast
+    first = ast.literal_eval(res.differences[0].split(': ', 1)[1])
+    assert sorted(first) == sorted(f'{leg}_{j}' for leg in LEGS for j in ('ctr', 'fti'))
+    assert all(abs(a - b) < 1e-3 for a, b in first.values()), first
 
 
 def test_report_from_a_bag(short_bag, tmp_path):
@@ -137,7 +144,11 @@ def test_report_from_a_bag(short_bag, tmp_path):
               'metrics.yaml'):
         assert (tmp_path / 'rep' / f).stat().st_size > 0, f
     text = (tmp_path / 'rep' / 'report.md').read_text()
-    assert '| short (wn=300, zeta=0.7) |' in text or '| short |' in text
+    assert '| short |' in text              # adaptive, default impedance: no parameters
+    for f in ('fig4_posture.png', 'fig5_foot_lm.png'):   # PNG width and height (IHDR)
+        head = (tmp_path / 'rep' / f).read_bytes()[:24]
+        w, h = int.from_bytes(head[16:20], 'big'), int.from_bytes(head[20:24], 'big')
+        assert head[:8] == b'\x89PNG\r\n\x1a\n' and w >= 600 and h >= 400, (f, w, h)
     metrics = yaml.safe_load((tmp_path / 'rep' / 'metrics.yaml').read_text())['short']
     assert 0.02 < metrics['distance'] < 0.06     # 2.5 s of walking at 15 mm/s
 

@@ -1,6 +1,8 @@
 """Echo node: republishes raw CDR from one topic on another, without deserialising.
 
-Parameters: ``type`` (e.g. ``hexapod_msgs/msg/LegTarget``), ``input``, ``output`` topics.
+Parameters: ``type`` (e.g. ``hexapod_msgs/msg/LegTarget``), ``input``, ``output`` topics, and
+``decode`` (false: raw bytes; true: every message deserialised and serialised again in this
+process, which checks that its type support reads what the sender wrote).
 Used to check interfaces across processes and as the trivial command source of benchmarks.
 """
 import importlib
@@ -31,8 +33,9 @@ class MsgEcho(Node):
         msg_type = import_message(type_name)
         self._pub = self.create_publisher(msg_type, self.declare_parameter('output', 'out').value,
                                           10)
+        decode = bool(self.declare_parameter('decode', False).value)
         self.create_subscription(msg_type, self.declare_parameter('input', 'in').value,
-                                 self._pub.publish, 10, raw=True)
+                                 self._pub.publish, 10, raw=not decode)
 
 
 def main(args=None) -> int:

@@ -20,6 +20,7 @@ from .robot import check_leg, LEGS, RobotParams
 # Relative margin kept inside the reach limits by the nearest-reachable projection, so that
 # the arccos arguments stay strictly inside [-1, 1].
 _REACH_MARGIN = 1e-9
+_EDGE_TOLERANCE = 1e-9     # m
 
 
 @dataclass(frozen=True)
@@ -103,7 +104,8 @@ class LegKinematics:
         d = np.hypot(q[..., 0], q[..., 1]) - self.l1
         dz = q[..., 2]                                                    # CTr_z = 0 in TC
         r = np.hypot(d, dz)
-        out = (r > self.r_max) | (r < self.r_min)
+        # a target on the edge is within reach: r computed from it may round 1e-17 past it
+        out = (r > self.r_max + _EDGE_TOLERANCE) | (r < self.r_min - _EDGE_TOLERANCE)
         r_c = np.clip(r, self.r_min * (1 + _REACH_MARGIN), self.r_max * (1 - _REACH_MARGIN))
         l2, l3 = self.l2, self.l3
         theta2 = (np.arccos(np.clip((-l3 ** 2 + l2 ** 2 + r_c ** 2) / (2 * l2 * r_c), -1, 1))

@@ -107,3 +107,25 @@ def test_standing_posture_matches_yaml():
         res = KIN[leg].ik(ROBOT.standing_foot(leg))
         assert bool(res.reachable)
         np.testing.assert_allclose(res.angles, [0.0, 0.0, -np.pi / 2], atol=1e-9)
+
+
+@pytest.mark.parametrize('leg', LEGS)
+def test_ik_exactly_at_the_workspace_edges(leg):
+    """A foot exactly at the outer sphere (leg stretched, r = l2 + l3) and the inner one
+    (folded, r = |l2 - l3|) is within reach and FK(IK) returns it; 1 um beyond either it is
+    flagged out of reach, the angles stay finite and place the foot on the edge."""
+    kin = KIN[leg]
+    checked = 0
+    for r, beyond in ((kin.r_max, 1e-6), (kin.r_min, -1e-6)):
+        for elev in (-0.6, 0.0, 0.4):                 # directions in the leg's plane (rad)
+            def at(radius):
+                return kin.from_tc([kin.l1 + radius * np.cos(elev), 0.0,
+                                    radius * np.sin(elev)])
+            on, off = kin.ik(at(r)), kin.ik(at(r + beyond))
+            assert not bool(on.out_of_reach) and bool(off.out_of_reach)
+            assert np.isfinite(on.angles).all() and np.isfinite(off.angles).all()
+            if not bool(on.beyond_limits) and not bool(off.beyond_limits):
+                np.testing.assert_allclose(kin.fk(on.angles), at(r), atol=1e-6)
+                np.testing.assert_allclose(kin.fk(off.angles), at(r), atol=1e-6)
+                checked += 1
+    assert checked >= 2

@@ -83,9 +83,14 @@ def test_every_scene_compiles_and_stands(spec):
     m = _model(spec)
     d = mujoco.MjData(m)
     mujoco.mj_resetDataKeyframe(m, d, 0)
+    z0 = float(d.qpos[2])
     for _ in range(200):
         mujoco.mj_step(m, d)
     assert np.isfinite(d.qpos).all()
+    # it stands: the torso within 1 cm of its keyframe height, tilted less than 5 deg
+    x, y = d.qpos[4:6]
+    tilt = np.degrees(np.arccos(1 - 2 * (x * x + y * y) / (d.qpos[3:7] ** 2).sum()))
+    assert abs(d.qpos[2] - z0) < 0.01 and tilt < 5.0, (d.qpos[2] - z0, tilt)
     assert {'flat', 'paper_blocks', 'rough', 'slope'} <= set(SCENES)
 
 

@@ -173,7 +173,8 @@ class GaitPlanner:
         if not all(math.isfinite(v) for v in (vx, vy, wz)):
             raise ValueError('body velocity must be finite')
         old, self.velocity = self.velocity, (vx, vy, wz)
-        longest = max(float(np.linalg.norm(self._stroke_of(leg))) for leg in self.home)
+        with np.errstate(over='ignore'):    # 1e308 m/s: an infinite stroke, refused below
+            longest = max(float(np.linalg.norm(self._stroke_of(leg))) for leg in self.home)
         if longest > MAX_STROKE:
             self.velocity = old
             raise ValueError(f'body velocity ({vx:g}, {vy:g}, {wz:g}) needs a {longest:.3g} m '

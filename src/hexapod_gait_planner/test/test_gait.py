@@ -84,7 +84,8 @@ def test_trajectories_are_continuous_through_phase_changes():
     for k in range(1, 6001):
         for leg in LEGS:
             p = planner.target(leg, k * dt).position
-            assert np.linalg.norm(p - prev[leg]) < 0.002, (leg, k * dt)
+            # 0.25 m/s: above the swing's peak speed (0.19 m/s), far below a jump
+            assert np.linalg.norm(p - prev[leg]) < 0.25 * dt, (leg, k * dt)
             prev[leg] = p
 
 

@@ -128,9 +128,10 @@ class LegController:
                     and math.isfinite(tick.progress)):
                 return 'non-finite target'
             reach = self.kin.l1 + self.kin.r_max + limits.reach_margin
-            if np.linalg.norm(pos - self.kin.mount) > reach:
+            rel = pos - self.kin.mount      # (the max first: a norm of 1e308 overflows)
+            if np.abs(rel).max() > reach or np.linalg.norm(rel) > reach:
                 return f'target foot position beyond the leg\'s reach ({reach:.2f} m)'
-            if np.linalg.norm(vel) > limits.max_speed:
+            if np.abs(vel).max() > limits.max_speed or np.linalg.norm(vel) > limits.max_speed:
                 return f'stance velocity above {limits.max_speed:g} m/s'
             if not -1e-6 <= tick.progress <= 1.0 + 1e-6:     # to rounding
                 return 'phase progress outside [0, 1]'

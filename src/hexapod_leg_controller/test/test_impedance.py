@@ -50,8 +50,14 @@ def test_bounded_and_convergent_at_20hz(omega_n, zeta):
 def test_explicit_euler_would_diverge_where_this_does_not():
     omega_n, zeta, dt = 300.0, 0.7, 0.05
     k, d = M * omega_n ** 2, 2 * zeta * omega_n * M
-    a = np.eye(2) + dt * np.array([[0, 1], [-k / M, -d / M]])
-    assert np.abs(np.linalg.eigvals(a)).max() > 1
+    a_c = np.array([[0, 1], [-k / M, -d / M]])
+    assert np.abs(np.linalg.eigvals(np.eye(2) + dt * a_c)).max() > 1     # Euler: unstable
+    f = ImpedanceFilter(M, omega_n, zeta, dt)
+    assert np.abs(np.linalg.eigvals(f.ad)).max() < 1                      # this: stable
+    # and it is the exact discretisation: Euler over 2^16 sub-steps converges to it
+    n = 2 ** 16
+    np.testing.assert_allclose(np.linalg.matrix_power(np.eye(2) + dt / n * a_c, n), f.ad,
+                               rtol=1e-3, atol=1e-6)
 
 
 def test_expm_against_known_values():

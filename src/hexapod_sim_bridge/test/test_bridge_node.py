@@ -95,7 +95,8 @@ def test_topics_types_and_rates_in_realtime(procs, ros_probe):
     for leg in LEGS:
         w = drv.wrenches[leg][-1]
         assert w.header.frame_id == f'{leg}_foot'
-        assert w.header.stamp == js.header.stamp or len(drv.wrenches[leg]) > 0
+        # published in the same tick as a /joint_states
+        assert w.header.stamp in [s.header.stamp for s in drv.states[-5:]], leg
     assert drv.poses[-1].header.frame_id == 'world'
     assert drv.imu[-1].header.frame_id == 'base_link'
     # a standing robot at rest: the accelerometer reads +g up
@@ -264,3 +265,24 @@ def test_the_watchdog_cannot_be_disabled_and_every_change_is_logged(procs, ros_p
     future = client.get_parameters(['command_timeout'])
     assert ros_probe.spin_until(future.done, 10)
     assert future.result().values[0].double_value == 0.5
+
+
+def test_at_the_contract_rate_no_command_is_lost(procs, ros_probe):
+    """Real time: six legs' commands (3 joints each) every 50 ms for 3 s; the bridge accepts
+    every one of them (its reader keeps 20 ticks of them: COMMAND_READER_QOS)."""
+    drv = Driver(ros_probe)
+    _bridge(procs, mode='realtime', stats_period=0.2)
+    assert ros_probe.spin_until(lambda: len(drv.states) >= 5 and drv.pub.get_subscription_count()
+                                >= 1, 30), procs.log_text('bridge')
+    sent = 0
+    end = time.monotonic() + 3.0
+    while time.monotonic() < end:
+        for leg in LEGS:
+            names = [j for j in JOINT_NAMES if j.startswith(leg)]
+            drv.pub.publish(JointState(name=names, position=[float(STAND[JOINT_NAMES.index(j)])
+                                                             for j in names]))
+            sent += 1
+        ros_probe.spin_until(lambda: False, 0.05)
+    assert ros_probe.spin_until(lambda: drv.stat('accepted_commands') == str(sent), 5), \
+        (sent, drv.stat('accepted_commands'))
+    assert drv.stat('rejected_commands') == '0'
