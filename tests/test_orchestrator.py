@@ -197,6 +197,26 @@ def test_a_dead_leg_stops_the_run_names_it_and_keeps_the_bag(tmp_path, ros_env, 
     assert n == info['message_count']
 
 
+def test_a_sigkilled_orchestrator_takes_its_graph_with_it_and_the_bag_is_closed(
+        tmp_path, ros_env, procs):
+    proc, bag, _ = _run_until_recording(tmp_path, ros_env, procs, 'orphan', 'leg_lf')
+    domain = ros_env['ROS_DOMAIN_ID']
+    nodes = ['sim_bridge', 'gait_planner', 'recorder'] + [f'leg_{leg}' for leg in LEGS]
+    assert all(_find_pid(f'__node:={n}', domain) for n in nodes[:2])
+    proc.send_signal(signal.SIGKILL)
+    proc.wait(timeout=10)
+    deadline = time.monotonic() + 20
+    left = nodes
+    while left and time.monotonic() < deadline:
+        left = [n for n in nodes if _find_pid(f'__node:={n}', domain)]
+        time.sleep(0.2)
+    assert not left, left                       # every node died with its parent
+    # the recorder closed the bag on its way out (no recovery needed)
+    assert (bag / 'metadata.yaml').is_file()
+    assert bag_info(bag)['topics']['/joint_states']['count'] > 10
+    assert not list(Path('/tmp').glob(f'*{bag.name}*'))      # nothing of it in /tmp
+
+
 def test_a_hung_leg_is_named(tmp_path, ros_env, procs):
     proc, bag, pid = _run_until_recording(tmp_path, ros_env, procs, 'hung', 'leg_lr')
     os.kill(pid, signal.SIGSTOP)
@@ -259,13 +279,20 @@ def test_no_message_lost_at_500_hz(tmp_path, ros_env):
     ('name: x\nmode: turbo\n', 'mode'),
     ('scene: flat\n', 'name'),
     ('name: [unclosed\n', 'not valid YAML'),
+    ('name: x\nlegs: {omega_n: -1}\n', 'legs.omega_n'),
+    ('name: x\nscene: moon\n', 'scene'),
+    ('name: x\ngait: {gait: trot}\n', 'gait.gait'),
+    ('name: x\ngait: {gait: ripple, stance_period: 1.0}\n', 'gait: ripple'),
 ])
 def test_malformed_config_names_the_bad_key(tmp_path, text, key):
     path = tmp_path / 'bad.yaml'
     path.write_text(text)
-    out = subprocess.run([*CLI, 'run', str(path)], capture_output=True, text=True, timeout=60)
+    bags = tmp_path / 'bags'
+    out = subprocess.run([*CLI, '--bags-dir', str(bags), 'run', str(path)],
+                         capture_output=True, text=True, timeout=60)
     assert out.returncode == 2
     assert key in out.stderr and 'error' in out.stderr
+    assert not bags.exists()                    # refused before anything was created
 
 
 def test_missing_config_file(tmp_path):
