@@ -116,6 +116,24 @@ def test_replay_publishes_every_message_in_order_with_its_timing(short_bag, proc
     assert sorted(errors)[len(errors) // 2] < 0.05
 
 
+def test_replay_loop_starts_again_at_the_end(short_bag, procs, ros_probe):
+    got = []
+    node = ros_probe.node
+    sub = node.create_subscription(Clock, '/clock', lambda m: got.append(
+        m.clock.sec * 10**9 + m.clock.nanosec), RECORD_QOS)
+    ReadinessGate(node, lambda: [(sub, 1)])
+    procs.start('replay', [*CLI, 'replay', str(short_bag), '--rate', '10.0', '--topics',
+                           '/clock', '--loop', '--wait-subscribers', '1', '--wait-ready',
+                           node.get_fully_qualified_name()])
+    # each pass: 61 ticks, 0 to 3 s of sim time in 0.3 s of wall time
+    assert ros_probe.spin_until(lambda: sum(1 for a, b in zip(got, got[1:]) if b < a) >= 2,
+                                30), (procs.log_text('replay'), len(got))
+    restarts = [k + 1 for k, (a, b) in enumerate(zip(got, got[1:])) if b < a]
+    first = got[restarts[0]:restarts[1]]
+    assert first == [k * 50_000_000 for k in range(61)]      # a whole pass, in order
+    assert procs.dead() == []
+
+
 def test_redrive_reproduces_the_recorded_commands(short_bag, ros_env):
     out = subprocess.run([*CLI, 'redrive', str(short_bag)], env=ros_env, capture_output=True,
                          text=True, timeout=180)
