@@ -93,3 +93,11 @@ def test_help_of_every_python_entry_prints_usage_not_a_traceback(module):
     out = subprocess.run([sys.executable, '-m', module, '--help'], capture_output=True,
                          text=True, timeout=60)
     assert out.returncode == 0 and 'usage' in out.stdout and 'Traceback' not in out.stderr
+
+
+def test_the_phase_constants_are_the_messages():
+    from hexapod_description.robot import STANCE, SWING
+    from hexapod_msgs.msg import LegState, LegTarget
+    assert (SWING, STANCE) == (LegTarget.SWING, LegTarget.STANCE)
+    assert hasattr(LegState, 'SWING') is False or (LegState.SWING, LegState.STANCE) == (
+        SWING, STANCE)

@@ -179,9 +179,13 @@ def write_report(bags: Sequence[Path], out: Path, settle: float = 0.5) -> Path:
     ts = typestore()
     runs = [load_run(Path(b), settle, ts) for b in bags]
     fig4 = figure_posture(runs, out)
-    chosen = [r for r in runs if r.config.get('legs', {}).get('adaptive') is False or (
-        r.config.get('legs', {}).get('omega_n') == 300.0 and
-        r.config.get('legs', {}).get('zeta') == 0.7)] or runs
+    # Fig. 5 compares the non-adaptive case 1 with case 4 (its impedance from the shipped
+    # case4 config): the runs that are either, or all
+    from .cli import experiments_dir
+    from .experiment import load_experiment
+    case4 = load_experiment(experiments_dir() / 'case4.yaml').legs
+    chosen = [r for r in runs if r.config.get('legs', {}).get('adaptive') is False or all(
+        r.config.get('legs', {}).get(k) == case4[k] for k in ('omega_n', 'zeta'))] or runs
     fig5 = figure_foot(chosen, out)
     lines = ['# Hexapod reactive locomotion: results', '',
              f'Runs: {len(runs)}. Metrics from t = {settle:g} s (after the stand-up transient); '

@@ -15,7 +15,7 @@ from typing import Dict
 
 import numpy as np
 
-from .robot import check_leg, LEGS, RobotParams
+from .robot import check_leg, JOINT_SUFFIXES, LEGS, RobotParams
 
 # Relative margin kept inside the reach limits by the nearest-reachable projection, so that
 # the arccos arguments stay strictly inside [-1, 1].
@@ -75,8 +75,8 @@ class LegKinematics:
         self.mount_angle = robot.mount_angles[leg]
         c, s = math.cos(self.mount_angle), math.sin(self.mount_angle)
         self._r = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-        self.lower = np.array([robot.limits[j].lower for j in ('tc', 'ctr', 'fti')])
-        self.upper = np.array([robot.limits[j].upper for j in ('tc', 'ctr', 'fti')])
+        self.lower = np.array([robot.limits[j].lower for j in JOINT_SUFFIXES])
+        self.upper = np.array([robot.limits[j].upper for j in JOINT_SUFFIXES])
         self.r_max = self.l2 + self.l3
         self.r_min = abs(self.l2 - self.l3)
 

@@ -15,6 +15,8 @@ import numpy as np
 import yaml
 
 LEGS: Tuple[str, ...] = ('lf', 'lm', 'lr', 'rf', 'rm', 'rr')
+# a leg's planned phase (the values of hexapod_msgs/LegTarget SWING and STANCE)
+SWING, STANCE = 0, 1
 TRIPODS: Tuple[Tuple[str, ...], Tuple[str, ...]] = (('lf', 'rm', 'lr'), ('rf', 'lm', 'rr'))
 JOINT_SUFFIXES: Tuple[str, ...] = ('tc', 'ctr', 'fti')
 JOINT_NAMES: Tuple[str, ...] = tuple(f'{leg}_{j}' for leg in LEGS for j in JOINT_SUFFIXES)

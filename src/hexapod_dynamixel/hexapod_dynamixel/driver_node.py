@@ -23,7 +23,7 @@ from typing import Dict, List, Optional
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from hexapod_description.command_filter import CommandFilter
 from hexapod_description.parameters import COMMAND_TIMEOUT
-from hexapod_description.robot import JOINT_NAMES, LEGS, load_robot
+from hexapod_description.robot import JOINT_NAMES, JOINT_SUFFIXES, LEGS, load_robot
 from hexapod_description.ros_interface import COMMAND_READER_QOS, declare, declare_param
 from hexapod_description.ros_interface import InterfacePublishers
 from hexapod_description.ros_interface import run_node, wait_for_acks
@@ -74,7 +74,7 @@ class DynamixelDriver(Node):
             raise ValueError(f'servo config lacks joints {missing}')
         robot = load_robot(robot_file or None)
         self.limits = {f'{leg}_{j}': (robot.limits[j].lower, robot.limits[j].upper)
-                       for leg in LEGS for j in ('tc', 'ctr', 'fti')}
+                       for leg in LEGS for j in JOINT_SUFFIXES}
         self.filter = CommandFilter(self.limits)
         self.servos = [self.config.servos[j] for j in JOINT_NAMES]
         self.ids = [s.dxl_id for s in self.servos]

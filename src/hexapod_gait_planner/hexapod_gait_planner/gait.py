@@ -12,13 +12,13 @@ from dataclasses import dataclass
 import math
 from typing import Dict, Mapping, Sequence, Tuple
 
+from hexapod_description.robot import STANCE, SWING, TRIPODS
 import numpy as np
 
-SWING, STANCE = 0, 1
 
 GAITS: Dict[str, Tuple[Tuple[str, ...], ...]] = {
     # the paper's gait: two tripods alternate
-    'tripod': (('lf', 'rm', 'lr'), ('rf', 'lm', 'rr')),
+    'tripod': TRIPODS,
     # one side's legs in a wave, the other side half a cycle later (OpenSHC's ripple order)
     'ripple': (('lr', 'rf'), ('lm', 'rr'), ('lf', 'rm')),
     # one leg at a time, back to front, right then left

@@ -13,7 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 import math
 
-SWING, STANCE = 0, 1
+from hexapod_description.robot import STANCE, SWING   # noqa: F401 (re-exported)
 
 
 @dataclass(frozen=True)
