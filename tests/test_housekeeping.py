@@ -51,3 +51,22 @@ def test_the_emulator_never_deletes_a_file_given_as_its_link(tmp_path):
     assert out.returncode != 0 and 'not touched' in out.stderr
     assert precious.read_text() == 'my data\n'
     assert not (tmp_path / 'dxl').exists()       # nothing half made either
+
+
+@pytest.mark.ros
+def test_a_run_leaves_nothing_in_the_ros_home_and_no_lock_file(tmp_path):
+    home = tmp_path / 'ros_home'
+    env = {k: v for k, v in os.environ.items() if k not in ('ROS_DOMAIN_ID', 'ROS_LOG_DIR')}
+    env['ROS_HOME'] = str(home)
+    cfg = tmp_path / 'short.yaml'
+    cfg.write_text('name: short\nscene: flat\nduration: 1.0\n')
+    locks = set(DomainLock.path(d) for d in range(1, 101) if DomainLock.path(d).exists())
+    out = subprocess.run([sys.executable, '-m', 'hexapod_bringup.cli', '-q', '--bags-dir',
+                          str(tmp_path / 'bags'), 'run', str(cfg)], env=env,
+                         capture_output=True, text=True, timeout=180)
+    assert out.returncode == 0, out.stdout + out.stderr
+    assert not home.exists() or not any(home.rglob('*.log')), list(home.rglob('*'))
+    logs = next((tmp_path / 'bags').glob('*.logs'))
+    assert any((logs / 'ros').rglob('*.log'))          # the nodes' logs are with the run
+    now = set(DomainLock.path(d) for d in range(1, 101) if DomainLock.path(d).exists())
+    assert now <= locks                                # its domain lock file is gone

@@ -121,7 +121,10 @@ class RosSession:
         import rclpy
         from hexapod_description.ros_interface import make_executor
         self.context = rclpy.Context()
-        rclpy.init(context=self.context, domain_id=domain)
+        # no log file of its own in ~/.ros/log (it logs to stdout and /rosout; the nodes it
+        # starts log into the run's directory)
+        rclpy.init(args=['--ros-args', '--disable-external-lib-logs'], context=self.context,
+                   domain_id=domain)
         self.node = rclpy.create_node(node_name, context=self.context)
         self.executor = make_executor(self.context)
         self.executor.add_node(self.node)
