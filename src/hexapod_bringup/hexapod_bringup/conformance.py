@@ -16,6 +16,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 import math
 import signal
+import subprocess
 import sys
 import time
 from typing import Callable, Dict, List, Optional, Sequence
@@ -235,7 +236,7 @@ def run_suite(driver: Sequence[str], setup: Sequence[Sequence[str]] = (), rate: 
         drv.send_signal(signal.SIGINT)
         try:
             code = drv.wait(timeout=10)
-        except Exception:  # noqa: BLE001 - subprocess.TimeoutExpired
+        except subprocess.TimeoutExpired:
             code = None
         check('clean shutdown on SIGINT', code == 0, f'exit code {code}')
     finally:
