@@ -16,6 +16,7 @@ import time
 from typing import Dict
 
 from hexapod_description.robot import LEGS
+from hexapod_description.stamps import stamp_s
 import yaml
 
 from .experiment import Experiment
@@ -106,7 +107,7 @@ def _watch(node, watch: RunMonitor, lockstep: bool) -> list:
     from std_msgs.msg import Header
 
     def on_tick(stamp):
-        watch.tick(stamp.sec + stamp.nanosec * 1e-9, time.monotonic())
+        watch.tick(stamp_s(stamp), time.monotonic())
 
     def on_diagnostics(msg):
         for status in msg.status:

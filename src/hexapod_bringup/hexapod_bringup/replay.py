@@ -18,6 +18,7 @@ import sys
 import time
 from typing import Dict, List, Optional, Sequence, Tuple
 
+from hexapod_description.stamps import stamp_ns
 import yaml
 
 from .bag import bag_info, read_messages, typestore
@@ -103,7 +104,7 @@ def _recorded_commands(bag: Path, ts) -> Dict[int, Dict[str, float]]:
     out: Dict[int, Dict[str, float]] = defaultdict(dict)
     for m in read_messages(bag, ['/joint_commands']):
         msg = ts.deserialize_cdr(m.data, m.msgtype)
-        stamp = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+        stamp = stamp_ns(msg.header.stamp)
         for name, pos in zip(msg.name, msg.position):
             out[stamp][name] = float(pos)
     return out
@@ -143,7 +144,7 @@ def redrive(bag: Path, logs: Path, timeout: float = 5.0, legs_config: Optional[d
     got: Dict[int, Dict[str, float]] = defaultdict(dict)
 
     def on_cmd(msg):
-        stamp = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+        stamp = stamp_ns(msg.header.stamp)
         for name, pos in zip(msg.name, msg.position):
             got[stamp][name] = float(pos)
 

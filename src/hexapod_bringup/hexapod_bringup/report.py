@@ -8,6 +8,7 @@ import math
 from pathlib import Path
 from typing import List, Optional, Sequence
 
+from hexapod_description.stamps import stamp_ns
 import numpy as np
 import yaml
 
@@ -32,10 +33,6 @@ class RunData:
     metrics: Optional[RunMetrics] = None
 
 
-def _ns(stamp) -> int:
-    return stamp.sec * 1_000_000_000 + stamp.nanosec
-
-
 def load_run(bag: Path, settle: float = 0.5, ts=None) -> RunData:
     """Arrays of one run from its bag (ground-truth pose and feet, leg states)."""
     ts = ts or typestore()
@@ -47,21 +44,21 @@ def load_run(bag: Path, settle: float = 0.5, ts=None) -> RunData:
     poses = data.get('/body/pose', [])
     if not poses:
         raise ValueError(f'{bag}: no /body/pose messages')
-    t = np.array([_ns(m.header.stamp) * 1e-9 for _, m in poses])
+    t = np.array([stamp_ns(m.header.stamp) * 1e-9 for _, m in poses])
     pos = np.array([[m.pose.position.x, m.pose.position.y, m.pose.position.z]
                     for _, m in poses])
     quat = np.array([[m.pose.orientation.w, m.pose.orientation.x, m.pose.orientation.y,
                       m.pose.orientation.z] for _, m in poses])
     feet = data.get('/sim/feet', [])
-    ft = np.array([_ns(m.header.stamp) * 1e-9 for _, m in feet])
+    ft = np.array([stamp_ns(m.header.stamp) * 1e-9 for _, m in feet])
     fw = np.array([[[p.x, p.y, p.z] for p in m.positions] for _, m in feet]).reshape(-1, 6, 3)
     fc = np.array([list(m.contact) for _, m in feet], bool).reshape(-1, 6)
-    events = [(_ns(m.header.stamp), k, m.normal_force) for k, leg in enumerate(LEGS)
+    events = [(stamp_ns(m.header.stamp), k, m.normal_force) for k, leg in enumerate(LEGS)
               for _, m in data.get(f'/legs/{leg}/state', []) if m.touchdown_event]
     forces = [f for _, _, f in events]
     touchdowns = len(forces)
     # what the physics steps saw of each detected touchdown (sim only)
-    loads = {_ns(m.header.stamp): m for _, m in data.get('/sim/foot_loads', [])}
+    loads = {stamp_ns(m.header.stamp): m for _, m in data.get('/sim/foot_loads', [])}
     detections = [(ns * 1e-9 - loads[ns].crossing_time[k], loads[ns].peak_load[k])
                   for ns, k, _ in events
                   if ns in loads and math.isfinite(loads[ns].crossing_time[k])]

@@ -17,6 +17,7 @@ from hexapod_description.ros_interface import declare, declare_param, Endpoints
 from hexapod_description.ros_interface import INTERFACE_QOS as QOS, log_parameter_changes
 from hexapod_description.ros_interface import ReadinessGate, reject_non_finite, run_node
 from hexapod_description.robot import LEGS, load_robot
+from hexapod_description.stamps import stamp_s
 from hexapod_msgs.msg import LegTarget
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
@@ -87,7 +88,7 @@ class GaitPlannerNode(Node):
 
     def _on_tick(self, msg: JointState) -> None:
         stamp = msg.header.stamp
-        t = stamp.sec + stamp.nanosec * 1e-9
+        t = stamp_s(stamp)
         if self._last_t is not None and t < self._last_t:
             self.get_logger().warning('time went backwards: gait restarted')
             self.planner.reset()

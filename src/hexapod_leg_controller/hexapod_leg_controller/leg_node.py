@@ -25,6 +25,7 @@ from hexapod_description.robot import check_leg, leg_joint_names, load_robot
 from hexapod_description.ros_interface import declare, declare_param, Endpoints, INTERFACE_QOS
 from hexapod_description.ros_interface import log_parameter_changes, ReadinessGate
 from hexapod_description.ros_interface import reject_non_finite, run_node
+from hexapod_description.stamps import stamp_ns
 from hexapod_msgs.msg import LegState, LegTarget
 import numpy as np
 import rclpy
@@ -116,12 +117,8 @@ class LegControllerNode(Node):
         return result
 
     # ---------------------------------------------------------------------------- inputs
-    @staticmethod
-    def _ns(stamp) -> int:
-        return stamp.sec * 1_000_000_000 + stamp.nanosec
-
     def _store(self, stamp, key: str, value) -> None:
-        ns = self._ns(stamp)
+        ns = stamp_ns(stamp)
         if ns <= self._answered:
             return
         slot = self._inputs.setdefault(ns, {})

@@ -26,6 +26,7 @@ from hexapod_description.ros_interface import run_node, wait_for_acks
 from hexapod_description.command_filter import CommandFilter
 from hexapod_description.parameters import CONTROL_RATE
 from hexapod_description.robot import JOINT_NAMES, LEGS
+from hexapod_description.stamps import stamp_ns
 from hexapod_msgs.msg import FeetGroundTruth, FootLoads
 import numpy as np
 import rclpy
@@ -45,10 +46,6 @@ MODES = ('lockstep', 'realtime')
 
 def _stamp(ns: int) -> Time:
     return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
-
-
-def _ns(t: Time) -> int:
-    return t.sec * 1_000_000_000 + t.nanosec
 
 
 class SimBridge(Node):
@@ -169,7 +166,7 @@ class SimBridge(Node):
 
     def _on_command(self, msg: JointState) -> None:
         if self.mode == 'lockstep':
-            stamp = _ns(msg.header.stamp)
+            stamp = stamp_ns(msg.header.stamp)
             current = self.tick * self.period_ns
             if stamp < current:
                 self.stats['stale_commands'] += 1
@@ -196,7 +193,7 @@ class SimBridge(Node):
             self.get_logger().info('commands resumed')
 
     def _on_recorded(self, msg: Header) -> None:
-        self._recorded = max(self._recorded, _ns(msg.stamp))
+        self._recorded = max(self._recorded, stamp_ns(msg.stamp))
 
     # -------------------------------------------------------------------------------- ticks
     def _apply_and_advance(self) -> None:
