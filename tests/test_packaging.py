@@ -101,3 +101,13 @@ def test_the_phase_constants_are_the_messages():
     assert (SWING, STANCE) == (LegTarget.SWING, LegTarget.STANCE)
     assert hasattr(LegState, 'SWING') is False or (LegState.SWING, LegState.STANCE) == (
         SWING, STANCE)
+
+
+def test_the_node_registry_names_real_nodes_with_a_main():
+    from hexapod_bringup.graph import NODE_KINDS
+    from rclpy.node import Node
+    for name, kind in NODE_KINDS.items():
+        cls = kind.node_class()
+        assert issubclass(cls, Node), name
+        assert callable(getattr(importlib.import_module(kind.module), 'main')), name
+        assert hasattr(cls, 'run') == kind.driver or not kind.driver, name

@@ -21,24 +21,7 @@ from rclpy.parameter import Parameter
 import yaml
 
 from .experiment import ConfigError, load_experiment
-from .graph import graph_parameters
-
-
-def _node_class(module: str):
-    if module.endswith('bridge_node'):
-        from hexapod_sim_bridge.bridge_node import SimBridge
-        return SimBridge
-    if module.endswith('driver_node'):
-        from hexapod_dynamixel.driver_node import DynamixelDriver
-        return DynamixelDriver
-    if module.endswith('planner_node'):
-        from hexapod_gait_planner.planner_node import GaitPlannerNode
-        return GaitPlannerNode
-    if module.endswith('recorder_node'):
-        from .recorder_node import Recorder
-        return Recorder
-    from hexapod_leg_controller.leg_node import LegControllerNode
-    return LegControllerNode
+from .graph import graph_parameters, NODE_MODULES, node_kind
 
 
 def main(argv: Optional[List[str]] = None) -> int:
@@ -62,19 +45,23 @@ def main(argv: Optional[List[str]] = None) -> int:
     nodes_params = graph_parameters(exp, extra_subscribers=1, monitors=0 if barrier else 1,
                                     recorder_barrier=barrier)
     if recorder:
-        nodes_params['recorder'] = ('hexapod_bringup.recorder_node', recorder)
+        nodes_params['recorder'] = (NODE_MODULES['recorder'], recorder)
     rclpy.init()
     die_with_parent()
     executor = make_executor()
     nodes = []
+    driver = None
     code = 0
     try:
         for name, (module, params) in nodes_params.items():
+            kind = node_kind(module)
             overrides = [Parameter(k, value=v) for k, v in params.items()]
-            node = _node_class(module)(node_name=name, parameter_overrides=overrides)
+            node = kind.node_class()(node_name=name, parameter_overrides=overrides)
             nodes.append(node)
             executor.add_node(node)
-        nodes[0].run(executor)
+            if kind.driver:
+                driver = node
+        driver.run(executor)            # the driver's loop paces the graph
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except rclpy_implementation.RCLError:

@@ -7,6 +7,8 @@ before its first tick; wait_for_graph waits for both the endpoints and the annou
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+import importlib
 import sys
 import time
 from typing import Any, Collection, Dict, List, Mapping, Sequence, Tuple
@@ -40,10 +42,33 @@ def _ros_args(node_name: str, params: Mapping[str, Any]) -> List[str]:
     return argv
 
 
-NODE_MODULES = {'sim_bridge': 'hexapod_sim_bridge.bridge_node',
-                'driver': 'hexapod_dynamixel.driver_node',
-                'gait_planner': 'hexapod_gait_planner.planner_node',
-                'leg': 'hexapod_leg_controller.leg_node'}
+@dataclass(frozen=True)
+class NodeKind:
+    """One kind of node of the graph: `python -m <module>` runs it in its own process; <cls>
+    is its Node class, for composition (composed.py). The driver's run() paces the graph."""
+
+    module: str
+    cls: str
+    driver: bool = False
+
+    def node_class(self) -> type:
+        return getattr(importlib.import_module(self.module), self.cls)
+
+
+# the node registry: every kind the graph starts, multi-process or composed
+NODE_KINDS: Dict[str, NodeKind] = {
+    'sim_bridge': NodeKind('hexapod_sim_bridge.bridge_node', 'SimBridge', driver=True),
+    'driver': NodeKind('hexapod_dynamixel.driver_node', 'DynamixelDriver', driver=True),
+    'gait_planner': NodeKind('hexapod_gait_planner.planner_node', 'GaitPlannerNode'),
+    'leg': NodeKind('hexapod_leg_controller.leg_node', 'LegControllerNode'),
+    'recorder': NodeKind('hexapod_bringup.recorder_node', 'Recorder'),
+}
+NODE_MODULES = {name: kind.module for name, kind in NODE_KINDS.items()}
+
+
+def node_kind(module: str) -> NodeKind:
+    """The registered kind whose process runs `module`."""
+    return next(k for k in NODE_KINDS.values() if k.module == module)
 
 
 def monitor_topics() -> List[str]:
@@ -150,7 +175,7 @@ def recorder_parameters(exp: Experiment, bag: Any, topic_types: Mapping[str, str
 
 def recorder_command(params: Mapping[str, Any], python: str = sys.executable) -> List[str]:
     """The recorder's argv (its own process) for recorder_parameters()."""
-    return [python, '-m', 'hexapod_bringup.recorder_node', *_ros_args('recorder', params)]
+    return [python, '-m', NODE_MODULES['recorder'], *_ros_args('recorder', params)]
 
 
 def expected_endpoints(extra_subscribers: int = 0, sim: bool = True
