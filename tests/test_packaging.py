@@ -88,7 +88,7 @@ def test_quiet_and_bags_dir_go_before_or_after_the_subcommand():
 
 
 @pytest.mark.parametrize('module', ['hexapod_bringup.composed', 'hexapod_bringup.cli',
-                                    'hexapod_sim_bridge.dynamixel_emulator'])
+                                    'hexapod_dynamixel.emulator'])
 def test_help_of_every_python_entry_prints_usage_not_a_traceback(module):
     out = subprocess.run([sys.executable, '-m', module, '--help'], capture_output=True,
                          text=True, timeout=60)

@@ -23,7 +23,6 @@ setup(
         'console_scripts': [
             'sim_bridge = hexapod_sim_bridge.bridge_node:main',
             'posture_hold = hexapod_sim_bridge.posture_hold:main',
-            'dynamixel_emulator = hexapod_sim_bridge.dynamixel_emulator:main',
         ],
     },
 )

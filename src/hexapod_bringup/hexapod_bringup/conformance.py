@@ -254,7 +254,7 @@ def driver_commands(kind: str, links_dir: str, scene: str = 'flat') -> tuple:
                     '-p', 'mode:=realtime', '-p', f'scene:={scene}']
     if kind == 'dynamixel':
         servo, board = f'{links_dir}/dxl', f'{links_dir}/board'
-        return ([[py, '-m', 'hexapod_sim_bridge.dynamixel_emulator', '--servo-link', servo,
+        return ([[py, '-m', 'hexapod_dynamixel.emulator', '--servo-link', servo,
                   '--sensor-link', board, '--scene', scene]],
                 [py, '-m', 'hexapod_dynamixel.driver_node', '--ros-args', '-p',
                  f'port:={servo}', '-p', f'sensor_port:={board}'])

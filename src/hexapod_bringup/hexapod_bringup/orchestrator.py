@@ -215,7 +215,7 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
             group.start('recorder', recorder_command(recorder))
         if not sim and exp.dynamixel.get('emulate'):
             group.start('emulator', [sys.executable, '-m',
-                                     'hexapod_sim_bridge.dynamixel_emulator', '--servo-link',
+                                     'hexapod_dynamixel.emulator', '--servo-link',
                                      exp.dynamixel['port'], '--sensor-link',
                                      exp.dynamixel['sensor_port'], '--scene',
                                      exp.scene_spec()])

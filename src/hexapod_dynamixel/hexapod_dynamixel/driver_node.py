@@ -14,7 +14,6 @@ row failed on the bus (CRC errors, timeouts; each failed read is retried once).
 from __future__ import annotations
 
 from collections import Counter
-from importlib import resources
 from pathlib import Path
 import struct
 import time
@@ -35,17 +34,12 @@ from sensor_msgs.msg import JointState
 
 from . import protocol as P
 from .sensor_board import FLAG_POSE, frame, FrameParser, REQUEST, SAMPLE, Sample
-from .units import AMP_PER_UNIT, load_servo_config
+from .units import AMP_PER_UNIT, default_servo_config, load_servo_config
 
 READ_ADDR, READ_LEN = P.PRESENT_CURRENT, 10    # current (2) + velocity (4) + position (4)
 HW_NAMES = {P.HW_INPUT_VOLTAGE: 'input voltage', P.HW_OVERHEATING: 'overheating',
             P.HW_ENCODER: 'motor encoder', P.HW_ELECTRICAL_SHOCK: 'electrical shock',
             P.HW_OVERLOAD: 'overload'}
-
-
-def default_servo_config() -> Path:
-    """The packaged servos.yaml."""
-    return Path(str(resources.files('hexapod_dynamixel') / 'data' / 'servos.yaml'))
 
 
 class DynamixelDriver(Node):

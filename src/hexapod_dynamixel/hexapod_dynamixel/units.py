@@ -7,6 +7,7 @@ joint angle = direction * (ticks - 2048) * 2 pi / 4096 + offset.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from importlib import resources
 import math
 from pathlib import Path
 from typing import Dict, Mapping, Union
@@ -44,6 +45,11 @@ class ServoConfig:
     servos: Dict[str, ServoMap]
     torque_per_amp: float
     baudrate: int
+
+
+def default_servo_config() -> Path:
+    """The packaged servos.yaml."""
+    return Path(str(resources.files('hexapod_dynamixel') / 'data' / 'servos.yaml'))
 
 
 def load_servo_config(path: Union[str, Path, Mapping]) -> ServoConfig:

@@ -9,7 +9,7 @@ import dynamixel_sdk as dxl
 from hexapod_description.robot import JOINT_NAMES, load_robot
 from hexapod_description.ros_interface import INTERFACE_QOS
 from hexapod_dynamixel import protocol as P
-from hexapod_dynamixel.driver_node import default_servo_config
+from hexapod_dynamixel.units import default_servo_config
 from hexapod_dynamixel.units import load_servo_config
 import pytest
 from sensor_msgs.msg import JointState
@@ -20,7 +20,7 @@ PY = sys.executable
 
 def _start(procs, tmp_path, *faults, driver_params=()):
     servo, board = tmp_path / 'dxl', tmp_path / 'board'
-    procs.start('emulator', [PY, '-m', 'hexapod_sim_bridge.dynamixel_emulator', '--servo-link',
+    procs.start('emulator', [PY, '-m', 'hexapod_dynamixel.emulator', '--servo-link',
                              str(servo), '--sensor-link', str(board), *faults])
     deadline = time.monotonic() + 20
     while not (servo.exists() and board.exists()) and time.monotonic() < deadline:

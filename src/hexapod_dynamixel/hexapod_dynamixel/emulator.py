@@ -1,11 +1,12 @@
 """Hardware emulator: 18 Dynamixel X-series servos (Protocol 2.0) and the foot-force/IMU
 board on two virtual serial ports (ptys), backed by the MuJoCo simulation, in real time.
 
-    python -m hexapod_sim_bridge.dynamixel_emulator --servo-link /tmp/hexapod/dxl \\
+    python -m hexapod_dynamixel.emulator --servo-link /tmp/hexapod/dxl \\
         --sensor-link /tmp/hexapod/board [--scene paper_blocks] [faults...]
 
-The real driver (hexapod_dynamixel) opens the links as serial ports and walks the simulated
-robot through the real wire protocol. Servos answer PING, READ, WRITE, SYNC_READ and
+It lives beside the driver it emulates (it needs the simulator, hexapod_sim_bridge's
+sim_core; the driver does not). The real driver opens the links as serial ports and walks the
+simulated robot through the real wire protocol. Servos answer PING, READ, WRITE, SYNC_READ and
 SYNC_WRITE at the control-table addresses of hexapod_dynamixel.protocol (torque enable,
 hardware error status, goal position, present current/velocity/position), with CRC checks
 and status packets. Faults for tests: --corrupt-every N (every Nth status packet gets a bad
@@ -29,10 +30,11 @@ from hexapod_description.robot import JOINT_NAMES
 from hexapod_dynamixel import protocol as P
 from hexapod_dynamixel.sensor_board import (FLAG_IMU, FLAG_POSE, frame, FrameParser, REQUEST,
                                             Sample, SAMPLE)
-from hexapod_dynamixel.units import AMP_PER_UNIT, load_servo_config, ServoConfig
+from hexapod_dynamixel.units import AMP_PER_UNIT, default_servo_config, load_servo_config
+from hexapod_dynamixel.units import ServoConfig
 import numpy as np
 
-from .sim_core import make_sim
+from hexapod_sim_bridge.sim_core import make_sim
 
 MODEL_XM430_W350 = 1020
 PHYSICS_CHUNK = 0.005   # s of physics per step of the emulator loop
@@ -192,7 +194,6 @@ def main(argv: List[str] = None) -> int:
     parser.add_argument('--overload-id', type=int, default=-1)
     parser.add_argument('--overload-after', type=float, default=0.0)
     args = parser.parse_args(argv)
-    from hexapod_dynamixel.driver_node import default_servo_config
     config = load_servo_config(args.servo_config or default_servo_config())
     sim = make_sim(args.scene, PHYSICS_CHUNK)
     bus = ServoBus(config, sim, args)
