@@ -3,7 +3,7 @@ at 20 Hz and echoes commands into them, but offers no foot wrenches, IMU or pose
 import time
 
 from hexapod_description.robot import JOINT_NAMES
-from hexapod_description.ros_interface import INTERFACE_QOS, run_node
+from hexapod_interface.ros_interface import INTERFACE_QOS, run_node
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 

@@ -3,7 +3,7 @@ except that of a malformed command it applies the valid entries (and still count
 import math
 import sys
 
-from hexapod_description.command_filter import CommandFilter, FilterResult
+from hexapod_interface.command_filter import CommandFilter, FilterResult
 from hexapod_sim_bridge import bridge_node
 
 

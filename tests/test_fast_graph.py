@@ -163,7 +163,7 @@ RACE = '''
 import sys, rclpy
 from rclpy.node import Node
 from std_msgs.msg import String
-from hexapod_description.ros_interface import run_node
+from hexapod_interface.ros_interface import run_node
 
 class Racer(Node):
     def __init__(self):

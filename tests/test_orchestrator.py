@@ -13,7 +13,7 @@ from hexapod_bringup.bag import bag_info, recover, scan_mcap
 from hexapod_bringup.orchestrator import RECORDED_TYPES
 from hexapod_bringup.recorder_node import RECORD_QOS
 from hexapod_description.robot import LEGS
-from hexapod_description.ros_interface import INTERFACE_QOS, ReadinessGate
+from hexapod_interface.ros_interface import INTERFACE_QOS, ReadinessGate
 from mcap_ros2.reader import read_ros2_messages
 import pytest
 from rosgraph_msgs.msg import Clock

@@ -111,3 +111,19 @@ def test_the_node_registry_names_real_nodes_with_a_main():
         assert issubclass(cls, Node), name
         assert callable(getattr(importlib.import_module(kind.module), 'main')), name
         assert hasattr(cls, 'run') == kind.driver or not kind.driver, name
+
+
+def test_the_description_package_is_free_of_ros():
+    names = _imports(ROOT / 'src' / 'hexapod_description')
+    assert not {n for n in names if _is_ros(n) and n != 'hexapod_description'}, names
+
+
+def test_every_topic_table_derives_from_the_interface():
+    from hexapod_bringup.conformance import EXPECTED_TYPES
+    from hexapod_bringup.orchestrator import RECORDED_TYPES
+    from hexapod_bringup.replay import SENSOR_TOPICS
+    from hexapod_interface import topics
+    assert RECORDED_TYPES == topics.types()
+    assert EXPECTED_TYPES == topics.types('driver') and '/clock' not in EXPECTED_TYPES
+    assert set(SENSOR_TOPICS) == {'/clock'} | set(topics.types('driver')) - {'/diagnostics'}
+    assert topics.frames('driver')['/feet/lf/wrench'] == 'lf_foot'

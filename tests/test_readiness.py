@@ -5,7 +5,7 @@ import sys
 import time
 
 from geometry_msgs.msg import WrenchStamped
-from hexapod_description.ros_interface import INTERFACE_QOS, READY_LISTEN_QOS, READY_TOPIC
+from hexapod_interface.ros_interface import INTERFACE_QOS, READY_LISTEN_QOS, READY_TOPIC
 from hexapod_msgs.msg import LegTarget
 import pytest
 from sensor_msgs.msg import JointState

@@ -10,6 +10,7 @@
   <exec_depend>rclpy</exec_depend>
   <exec_depend>hexapod_msgs</exec_depend>
   <exec_depend>hexapod_description</exec_depend>
+  <exec_depend>hexapod_interface</exec_depend>
   <exec_depend>hexapod_sim_bridge</exec_depend>
   <exec_depend>hexapod_gait_planner</exec_depend>
   <exec_depend>hexapod_leg_controller</exec_depend>

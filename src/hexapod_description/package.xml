@@ -8,13 +8,7 @@
   <license>Apache-2.0</license>
 
   <exec_depend>python3-numpy</exec_depend>
-  <exec_depend>rcl_interfaces</exec_depend>
-  <!-- ros_interface.py: the robot interface's messages and QoS -->
-  <exec_depend>rclpy</exec_depend>
-  <exec_depend>diagnostic_msgs</exec_depend>
-  <exec_depend>geometry_msgs</exec_depend>
-  <exec_depend>sensor_msgs</exec_depend>
-  <exec_depend>std_msgs</exec_depend>
+  <!-- no ROS dependency: the robot interface (rclpy, messages, QoS) is hexapod_interface -->
   <exec_depend>python3-yaml</exec_depend>
   <!-- mujoco (mjcf.py compiles the model) comes from pip (requirements/python.txt); there
        is no rosdep key for it -->

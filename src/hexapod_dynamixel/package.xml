@@ -9,6 +9,7 @@
 
   <exec_depend>rclpy</exec_depend>
   <exec_depend>hexapod_description</exec_depend>
+  <exec_depend>hexapod_interface</exec_depend>
   <!-- the emulator only (emulator.py: the servos and the sensor board on the simulator) -->
   <exec_depend>hexapod_sim_bridge</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>

@@ -119,7 +119,7 @@ def run_many(runs: Sequence[Tuple[Any, Path]], jobs: int, composed: bool = False
     import functools
     import multiprocessing as mp
     import signal
-    from hexapod_description.ros_interface import die_with_parent
+    from hexapod_interface.ros_interface import die_with_parent
     # a worker whose parent dies gets SIGINT: its run stops its graph as for Ctrl-C
     init = functools.partial(die_with_parent, os.getpid(), signal.SIGINT)
     pool = cf.ProcessPoolExecutor(max_workers=jobs, mp_context=mp.get_context('spawn'),

@@ -13,7 +13,7 @@ import argparse
 import sys
 from typing import List, Optional
 
-from hexapod_description.ros_interface import die_with_parent, finish_node, make_executor
+from hexapod_interface.ros_interface import die_with_parent, finish_node, make_executor
 import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.impl.implementation_singleton import rclpy_implementation

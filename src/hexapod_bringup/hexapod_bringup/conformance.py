@@ -22,15 +22,12 @@ import time
 from typing import Callable, Dict, List, Optional, Sequence
 
 from hexapod_description.robot import JOINT_NAMES, LEGS, load_robot
+from hexapod_interface import topics
 
 from .process_group import ProcessGroup
 from .session import DomainLock, RosSession
 
-EXPECTED_TYPES = {
-    '/joint_states': 'sensor_msgs/msg/JointState', '/body/pose': 'geometry_msgs/msg/PoseStamped',
-    '/imu': 'sensor_msgs/msg/Imu', '/diagnostics': 'diagnostic_msgs/msg/DiagnosticArray',
-    **{f'/feet/{leg}/wrench': 'geometry_msgs/msg/WrenchStamped' for leg in LEGS},
-}
+EXPECTED_TYPES = topics.types('driver')     # what every driver publishes
 
 
 @dataclass
@@ -46,7 +43,7 @@ class Probe:
     def __init__(self, session: RosSession) -> None:
         from diagnostic_msgs.msg import DiagnosticArray
         from geometry_msgs.msg import PoseStamped, WrenchStamped
-        from hexapod_description.ros_interface import INTERFACE_QOS
+        from hexapod_interface.ros_interface import INTERFACE_QOS
         from sensor_msgs.msg import Imu, JointState
         self.s = session
         node = session.node
@@ -141,10 +138,9 @@ def run_suite(driver: Sequence[str], setup: Sequence[Sequence[str]] = (), rate: 
                                                for t in missing))
         check('/joint_commands is subscribed', session.node.count_subscribers(
             '/joint_commands') >= 1, 'no subscriber on /joint_commands')
+        want = topics.frames('driver')
         frames = {t: getattr(getattr(probe.last.get(t), 'header', None), 'frame_id', None)
-                  for t in ['/body/pose', '/imu'] + [f'/feet/{leg}/wrench' for leg in LEGS]}
-        want = {'/body/pose': 'world', '/imu': 'base_link',
-                **{f'/feet/{leg}/wrench': f'{leg}_foot' for leg in LEGS}}
+                  for t in want}
         bad = [f'{t}: {frames[t]!r} != {w!r}' for t, w in want.items() if frames[t] != w]
         check('frames', not bad, '; '.join(bad))
         n0, t0 = len(probe.states), time.monotonic()

@@ -207,7 +207,7 @@ def expected_publishers(exp: Experiment, recorder_barrier: bool) -> Dict[str, in
     """topic -> publishers the graph of `exp` (with its recorder) has on every topic it
     listens to or records: anything more is foreign (another graph on the domain, a stray
     tool) and would inject its messages into the run (foreign_publishers)."""
-    from hexapod_description.ros_interface import READY_TOPIC, RECORDED_TICK_TOPIC
+    from hexapod_interface.ros_interface import READY_TOPIC, RECORDED_TICK_TOPIC
     sim = exp.driver == 'sim'
     out = {t: pubs for t, (pubs, _) in expected_endpoints(1, sim).items()}
     out['/cmd_vel'] = 0                       # an experiment walks its configured stroke
@@ -258,7 +258,7 @@ def wait_for_graph(node: Any, executor: Any, expected: Mapping[str, Tuple[int, i
     names) announced on /graph/ready and the caller's `own` endpoints are matched from its
     side (ros_interface.matched). Returns what was still missing ([] on success). `alive()`,
     if given, is called each round and may raise to abort (e.g. a node died)."""
-    from hexapod_description.ros_interface import matched, READY_LISTEN_QOS, READY_TOPIC
+    from hexapod_interface.ros_interface import matched, READY_LISTEN_QOS, READY_TOPIC
     from std_msgs.msg import String
     heard = set()
     sub = node.create_subscription(String, READY_TOPIC, lambda m: heard.add(m.data),

@@ -7,7 +7,7 @@ Used to check interfaces across processes and as the trivial command source of b
 """
 import importlib
 
-from hexapod_description.ros_interface import run_node
+from hexapod_interface.ros_interface import run_node
 from rclpy.node import Node
 
 

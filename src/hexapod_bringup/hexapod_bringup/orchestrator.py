@@ -17,6 +17,7 @@ from typing import Dict
 
 from hexapod_description.robot import LEGS
 from hexapod_description.stamps import stamp_s
+from hexapod_interface import topics
 import yaml
 
 from .experiment import Experiment
@@ -27,16 +28,7 @@ from .monitor import RunMonitor
 from .process_group import ProcessGroup
 from .session import DomainLock, RosSession
 
-RECORDED_TYPES = {
-    '/clock': 'rosgraph_msgs/msg/Clock', '/joint_states': 'sensor_msgs/msg/JointState',
-    '/joint_commands': 'sensor_msgs/msg/JointState', '/body/pose': 'geometry_msgs/msg/PoseStamped',
-    '/imu': 'sensor_msgs/msg/Imu', '/sim/feet': 'hexapod_msgs/msg/FeetGroundTruth',
-    '/sim/foot_loads': 'hexapod_msgs/msg/FootLoads',
-    '/diagnostics': 'diagnostic_msgs/msg/DiagnosticArray',
-    **{f'/feet/{leg}/wrench': 'geometry_msgs/msg/WrenchStamped' for leg in LEGS},
-    **{f'/legs/{leg}/target': 'hexapod_msgs/msg/LegTarget' for leg in LEGS},
-    **{f'/legs/{leg}/state': 'hexapod_msgs/msg/LegState' for leg in LEGS},
-}
+RECORDED_TYPES = topics.types()         # every topic of the interface is recorded
 
 
 class RunFailed(RuntimeError):
@@ -101,7 +93,7 @@ def _watch(node, watch: RunMonitor, lockstep: bool) -> list:
     before the first tick. Lockstep: one message a tick (the recorder's acknowledgement) and
     /diagnostics; real time: also every node's output (graph.monitor_topics)."""
     from diagnostic_msgs.msg import DiagnosticArray
-    from hexapod_description.ros_interface import INTERFACE_QOS, RECORDED_TICK_TOPIC
+    from hexapod_interface.ros_interface import INTERFACE_QOS, RECORDED_TICK_TOPIC
     from hexapod_msgs.msg import LegState, LegTarget
     from sensor_msgs.msg import JointState
     from std_msgs.msg import Header

@@ -26,9 +26,9 @@ import time
 from typing import Dict, List
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from hexapod_description.ros_interface import declare, die_with_parent, INTERFACE_QOS
-from hexapod_description.ros_interface import make_executor
-from hexapod_description.ros_interface import ReadinessGate, READY_TOPIC, RECORDED_TICK_TOPIC
+from hexapod_interface.ros_interface import declare, die_with_parent, INTERFACE_QOS
+from hexapod_interface.ros_interface import make_executor
+from hexapod_interface.ros_interface import ReadinessGate, READY_TOPIC, RECORDED_TICK_TOPIC
 import rclpy
 from rclpy.clock import Clock, ClockType
 from rclpy.executors import ExternalShutdownException

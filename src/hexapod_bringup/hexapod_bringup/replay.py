@@ -19,14 +19,15 @@ import time
 from typing import Dict, List, Optional, Sequence, Tuple
 
 from hexapod_description.stamps import stamp_ns
+from hexapod_interface import topics
 import yaml
 
 from .bag import bag_info, read_messages, typestore
 from .experiment import parse_experiment
 from .msg_echo import import_message
 
-SENSOR_TOPICS = ('/clock', '/joint_states', '/body/pose', '/imu') + tuple(
-    f'/feet/{leg}/wrench' for leg in ('lf', 'lm', 'lr', 'rf', 'rm', 'rr'))
+# what redrive feeds fresh controllers: the clock and what a driver publishes but diagnostics
+SENSOR_TOPICS = ('/clock',) + tuple(t for t in topics.types('driver') if t != '/diagnostics')
 
 
 def replay(node, executor, bag: Path, rate: float = 1.0, topics: Optional[Sequence[str]] = None,
@@ -39,7 +40,7 @@ def replay(node, executor, bag: Path, rate: float = 1.0, topics: Optional[Sequen
     nodes (fully qualified names) announced on /graph/ready, which a node does when its own
     ends are matched (ros_interface.ReadinessGate): then nothing is lost to discovery.
     """
-    from hexapod_description.ros_interface import INTERFACE_QOS, wait_for_acks
+    from hexapod_interface.ros_interface import INTERFACE_QOS, wait_for_acks
 
     from .graph import wait_for_graph
     if not rate > 0:
@@ -115,7 +116,7 @@ def redrive(bag: Path, logs: Path, timeout: float = 5.0, legs_config: Optional[d
     """Drive fresh controllers with the bag's sensors and compare their commands."""
     from sensor_msgs.msg import JointState
     from hexapod_description.robot import JOINT_NAMES, LEGS
-    from hexapod_description.ros_interface import INTERFACE_QOS
+    from hexapod_interface.ros_interface import INTERFACE_QOS
 
     from .graph import graph_commands, ready_nodes, wait_for_graph
     from .process_group import ProcessGroup
@@ -198,7 +199,7 @@ def redrive(bag: Path, logs: Path, timeout: float = 5.0, legs_config: Optional[d
 def main_replay(bag: str, rate: float, topics: Optional[List[str]], loop: bool,
                 wait_subscribers: int = 0, wait_ready: Sequence[str] = ()) -> int:
     import rclpy
-    from hexapod_description.ros_interface import make_executor
+    from hexapod_interface.ros_interface import make_executor
     rclpy.init()
     node = rclpy.create_node('replay')
     executor = make_executor()

@@ -119,7 +119,7 @@ class RosSession:
 
     def __init__(self, node_name: str, domain: int) -> None:
         import rclpy
-        from hexapod_description.ros_interface import make_executor
+        from hexapod_interface.ros_interface import make_executor
         self.context = rclpy.Context()
         # no log file of its own in ~/.ros/log (it logs to stdout and /rosout; the nodes it
         # starts log into the run's directory)

@@ -20,12 +20,12 @@ import time
 from typing import Dict, List, Optional
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from hexapod_description.command_filter import CommandFilter
+from hexapod_interface.command_filter import CommandFilter
 from hexapod_description.parameters import COMMAND_TIMEOUT
 from hexapod_description.robot import JOINT_NAMES, JOINT_SUFFIXES, LEGS, load_robot
-from hexapod_description.ros_interface import COMMAND_READER_QOS, declare, declare_param
-from hexapod_description.ros_interface import InterfacePublishers
-from hexapod_description.ros_interface import run_node, wait_for_acks
+from hexapod_interface.ros_interface import COMMAND_READER_QOS, declare, declare_param
+from hexapod_interface.ros_interface import InterfacePublishers
+from hexapod_interface.ros_interface import run_node, wait_for_acks
 import numpy as np
 import rclpy
 from rclpy.executors import Executor

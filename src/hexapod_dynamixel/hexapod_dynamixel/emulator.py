@@ -205,7 +205,7 @@ def main(argv: List[str] = None) -> int:
     stop: List[bool] = []
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: stop.append(True))
-    from hexapod_description.ros_interface import die_with_parent
+    from hexapod_interface.ros_interface import die_with_parent
     die_with_parent()       # SIGTERM when the orchestrator that started it dies
     print(f'emulating {len(config.servos)} servos on {args.servo_link} and the sensor board '
           f'on {args.sensor_link}, scene {args.scene}', flush=True)

@@ -7,7 +7,7 @@ import time
 from diagnostic_msgs.msg import DiagnosticArray
 import dynamixel_sdk as dxl
 from hexapod_description.robot import JOINT_NAMES, load_robot
-from hexapod_description.ros_interface import INTERFACE_QOS
+from hexapod_interface.ros_interface import INTERFACE_QOS
 from hexapod_dynamixel import protocol as P
 from hexapod_dynamixel.units import default_servo_config
 from hexapod_dynamixel.units import load_servo_config

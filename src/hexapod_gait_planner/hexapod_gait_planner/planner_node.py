@@ -13,9 +13,9 @@ matched to its subscribers; once /joint_states is matched too, the planner says 
 from __future__ import annotations
 
 from geometry_msgs.msg import Twist
-from hexapod_description.ros_interface import declare, declare_param, Endpoints
-from hexapod_description.ros_interface import INTERFACE_QOS as QOS, log_parameter_changes
-from hexapod_description.ros_interface import ReadinessGate, reject_non_finite, run_node
+from hexapod_interface.ros_interface import declare, declare_param, Endpoints
+from hexapod_interface.ros_interface import INTERFACE_QOS as QOS, log_parameter_changes
+from hexapod_interface.ros_interface import ReadinessGate, reject_non_finite, run_node
 from hexapod_description.robot import LEGS, load_robot
 from hexapod_description.stamps import stamp_s
 from hexapod_msgs.msg import LegTarget

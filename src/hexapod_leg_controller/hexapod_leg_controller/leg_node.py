@@ -22,9 +22,9 @@ from geometry_msgs.msg import WrenchStamped
 from hexapod_description.kinematics import LegKinematics
 from hexapod_description.parameters import CONTROL_RATE
 from hexapod_description.robot import check_leg, leg_joint_names, load_robot
-from hexapod_description.ros_interface import declare, declare_param, Endpoints, INTERFACE_QOS
-from hexapod_description.ros_interface import log_parameter_changes, ReadinessGate
-from hexapod_description.ros_interface import reject_non_finite, run_node
+from hexapod_interface.ros_interface import declare, declare_param, Endpoints, INTERFACE_QOS
+from hexapod_interface.ros_interface import log_parameter_changes, ReadinessGate
+from hexapod_interface.ros_interface import reject_non_finite, run_node
 from hexapod_description.stamps import stamp_ns
 from hexapod_msgs.msg import LegState, LegTarget
 import numpy as np

@@ -17,13 +17,13 @@ from typing import Dict, Optional
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Point
-from hexapod_description.ros_interface import declare as declare_parameter, declare_param
-from hexapod_description.ros_interface import COMMAND_READER_QOS, INTERFACE_QOS
-from hexapod_description.ros_interface import InterfacePublishers, log_parameter_changes
-from hexapod_description.ros_interface import matched
-from hexapod_description.ros_interface import RECORDED_TICK_TOPIC, reject_non_finite
-from hexapod_description.ros_interface import run_node, wait_for_acks
-from hexapod_description.command_filter import CommandFilter
+from hexapod_interface.ros_interface import declare as declare_parameter, declare_param
+from hexapod_interface.ros_interface import COMMAND_READER_QOS, INTERFACE_QOS
+from hexapod_interface.ros_interface import InterfacePublishers, log_parameter_changes
+from hexapod_interface.ros_interface import matched
+from hexapod_interface.ros_interface import RECORDED_TICK_TOPIC, reject_non_finite
+from hexapod_interface.ros_interface import run_node, wait_for_acks
+from hexapod_interface.command_filter import CommandFilter
 from hexapod_description.parameters import CONTROL_RATE
 from hexapod_description.robot import JOINT_NAMES, LEGS
 from hexapod_description.stamps import stamp_ns

@@ -1,7 +1,7 @@
 """Trivial lockstep controller: answers every /joint_states with /joint_commands that hold a
 posture (the first joint state it received, or the `positions` parameter), stamped with the
 state's time. Used by benchmarks and tests as the cheapest possible graph."""
-from hexapod_description.ros_interface import INTERFACE_QOS, run_node
+from hexapod_interface.ros_interface import INTERFACE_QOS, run_node
 from rclpy.node import Node
 from rcl_interfaces.msg import ParameterDescriptor
 from sensor_msgs.msg import JointState

@@ -8,7 +8,7 @@ from geometry_msgs.msg import PoseStamped, WrenchStamped
 from hexapod_description.mjcf import standing_joint_angles
 from hexapod_description.robot import JOINT_NAMES, LEGS, load_robot
 from hexapod_msgs.msg import FeetGroundTruth
-from hexapod_description.ros_interface import INTERFACE_QOS as SENSOR_QOS
+from hexapod_interface.ros_interface import INTERFACE_QOS as SENSOR_QOS
 import numpy as np
 import pytest
 from rosgraph_msgs.msg import Clock
@@ -82,11 +82,8 @@ def test_topics_types_and_rates_in_realtime(procs, ros_probe):
     rate = (len(drv.states) - n0) / (time.monotonic() - t0)
     assert rate == pytest.approx(20.0, rel=0.15)
     types = dict(ros_probe.node.get_topic_names_and_types())
-    expected = {'/clock': 'rosgraph_msgs/msg/Clock', '/joint_states': 'sensor_msgs/msg/JointState',
-                '/body/pose': 'geometry_msgs/msg/PoseStamped', '/imu': 'sensor_msgs/msg/Imu',
-                '/sim/feet': 'hexapod_msgs/msg/FeetGroundTruth',
-                '/joint_commands': 'sensor_msgs/msg/JointState'}
-    expected.update({f'/feet/{leg}/wrench': 'geometry_msgs/msg/WrenchStamped' for leg in LEGS})
+    from hexapod_interface import topics
+    expected = topics.types('driver', 'sim', 'command')   # the bridge's, and the probe's command
     for topic, type_name in expected.items():
         assert types.get(topic) == [type_name], topic
     js = drv.states[-1]

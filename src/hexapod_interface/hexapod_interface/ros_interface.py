@@ -14,7 +14,7 @@ from typing import Any, Callable, Iterable, Optional, Sequence, Tuple
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-from .parameters import Param
+from hexapod_description.parameters import Param
 
 # Sensor, command, target and state topics: reliable, keep last 10 (lockstep loses nothing).
 INTERFACE_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,

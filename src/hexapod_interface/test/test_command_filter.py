@@ -3,7 +3,7 @@ import math
 
 import pytest
 
-from hexapod_description.command_filter import CommandFilter
+from hexapod_interface.command_filter import CommandFilter
 
 LIMITS = {'lf_tc': (-0.5, 0.5), 'lf_ctr': (-1.0, 1.0), 'lf_fti': (-2.0, 0.0)}
 

@@ -1,0 +1,1 @@
+"""The robot interface of the hexapod graph (docs/robot_interface.md)."""

@@ -1,0 +1,49 @@
+"""The robot interface's topics as data: name, message type, header frame and role; the one
+table the recorder, the conformance suite, the replay and the tests derive from; no ROS.
+
+Roles: `driver`, what every driver publishes (the sim bridge and a robot driver alike);
+`sim`, what only the simulator adds (its clock and ground truth); `command`, what the graph
+sends the driver; `graph`, what the planner and the legs exchange.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Dict, Tuple
+
+from hexapod_description.robot import LEGS
+
+
+@dataclass(frozen=True)
+class Topic:
+    name: str
+    type: str
+    role: str
+    frame: str = ''         # header.frame_id of its messages ('' : no header, or free)
+
+
+TOPICS: Tuple[Topic, ...] = (
+    Topic('/joint_states', 'sensor_msgs/msg/JointState', 'driver'),
+    Topic('/body/pose', 'geometry_msgs/msg/PoseStamped', 'driver', 'world'),
+    Topic('/imu', 'sensor_msgs/msg/Imu', 'driver', 'base_link'),
+    *(Topic(f'/feet/{leg}/wrench', 'geometry_msgs/msg/WrenchStamped', 'driver', f'{leg}_foot')
+      for leg in LEGS),
+    Topic('/diagnostics', 'diagnostic_msgs/msg/DiagnosticArray', 'driver'),
+    Topic('/clock', 'rosgraph_msgs/msg/Clock', 'sim'),
+    Topic('/sim/feet', 'hexapod_msgs/msg/FeetGroundTruth', 'sim'),
+    Topic('/sim/foot_loads', 'hexapod_msgs/msg/FootLoads', 'sim'),
+    Topic('/joint_commands', 'sensor_msgs/msg/JointState', 'command'),
+    *(Topic(f'/legs/{leg}/target', 'hexapod_msgs/msg/LegTarget', 'graph', 'base_link')
+      for leg in LEGS),
+    *(Topic(f'/legs/{leg}/state', 'hexapod_msgs/msg/LegState', 'graph', 'base_link')
+      for leg in LEGS),
+)
+
+
+def types(*roles: str) -> Dict[str, str]:
+    """topic -> type of the topics with these roles (every topic when none is given)."""
+    return {t.name: t.type for t in TOPICS if not roles or t.role in roles}
+
+
+def frames(*roles: str) -> Dict[str, str]:
+    """topic -> header frame of the topics with these roles that have one."""
+    return {t.name: t.frame for t in TOPICS if t.frame and (not roles or t.role in roles)}
