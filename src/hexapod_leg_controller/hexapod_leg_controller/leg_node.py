@@ -16,7 +16,7 @@ publishers, each from this side; once /joint_states is matched too, the leg says
 from __future__ import annotations
 
 import time
-from typing import Dict, Optional
+from typing import Optional
 
 from geometry_msgs.msg import WrenchStamped
 from hexapod_description.kinematics import LegKinematics
@@ -36,6 +36,7 @@ from sensor_msgs.msg import JointState
 
 from .leg import LegController, LegParams, LegTick
 from .parameters import DYNAMIC, LEG_PARAMETERS, leg_params
+from .tick_inputs import TickInputs
 
 
 class LegControllerNode(Node):
@@ -65,9 +66,7 @@ class LegControllerNode(Node):
         self.add_on_set_parameters_callback(self._on_set_parameters)
         log_parameter_changes(self)
 
-        self._inputs: Dict[int, dict] = {}          # stamp ns -> target / wrench / joints
-        self._first_seen: Dict[int, float] = {}     # stamp ns -> wall time of its first input
-        self._answered = -1
+        self.ticks = TickInputs()
         self._last_command: Optional[np.ndarray] = None
         self._last_joints: Optional[np.ndarray] = None
         self._joint_index = None
@@ -119,13 +118,9 @@ class LegControllerNode(Node):
     # ---------------------------------------------------------------------------- inputs
     def _store(self, stamp, key: str, value) -> None:
         ns = stamp_ns(stamp)
-        if ns <= self._answered:
-            return
-        slot = self._inputs.setdefault(ns, {})
-        self._first_seen.setdefault(ns, time.monotonic())
-        slot[key] = value
-        if len(slot) == 3:
-            self._answer(ns)
+        slot = self.ticks.add(ns, key, value, time.monotonic())
+        if slot is not None:
+            self._answer(ns, slot)
 
     def _on_target(self, msg: LegTarget) -> None:
         pos = np.array([msg.foot_position.x, msg.foot_position.y, msg.foot_position.z])
@@ -175,9 +170,7 @@ class LegControllerNode(Node):
                                   throttle_duration_sec=2.0)
 
     # --------------------------------------------------------------------------- outputs
-    def _answer(self, ns: int) -> None:
-        slot = self._inputs.pop(ns)
-        self._first_seen.pop(ns, None)
+    def _answer(self, ns: int, slot: dict) -> None:
         msg, pos, vel = slot['target']
         tick = LegTick(ns * 1e-9, msg.phase, msg.phase_progress, msg.phase_index, pos, vel)
         out = self.controller.step(tick, slot['wrench'], slot['joints'])
@@ -190,17 +183,10 @@ class LegControllerNode(Node):
         self._publish(ns, msg.header.stamp, out.joint_targets, out, missing=False)
 
     def _check_timeouts(self) -> None:
-        now = time.monotonic()
-        for ns in sorted(self._inputs):
-            if now - self._first_seen.get(ns, now) < self.input_timeout:
-                continue
-            slot = self._inputs.pop(ns)
-            self._first_seen.pop(ns, None)
-            if ns <= self._answered:
-                continue
+        for ns, slot in self.ticks.overdue(time.monotonic(), self.input_timeout):
             hold = self._last_command if self._last_command is not None else self._last_joints
             self.missed += 1
-            missing = ', '.join(sorted({'target', 'wrench', 'joints'} - set(slot)))
+            missing = ', '.join(TickInputs.missing(slot))
             self.get_logger().warning(
                 f'tick {ns * 1e-9:.3f} s: missing {missing}; holding the last command '
                 f'(missed {self.missed})', throttle_duration_sec=2.0)
@@ -210,11 +196,7 @@ class LegControllerNode(Node):
             self._publish(ns, stamp, hold, None, missing=True)
 
     def _publish(self, ns: int, stamp, joints: np.ndarray, out, missing: bool) -> None:
-        self._answered = max(self._answered, ns)
-        for old in [k for k in self._inputs if k < ns]:
-            # an older tick that never completed is superseded by this one
-            self._inputs.pop(old)
-            self._first_seen.pop(old, None)
+        self.ticks.answer(ns)       # an older tick that never completed is superseded
         cmd = JointState()
         cmd.header.stamp = stamp
         cmd.name = list(self.joints)
