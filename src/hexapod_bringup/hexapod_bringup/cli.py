@@ -260,6 +260,20 @@ def cmd_report(args) -> int:
     return 0
 
 
+def cmd_params(args) -> int:
+    from .graph import params_file
+    exp = load_experiment(_resolve_config(args.config))
+    text = (f'# ROS 2 parameters of every node of {exp.name}\'s graph, from '
+            f'{exp.source} (hexapod params); pass it to each node with --params-file\n'
+            + yaml.safe_dump(params_file(exp), sort_keys=False))
+    if args.out:
+        Path(args.out).write_text(text)
+        print(f'params: {args.out}')
+    else:
+        print(text, end='')
+    return 0
+
+
 def cmd_info(args) -> int:
     from .bag import bag_info
     check_bag(args.bag)
@@ -379,6 +393,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument('bags', nargs='+', metavar='BAG', help='bag directories')
     p.add_argument('--out', help='report directory (default: report/ beside the first bag)')
     p.set_defaults(func=cmd_report)
+    p = sub.add_parser('params', help="a --params-file for every node of an experiment's graph")
+    p.add_argument('config', help='experiment YAML, or a shipped name (case1..5, flat_demo)')
+    p.add_argument('-o', '--out', help='file to write (default: standard output)')
+    p.set_defaults(func=cmd_params)
     p = sub.add_parser('conformance', help='check a driver against the robot interface')
     p.add_argument('--driver', default='sim', help='sim or dynamixel (on the emulator)')
     p.add_argument('--scene', default='flat',

@@ -136,6 +136,15 @@ def ready_nodes(exp: Experiment) -> List[str]:
             if name not in ('sim_bridge', 'driver')]
 
 
+def params_file(exp: Experiment) -> Dict[str, Any]:
+    """A ROS 2 parameters file (`--params-file`) for every node of the graph of `exp`, one
+    section per node name, with the parameters graph_parameters gives it (not paused): the
+    same node description the orchestrator starts, for a user who starts the nodes by hand or
+    from a launch file. Table 1 lives only in the experiment configs; this derives from them."""
+    return {f'/{name}': {'ros__parameters': dict(params)}
+            for name, (_, params) in graph_parameters(exp, start_paused=False).items()}
+
+
 def graph_commands(exp: Experiment, python: str = sys.executable, start_paused: bool = True,
                    extra_subscribers: int = 0, monitors: int = 0,
                    recorder_barrier: bool = False) -> Dict[str, List[str]]:

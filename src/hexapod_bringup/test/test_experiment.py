@@ -96,3 +96,23 @@ def test_a_duration_override_is_checked_on_the_command_line():
         out = subprocess.run([sys.executable, '-m', 'hexapod_bringup.cli', 'run', 'case4',
                               '--duration', bad], capture_output=True, text=True, timeout=60)
         assert out.returncode == 2 and 'duration' in out.stderr, out.stderr
+
+
+def test_params_file_gives_every_node_the_parameters_of_its_config(tmp_path):
+    import subprocess
+    import sys
+    import yaml
+    from hexapod_leg_controller.parameters import LEG_PARAMETERS
+    out = tmp_path / 'case4.yaml'
+    res = subprocess.run([sys.executable, '-m', 'hexapod_bringup.cli', 'params', 'case4', '-o',
+                          str(out)], capture_output=True, text=True, timeout=60)
+    assert res.returncode == 0, res.stderr
+    params = yaml.safe_load(out.read_text())
+    exp = load_experiment(experiments_dir() / 'case4.yaml')
+    assert set(params) == {'/sim_bridge', '/gait_planner'} | {
+        f'/leg_{leg}' for leg in ('lf', 'lm', 'lr', 'rf', 'rm', 'rr')}
+    leg = params['/leg_rm']['ros__parameters']
+    assert leg['leg'] == 'rm' and {k: leg[k] for k in exp.legs} == exp.legs
+    assert set(exp.legs) <= {p.name for p in LEG_PARAMETERS}
+    assert params['/sim_bridge']['ros__parameters']['scene'] == 'paper_blocks'
+    assert params['/sim_bridge']['ros__parameters']['start_paused'] is False
