@@ -103,7 +103,8 @@ def run_suite(driver: Sequence[str], setup: Sequence[Sequence[str]] = (), rate: 
               tolerance: float = 0.05, command_timeout: float = 0.5,
               log_dir: str = '/tmp/hexapod-conformance', start_timeout: float = 30.0
               ) -> List[Check]:
-    """Start setup processes and the driver on a fresh domain, run the checks, stop them."""
+    """Start setup processes (each ready once it printed its first line, as the emulator does
+    once its serial links exist) and the driver on a fresh domain, run the checks, stop them."""
     lock = DomainLock(use_env=False)
     group = ProcessGroup(log_dir, lock.env())
     session = RosSession('conformance', lock.domain)
@@ -116,8 +117,11 @@ def run_suite(driver: Sequence[str], setup: Sequence[Sequence[str]] = (), rate: 
     try:
         for k, argv in enumerate(setup):
             group.start(f'setup{k}', argv)
-        if setup:
-            time.sleep(1.0)
+            # a setup process (e.g. the emulator) is ready once it printed its first line
+            deadline = time.monotonic() + start_timeout
+            while not group.log_text(f'setup{k}').strip() and time.monotonic() < deadline \
+                    and group.procs[f'setup{k}'].poll() is None:
+                time.sleep(0.05)
         drv = group.start('driver', driver)
         probe = Probe(session)
         probe.spin(0.1)

@@ -211,10 +211,9 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
                                      exp.dynamixel['port'], '--sensor-link',
                                      exp.dynamixel['sensor_port'], '--scene',
                                      exp.scene_spec()])
-            deadline = time.monotonic() + 30
-            while not Path(exp.dynamixel['sensor_port']).exists() and \
-                    time.monotonic() < deadline and group.procs['emulator'].poll() is None:
-                time.sleep(0.05)
+            from hexapod_dynamixel.emulator import wait_for_links
+            wait_for_links([exp.dynamixel['port'], exp.dynamixel['sensor_port']],
+                           lambda: group.procs['emulator'].poll() is None)
         if composed:
             group.start('composed', [sys.executable, '-m', 'hexapod_bringup.composed',
                                      str(cfg), '--recorder', str(rec_file)])

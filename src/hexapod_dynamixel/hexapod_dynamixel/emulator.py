@@ -24,7 +24,7 @@ import struct
 import sys
 import time
 import tty
-from typing import List, Tuple
+from typing import Callable, List, Sequence, Tuple
 
 from hexapod_description.robot import JOINT_NAMES
 from hexapod_dynamixel import protocol as P
@@ -38,6 +38,18 @@ from hexapod_sim_bridge.sim_core import make_sim
 
 MODEL_XM430_W350 = 1020
 PHYSICS_CHUNK = 0.005   # s of physics per step of the emulator loop
+
+
+def wait_for_links(links: Sequence[Path], alive: Callable[[], bool],
+                   timeout: float = 30.0) -> bool:
+    """Wait until the emulator made every link (it prints its first line just after), or it
+    died, or `timeout` s passed; True when the links are there."""
+    deadline = time.monotonic() + timeout
+    while not all(Path(p).exists() for p in links):
+        if not alive() or time.monotonic() > deadline:
+            return False
+        time.sleep(0.05)
+    return True
 
 
 def _check_link(link: Path) -> None:
