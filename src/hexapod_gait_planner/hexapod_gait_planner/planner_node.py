@@ -23,6 +23,7 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
 from .gait import GaitPlanner
+from .messages import leg_target
 from .parameters import GAIT_PARAMETERS, gait_params
 
 
@@ -100,22 +101,7 @@ class GaitPlannerNode(Node):
             self._last_cmd_vel = None
             self.get_logger().info('/cmd_vel stale: stepping in place')
         for leg in LEGS:
-            tgt = self.planner.target(leg, t)
-            m = LegTarget()
-            m.header.stamp, m.header.frame_id = stamp, 'base_link'
-            m.leg = leg
-            m.phase = tgt.phase
-            m.phase_progress = float(tgt.progress)
-            m.phase_index = int(tgt.index)
-            m.phase_duration = float(tgt.duration)
-            m.foot_position.x, m.foot_position.y, m.foot_position.z = tgt.position.tolist()
-            e = m.phase_end_position
-            e.x, e.y, e.z = tgt.phase_end.tolist()
-            v = m.stance_velocity
-            v.x, v.y, v.z = tgt.stance_velocity.tolist()
-            m.step_height = float(tgt.step_height)
-            m.stroke = float(tgt.stroke)
-            self.pubs[leg].publish(m)
+            self.pubs[leg].publish(leg_target(leg, stamp, self.planner.target(leg, t)))
 
 
 def main(args=None) -> int:

@@ -34,7 +34,8 @@ from rclpy.node import Node
 from rcl_interfaces.msg import SetParametersResult
 from sensor_msgs.msg import JointState
 
-from .leg import LegController, LegParams, LegTick
+from .leg import LegController, LegParams
+from .messages import leg_state, leg_tick
 from .parameters import DYNAMIC, LEG_PARAMETERS, leg_params
 from .tick_inputs import TickInputs
 
@@ -123,17 +124,14 @@ class LegControllerNode(Node):
             self._answer(ns, slot)
 
     def _on_target(self, msg: LegTarget) -> None:
-        pos = np.array([msg.foot_position.x, msg.foot_position.y, msg.foot_position.z])
-        vel = np.array([msg.stance_velocity.x, msg.stance_velocity.y, msg.stance_velocity.z])
         if msg.leg != self.leg:
             self._invalid(f'target for {msg.leg!r}')
             return
-        tick = LegTick(0.0, msg.phase, msg.phase_progress, msg.phase_index, pos, vel)
-        problem = self.controller.input_problem(tick=tick)
+        problem = self.controller.input_problem(tick=leg_tick(msg))
         if problem:
             self._invalid(problem)
             return
-        self._store(msg.header.stamp, 'target', (msg, pos, vel))
+        self._store(msg.header.stamp, 'target', msg)
 
     def _on_wrench(self, msg: WrenchStamped) -> None:
         f = msg.wrench.force
@@ -171,9 +169,8 @@ class LegControllerNode(Node):
 
     # --------------------------------------------------------------------------- outputs
     def _answer(self, ns: int, slot: dict) -> None:
-        msg, pos, vel = slot['target']
-        tick = LegTick(ns * 1e-9, msg.phase, msg.phase_progress, msg.phase_index, pos, vel)
-        out = self.controller.step(tick, slot['wrench'], slot['joints'])
+        msg = slot['target']
+        out = self.controller.step(leg_tick(msg, ns * 1e-9), slot['wrench'], slot['joints'])
         if not np.isfinite(out.joint_targets).all():   # never sent: the last command is held
             self._invalid(f'tick {ns * 1e-9:.3f} s gave a non-finite command')
             hold = self._last_command if self._last_command is not None else slot['joints']
@@ -202,23 +199,7 @@ class LegControllerNode(Node):
         cmd.name = list(self.joints)
         cmd.position = [float(x) for x in joints]
         self.pub_cmd.publish(cmd)
-        s = LegState()
-        s.header.stamp, s.header.frame_id = stamp, 'base_link'
-        s.leg = self.leg
-        s.inputs_missing = missing
-        s.joint_targets = [float(x) for x in joints]
-        s.ik_reachable = True
-        if out is not None:
-            s.planned_phase, s.phase = int(out.planned_phase), int(out.phase)
-            s.contact, s.normal_force = bool(out.contact), float(out.normal_force)
-            s.early_touchdown, s.touchdown_event = out.early_touchdown, out.touchdown_event
-            s.impedance_offset = float(out.impedance_offset)
-            r = s.reactive_offset
-            r.x, r.y, r.z = out.reactive_offset.tolist()
-            c = s.commanded_foot_position
-            c.x, c.y, c.z = out.commanded_position.tolist()
-            s.ik_reachable = out.ik_reachable
-        self.pub_state.publish(s)
+        self.pub_state.publish(leg_state(self.leg, stamp, joints, out, missing))
 
 
 def main(args=None) -> int:
