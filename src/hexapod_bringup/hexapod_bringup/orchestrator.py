@@ -6,6 +6,7 @@ the bag is closed (kept), the culprit is named and the run fails. Ctrl-C does th
 """
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass, field
 import os
 from pathlib import Path
@@ -13,7 +14,7 @@ import resource
 import subprocess
 import sys
 import time
-from typing import Dict
+from typing import Callable, Dict
 
 from hexapod_description.robot import LEGS
 from hexapod_description.stamps import stamp_s
@@ -167,7 +168,10 @@ class Progress:
 def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
                    hang_timeout: float = 10.0, startup_timeout: float = 90.0,
                    progress: bool = True) -> RunResult:
-    """Run one experiment into the bag directory `bag` (claimed first: claim_bag)."""
+    """Run one experiment into the bag directory `bag` (claimed first: claim_bag): start the
+    recorder and the graph, wait until it is connected and alone, supervise it to the end
+    (_supervise), stop it (_teardown). The caller's `exp` is not changed."""
+    exp = copy.deepcopy(exp)        # the emulator's links are filled in below
     bag = Path(bag)
     logs = claim_bag(bag)
     lock = DomainLock()
@@ -253,31 +257,7 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
         watch.start(t_run)      # the hang watch counts from the first tick, not the launch
         if bar:
             bar.start = t_run   # and so does the bar's real-time factor
-        next_sample = 0.0
-        while True:
-            executor.spin_once(timeout_sec=0.05)
-            if time.monotonic() >= next_sample:
-                next_sample = time.monotonic() + 1.0
-                result.peak_memory.update(group.peak_memory())
-                alone()
-            if bar:
-                bar.update(watch.sim_time)
-            # the dead first, then the driver's code: a driver that ends on its own between
-            # the two calls is then never reported as dead (it was, once in 400 runs)
-            dead = group.dead()
-            rc = group.poll(bridge)
-            dead = [n for n in dead if n != bridge or rc != 0]
-            if dead:
-                name = dead[0]
-                raise RunFailed(f'node {name} died at sim time {watch.sim_time:.2f} s (exit '
-                                f'code {group.procs[name].returncode}); see '
-                                f'{logs / (name + ".log")}', name)
-            if rc == 0:
-                break
-            hung = watch.verdict(time.monotonic())
-            if hung:
-                culprit = bridge if composed else hung[0]
-                raise RunFailed(hung[1], culprit)
+        _supervise(group, executor, watch, bar, result, alone, bridge, composed, logs)
         result.wall_time = time.monotonic() - t_run
         result.real_time_factor = exp.duration / result.wall_time if result.wall_time else 0.0
         if bar:
@@ -291,28 +271,7 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
     finally:
         if bar and not result.ok:
             sys.stderr.write('\n')
-        result.peak_memory.update(group.peak_memory())
-        # a completed run had every tick; else from the stamps the watch saw (its keep-last
-        # reader may skip some under load)
-        result.ticks = int(round((exp.duration if result.ok else watch.sim_time)
-                                 * exp.control_rate)) + 1 if watch.ticks else 0
-        others = [n for n in group.procs if n not in ('recorder', 'emulator')]
-        group.stop(others)
-        group.stop(['emulator'])
-        if not barrier:
-            # let the recorder take the last messages (in the tick barrier it has them all)
-            end = time.monotonic() + 0.5
-            while time.monotonic() < end:
-                executor.spin_once(timeout_sec=0.05)
-        group.stop(['recorder'], timeout=10.0)
-        if 'recorder' in group.procs and group.procs['recorder'].returncode not in (0, None) \
-                and result.ok:
-            result.ok = False
-            result.message = f'recorder failed; see {logs / "recorder.log"}'
-            result.culprit = 'recorder'
-        result.cpu_time = {n: t - cpu_start.get(n, 0.0) for n, t in group.cpu_seconds().items()}
-        result.cpu_time['orchestrator'] = sum(resource.getrusage(resource.RUSAGE_SELF)[:2]) \
-            - cpu0
+        _teardown(group, executor, watch, barrier, result, exp, cpu_start, cpu0, logs)
         session.close()
         lock.release()
     if not (bag / 'metadata.yaml').exists() and bag.exists():
@@ -320,6 +279,64 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
         recover(bag)
         result.message += ' (bag recovered)'
     return result
+
+
+def _supervise(group: ProcessGroup, executor, watch: RunMonitor, bar, result: RunResult,
+               alone: Callable[[], None], bridge: str, composed: bool, logs: Path) -> None:
+    """Spin until the driver ends on its own (the run is done); RunFailed when a node dies,
+    hangs (RunMonitor's verdict) or a foreign publisher appears (checked every second)."""
+    next_sample = 0.0
+    while True:
+        executor.spin_once(timeout_sec=0.05)
+        if time.monotonic() >= next_sample:
+            next_sample = time.monotonic() + 1.0
+            result.peak_memory.update(group.peak_memory())
+            alone()
+        if bar:
+            bar.update(watch.sim_time)
+        # the dead first, then the driver's code: a driver that ends on its own between the
+        # two calls is then never reported as dead (it was, once in 400 runs)
+        dead = group.dead()
+        rc = group.poll(bridge)
+        dead = [n for n in dead if n != bridge or rc != 0]
+        if dead:
+            name = dead[0]
+            raise RunFailed(f'node {name} died at sim time {watch.sim_time:.2f} s (exit code '
+                            f'{group.procs[name].returncode}); see {logs / (name + ".log")}',
+                            name)
+        if rc == 0:
+            return
+        hung = watch.verdict(time.monotonic())
+        if hung:
+            raise RunFailed(hung[1], bridge if composed else hung[0])
+
+
+def _teardown(group: ProcessGroup, executor, watch: RunMonitor, barrier: bool,
+              result: RunResult, exp: Experiment, cpu_start: Dict[str, float], cpu0: float,
+              logs: Path) -> None:
+    """Stop the graph, then the recorder (after it took the last messages), and complete the
+    result: ticks, peak memory, CPU per process; a recorder that failed fails the run."""
+    result.peak_memory.update(group.peak_memory())
+    # a completed run had every tick; else from the stamps the watch saw (its keep-last
+    # reader may skip some under load)
+    result.ticks = int(round((exp.duration if result.ok else watch.sim_time)
+                             * exp.control_rate)) + 1 if watch.ticks else 0
+    others = [n for n in group.procs if n not in ('recorder', 'emulator')]
+    group.stop(others)
+    group.stop(['emulator'])
+    if not barrier:
+        # let the recorder take the last messages (in the tick barrier it has them all)
+        end = time.monotonic() + 0.5
+        while time.monotonic() < end:
+            executor.spin_once(timeout_sec=0.05)
+    group.stop(['recorder'], timeout=10.0)
+    if 'recorder' in group.procs and group.procs['recorder'].returncode not in (0, None) \
+            and result.ok:
+        result.ok = False
+        result.message = f'recorder failed; see {logs / "recorder.log"}'
+        result.culprit = 'recorder'
+    result.cpu_time = {n: t - cpu_start.get(n, 0.0) for n, t in group.cpu_seconds().items()}
+    result.cpu_time['orchestrator'] = sum(resource.getrusage(resource.RUSAGE_SELF)[:2]) - cpu0
 
 
 def default_bag_path(root: Path, name: str, attempt: int = 1) -> Path:
