@@ -35,3 +35,16 @@ def test_dynamixel_driver_on_the_emulator_walks_and_records(tmp_path, ros_env):
     log = (bag.parent / 'bag.logs' / 'driver.log').read_text()
     # a starved emulator may miss a bus tick (counted, retried); the driver never went safe
     assert 'torque off' in log and 'going safe' not in log
+
+
+def test_a_run_leaves_the_callers_experiment_as_it_was(tmp_path, monkeypatch):
+    import copy
+    monkeypatch.delenv('ROS_DOMAIN_ID', raising=False)      # a free domain of its own
+    from hexapod_bringup.experiment import parse_experiment
+    from hexapod_bringup.orchestrator import run_experiment
+    exp = parse_experiment(dict(name='dxl2', scene='flat', duration=2.0, driver='dynamixel',
+                                mode='realtime', dynamixel=dict(emulate=True)))
+    before = copy.deepcopy(exp)
+    res = run_experiment(exp, tmp_path / 'bag', progress=False)
+    assert res.ok, res.message
+    assert exp == before            # the emulator's links went into the run's own copy
