@@ -127,3 +127,28 @@ def test_every_topic_table_derives_from_the_interface():
     assert EXPECTED_TYPES == topics.types('driver') and '/clock' not in EXPECTED_TYPES
     assert set(SENSOR_TOPICS) == {'/clock'} | set(topics.types('driver')) - {'/diagnostics'}
     assert topics.frames('driver')['/feet/lf/wrench'] == 'lf_foot'
+
+
+def test_the_launch_file_starts_the_nodes_graph_py_starts():
+    from hexapod_bringup.experiment import load_experiment
+    from hexapod_bringup.cli import experiments_dir
+    from hexapod_bringup.graph import graph_parameters, launch_nodes
+    for config in ('case4', 'flat_demo'):
+        exp = load_experiment(experiments_dir() / f'{config}.yaml')
+        nodes = launch_nodes(exp)
+        graph = graph_parameters(exp, start_paused=False)
+        assert [n['name'] for n in nodes] == list(graph)
+        for n in nodes:
+            assert n['parameters'] == graph[n['name']][1]
+            setup = (ROOT / 'src' / n['package'] / 'setup.py').read_text()   # ros2 run works
+            assert re.search(rf"'{n['executable']} = [\w.]+:main'", setup), n
+
+
+def test_the_launch_file_builds_its_description():
+    pytest.importorskip('launch_ros', reason='launch and launch_ros come with a system ROS 2 '
+                        'install (not on PyPI); the nodes it starts are checked above')
+    spec = importlib.util.spec_from_file_location(
+        'sim_launch', ROOT / 'src' / 'hexapod_bringup' / 'launch' / 'sim.launch.py')
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    assert module.generate_launch_description().entities

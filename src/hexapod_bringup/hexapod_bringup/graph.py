@@ -44,12 +44,18 @@ def _ros_args(node_name: str, params: Mapping[str, Any]) -> List[str]:
 
 @dataclass(frozen=True)
 class NodeKind:
-    """One kind of node of the graph: `python -m <module>` runs it in its own process; <cls>
-    is its Node class, for composition (composed.py). The driver's run() paces the graph."""
+    """One kind of node of the graph: `python -m <module>` runs it in its own process (or
+    `ros2 run <package> <executable>`); <cls> is its Node class, for composition
+    (composed.py). The driver's run() paces the graph."""
 
     module: str
     cls: str
+    executable: str
     driver: bool = False
+
+    @property
+    def package(self) -> str:
+        return self.module.split('.')[0]
 
     def node_class(self) -> type:
         return getattr(importlib.import_module(self.module), self.cls)
@@ -57,11 +63,14 @@ class NodeKind:
 
 # the node registry: every kind the graph starts, multi-process or composed
 NODE_KINDS: Dict[str, NodeKind] = {
-    'sim_bridge': NodeKind('hexapod_sim_bridge.bridge_node', 'SimBridge', driver=True),
-    'driver': NodeKind('hexapod_dynamixel.driver_node', 'DynamixelDriver', driver=True),
-    'gait_planner': NodeKind('hexapod_gait_planner.planner_node', 'GaitPlannerNode'),
-    'leg': NodeKind('hexapod_leg_controller.leg_node', 'LegControllerNode'),
-    'recorder': NodeKind('hexapod_bringup.recorder_node', 'Recorder'),
+    'sim_bridge': NodeKind('hexapod_sim_bridge.bridge_node', 'SimBridge', 'sim_bridge',
+                           driver=True),
+    'driver': NodeKind('hexapod_dynamixel.driver_node', 'DynamixelDriver', 'dynamixel_driver',
+                       driver=True),
+    'gait_planner': NodeKind('hexapod_gait_planner.planner_node', 'GaitPlannerNode',
+                             'gait_planner'),
+    'leg': NodeKind('hexapod_leg_controller.leg_node', 'LegControllerNode', 'leg_controller'),
+    'recorder': NodeKind('hexapod_bringup.recorder_node', 'Recorder', 'recorder'),
 }
 NODE_MODULES = {name: kind.module for name, kind in NODE_KINDS.items()}
 
@@ -134,6 +143,18 @@ def ready_nodes(exp: Experiment) -> List[str]:
     driver, which gates its own first tick)."""
     return ['/' + name for name in graph_parameters(exp)
             if name not in ('sim_bridge', 'driver')]
+
+
+def launch_nodes(exp: Experiment) -> List[Dict[str, Any]]:
+    """The nodes of the graph of `exp` for a launch file (launch/sim.launch.py): package,
+    executable, name and parameters of each, as graph_parameters gives them (not paused, no
+    recorder: record with ros2 bag)."""
+    out = []
+    for name, (module, params) in graph_parameters(exp, start_paused=False).items():
+        kind = node_kind(module)
+        out.append(dict(package=kind.package, executable=kind.executable, name=name,
+                        parameters=dict(params)))
+    return out
 
 
 def params_file(exp: Experiment) -> Dict[str, Any]:
