@@ -6,7 +6,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 import math
 from pathlib import Path
-from typing import List, Optional, Sequence
+from typing import Any, Dict, List, Optional, Sequence
 
 from hexapod_description.stamps import stamp_ns
 import numpy as np
@@ -86,53 +86,131 @@ def _case_label(run: RunData) -> str:
     return run.name
 
 
+STYLES = ('-', '--', ':', '-.')
+
+
+def _style(k: int) -> Dict[str, Any]:
+    """Line k's style: colour and dash cycle apart, so that curves that overlap (cases 2-5
+    differ by hundredths of a degree) stay distinguishable."""
+    return dict(color=f'C{k % 10}', ls=STYLES[k % len(STYLES)], lw=1.6 - 0.25 * (k % 3))
+
+
+def blocks_of(run: RunData) -> List[Any]:
+    """The boxes of the run's scene (its config, as the simulator built it); [] if unknown."""
+    from hexapod_description.robot import load_robot
+    from hexapod_description.scenes import make_scene
+    from .experiment import parse_experiment
+    try:
+        spec = parse_experiment(run.config).scene_spec()
+        robot = load_robot()
+        return make_scene(spec, {leg: tuple(robot.standing_foot(leg)[:2])
+                                 for leg in LEGS}).boxes
+    except (ValueError, KeyError, TypeError):
+        return []
+
+
+def on_blocks(run: RunData, boxes: Sequence[Any]) -> np.ndarray:
+    """(T,) bool over run.feet_t: some foot in contact stands within a box's footprint."""
+    if not len(run.foot_world) or not boxes:
+        return np.zeros(len(run.feet_t), bool)
+    fw, fc = run.foot_world, run.foot_contact.astype(bool)
+    on = np.zeros(fw.shape[:2], bool)
+    for b in boxes:
+        (x, y, _), (hx, hy, _) = b.pos, b.half_size
+        on |= (np.abs(fw[:, :, 0] - x) <= hx) & (np.abs(fw[:, :, 1] - y) <= hy)
+    return (on & fc).any(axis=1)
+
+
+def _shade(ax, t: np.ndarray, mask: np.ndarray, label: Optional[str] = None) -> None:
+    """Shade the spans of t where mask holds."""
+    edges = np.flatnonzero(np.diff(np.r_[False, mask, False].astype(int)))
+    for k, (a, b) in enumerate(zip(edges[::2], edges[1::2])):
+        ax.axvspan(t[a], t[min(b, len(t) - 1)], color='0.85', zorder=0,
+                   label=label if k == 0 else None)
+
+
+def reference_run(runs: Sequence[RunData]) -> RunData:
+    """The run the others are compared with: case 4's impedance (the shipped case4 config,
+    the paper's best), else the first."""
+    from .cli import experiments_dir
+    from .experiment import load_experiment
+    case4 = load_experiment(experiments_dir() / 'case4.yaml').legs
+    return next((r for r in runs if r.config.get('legs', {}).get('adaptive', True) and all(
+        r.config.get('legs', {}).get(k) == case4[k] for k in ('omega_n', 'zeta'))), runs[0])
+
+
 def figure_posture(runs: Sequence[RunData], out: Path) -> List[Path]:
-    """Fig. 4: roll, pitch and torso height over time, one line per run."""
+    """Fig. 4: (a) roll, (b) pitch, (c) torso height over time, a line per run, the times a
+    foot stands on a block shaded; with several runs, (d) each run's height minus the
+    reference run's (case 4), where curves that overlap in (c) come apart."""
     import matplotlib
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
-    fig, axes = plt.subplots(3, 1, figsize=(8, 8), sharex=True)
-    for run in runs:
+    ref = reference_run(runs)
+    n = 4 if len(runs) > 1 else 3
+    fig, axes = plt.subplots(n, 1, figsize=(8, 2.4 * n + 0.8), sharex=True)
+    for k, run in enumerate(runs):
         rpy = np.degrees(unwrapped_rpy(run.base_quat))
-        label = _case_label(run)
-        axes[0].plot(run.t, rpy[:, 0], label=label, lw=1)
-        axes[1].plot(run.t, rpy[:, 1], label=label, lw=1)
-        axes[2].plot(run.t, run.base_pos[:, 2] * 1e3, label=label, lw=1)
-    axes[0].set_ylabel('roll (deg)')
-    axes[1].set_ylabel('pitch (deg)')
-    axes[2].set_ylabel('torso height (mm)')
-    axes[2].set_xlabel('sim time (s)')
+        style, label = _style(k), _case_label(run)
+        axes[0].plot(run.t, rpy[:, 0], label=label, **style)
+        axes[1].plot(run.t, rpy[:, 1], **style)
+        axes[2].plot(run.t, run.base_pos[:, 2] * 1e3, **style)
+        if n == 4 and run is not ref:
+            axes[3].plot(run.t, (run.base_pos[:, 2] - np.interp(
+                run.t, ref.t, ref.base_pos[:, 2])) * 1e3, **style)
+    mask = on_blocks(ref, blocks_of(ref))
     for ax in axes:
+        if mask.any():
+            _shade(ax, ref.feet_t, mask, 'a foot on a block' if ax is axes[0] else None)
         ax.grid(True, alpha=0.3)
-    axes[0].legend(fontsize=7, loc='upper right')
+    titles = ['(a) roll (deg)', '(b) pitch (deg)', '(c) torso height (mm)',
+              f'(d) height - {_case_label(ref)} (mm)']
+    for ax, title in zip(axes, titles):
+        ax.set_ylabel(title, fontsize=8)
+    axes[-1].set_xlabel('sim time (s)')
     axes[0].set_title('Torso posture (cf. the paper\'s Fig. 4)')
-    fig.tight_layout()
+    fig.legend(*axes[0].get_legend_handles_labels(), loc='lower center', fontsize=7,
+               ncol=min(3, len(runs) + 1), frameon=False)
+    fig.tight_layout(rect=(0, 0.06, 1, 1))
     return _save(fig, out / 'fig4_posture')
 
 
 def figure_foot(runs: Sequence[RunData], out: Path, leg: str = 'lm') -> List[Path]:
-    """Fig. 5: a middle leg's foot trajectory (ground truth), forward position vs height."""
+    """Fig. 5: a middle leg's foot trajectory (ground truth): (a) forward position vs height,
+    the blocks on its track shaded, (b) its lateral position over time."""
     import matplotlib
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
     i = LEGS.index(leg)
-    fig, axes = plt.subplots(2, 1, figsize=(8, 6))
-    for run in runs:
+    fig, axes = plt.subplots(2, 1, figsize=(8, 6.5))
+    for k, run in enumerate(runs):
         if not len(run.foot_world):
             continue
-        label = _case_label(run)
+        style, label = _style(k), _case_label(run)
         axes[0].plot(run.foot_world[:, i, 0], run.foot_world[:, i, 2] * 1e3, label=label,
-                     lw=1)
-        axes[1].plot(run.feet_t, run.foot_world[:, i, 1] * 1e3, label=label, lw=1)
-    axes[0].set_xlabel(f'{leg} foot x, world (m)')
+                     **style)
+        axes[1].plot(run.feet_t, run.foot_world[:, i, 1] * 1e3, **style)
+    ref = reference_run(runs)
+    if len(ref.foot_world):
+        y = float(np.median(ref.foot_world[:, i, 1]))
+        shaded = False
+        for b in blocks_of(ref):            # the blocks on this foot's track
+            (bx, by, bz), (hx, hy, hz) = b.pos, b.half_size
+            if abs(y - by) <= hy:
+                axes[0].axvspan(bx - hx, bx + hx, color='0.85', zorder=0,
+                                label=None if shaded else f'a block on {leg}\'s track '
+                                f'({(bz + hz) * 1e3:.0f} mm)')
+                shaded = True
+    axes[0].set_xlabel(f'(a) {leg} foot x, world (m)')
     axes[0].set_ylabel('foot height (mm)')
     axes[1].set_xlabel('sim time (s)')
-    axes[1].set_ylabel(f'{leg} foot y, world (mm)')
+    axes[1].set_ylabel(f'(b) {leg} foot y, world (mm)')
     for ax in axes:
         ax.grid(True, alpha=0.3)
-    axes[0].legend(fontsize=7)
     axes[0].set_title(f'Middle leg ({leg}) foot trajectory (cf. the paper\'s Fig. 5)')
-    fig.tight_layout()
+    fig.legend(*axes[0].get_legend_handles_labels(), loc='lower center', fontsize=7,
+               ncol=min(3, len(runs) + 1), frameon=False)
+    fig.tight_layout(rect=(0, 0.07, 1, 1))
     return _save(fig, out / f'fig5_foot_{leg}')
 
 
@@ -176,13 +254,10 @@ def write_report(bags: Sequence[Path], out: Path, settle: float = 0.5) -> Path:
     ts = typestore()
     runs = [load_run(Path(b), settle, ts) for b in bags]
     fig4 = figure_posture(runs, out)
-    # Fig. 5 compares the non-adaptive case 1 with case 4 (its impedance from the shipped
-    # case4 config): the runs that are either, or all
-    from .cli import experiments_dir
-    from .experiment import load_experiment
-    case4 = load_experiment(experiments_dir() / 'case4.yaml').legs
-    chosen = [r for r in runs if r.config.get('legs', {}).get('adaptive') is False or all(
-        r.config.get('legs', {}).get(k) == case4[k] for k in ('omega_n', 'zeta'))] or runs
+    # Fig. 5 compares the non-adaptive case 1 with case 4 (reference_run): those, or all
+    ref = reference_run(runs)
+    chosen = [r for r in runs if r.config.get('legs', {}).get('adaptive') is False or
+              r is ref] or runs
     fig5 = figure_foot(chosen, out)
     lines = ['# Hexapod reactive locomotion: results', '',
              f'Runs: {len(runs)}. Metrics from t = {settle:g} s (after the stand-up transient); '
