@@ -138,3 +138,10 @@ def test_the_report_gives_falls_against_difficulty(tmp_path):
     with open(tmp_path / 'report' / 'falls.csv') as f:
         assert len(list(csv.DictReader(f))) == 4
     assert (tmp_path / 'report' / 'falls_vs_difficulty.png').stat().st_size > 10000
+
+
+def test_plot_labels_are_short():
+    from hexapod_bringup.campaign import short_label
+    assert short_label('slope:direction=0,difficulty=0.5') == 'slope direction 0, d 0.5'
+    assert short_label('rough:difficulty=1') == 'rough, d 1'
+    assert short_label('paper_blocks') == 'paper_blocks'

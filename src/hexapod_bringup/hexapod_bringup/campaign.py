@@ -415,6 +415,16 @@ def _csv(path: Path, rows: Sequence[Mapping[str, Any]]) -> None:
         w.writerows(rows)
 
 
+def short_label(family: str) -> str:
+    """A terrain spec as a plot label: 'slope:direction=0,difficulty=0.5' -> 'slope
+    direction 0, d 0.5'."""
+    from hexapod_description.scenes import split_difficulty
+    base, d = split_difficulty(family)
+    name, _, params = base.partition(':')
+    label = name + ''.join(f' {p.replace("=", " ")}' for p in params.split(',') if p)
+    return label + ('' if d is None else f', d {d:g}')
+
+
 def _plots(out: Path, camp: Campaign, rows: Sequence[Mapping[str, Any]]) -> List[Path]:
     """Per measure: one panel per terrain, the cases' means with 95 % intervals (a series per
     rate); and the paired differences case 1 - case 4 per terrain (a dot per seed)."""
@@ -426,8 +436,14 @@ def _plots(out: Path, camp: Campaign, rows: Sequence[Mapping[str, Any]]) -> List
     paths = []
     n = len(camp.families)
     for measure in ('roll_rms_deg', 'height_rms_mm', 'slippage_mm'):
-        fig, axes = plt.subplots(1, n, figsize=(3.2 * n, 3.2), squeeze=False)
-        for ax, family in zip(axes[0], camp.families):
+        cols = min(n, 4)                    # a grid of at most four panels a row
+        nrows = -(-n // cols)
+        fig, grid = plt.subplots(nrows, cols, figsize=(3.2 * cols, 3.0 * nrows + 0.4),
+                                 squeeze=False)
+        axes = grid.ravel()
+        for ax in axes[n:]:
+            ax.set_visible(False)
+        for ax, family in zip(axes, camp.families):
             for j, rate in enumerate(camp.rates):
                 means, errs = [], []
                 for case in camp.cases:
@@ -441,16 +457,17 @@ def _plots(out: Path, camp: Campaign, rows: Sequence[Mapping[str, Any]]) -> List
                 ax.errorbar(x, means, yerr=np.array(errs).T, fmt='o', capsize=3,
                             label=f'{rate:g} Hz')
             ax.set_xticks(range(len(camp.cases)), camp.cases, rotation=45, fontsize=8)
-            ax.set_title(family, fontsize=8)
+            ax.set_title(short_label(family), fontsize=8)
             ax.grid(True, alpha=0.3)
-        axes[0][0].set_ylabel(LABELS[measure])
-        axes[0][-1].legend(fontsize=7)
+        for row in grid:
+            row[0].set_ylabel(LABELS[measure])
+        axes[0].legend(fontsize=7)
         fig.suptitle(f'{LABELS[measure]}: mean and 95 % interval per terrain and case',
                      fontsize=9)
         fig.tight_layout()
         paths.append(_save_png(fig, out / f'cases_{measure}'))
     if {'case1', 'case4'} <= set(camp.cases):
-        fig, axes = plt.subplots(1, 3, figsize=(11, 3.4))
+        fig, axes = plt.subplots(1, 3, figsize=(max(11.0, 1.0 * n), 3.4 + 0.12 * n))
         for ax, measure in zip(axes, ('roll_rms_deg', 'height_rms_mm', 'slippage_mm')):
             for j, rate in enumerate(camp.rates):
                 for i, family in enumerate(camp.families):
@@ -469,7 +486,8 @@ def _plots(out: Path, camp: Campaign, rows: Sequence[Mapping[str, Any]]) -> List
                         ax.errorbar([x + 0.07], [m], yerr=[[m - lo], [hi - m]], fmt='s',
                                     color=f'C{j}', capsize=3)
             ax.axhline(0, color='k', lw=0.8)
-            ax.set_xticks(range(n), camp.families, rotation=30, fontsize=7, ha='right')
+            ax.set_xticks(range(n), [short_label(f) for f in camp.families], rotation=60,
+                          fontsize=7, ha='right')
             ax.set_title(f'{LABELS[measure]}: case 1 - case 4', fontsize=9)
             ax.grid(True, alpha=0.3)
         axes[0].legend(fontsize=7)
