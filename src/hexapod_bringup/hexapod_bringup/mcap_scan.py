@@ -209,23 +209,24 @@ def scan_mcap(path) -> ScanResult:
                                                   'are intact and kept)'))
                 pos = anchor = pos + 9 + true
                 continue
-            if summary_start is None and (true == 0 or pos + 9 + true > len(data)) and \
-                    _resync(data, pos + 1) is None:
-                res.truncated = True        # the writer died in this chunk
-                break
-            last_chunk = Damage(pos, what, t0, t1)
-            res.damage.append(last_chunk)
             after = pos + 9 + ln
             if ln == true and after < end and data[after] in (MESSAGE_INDEX, CHUNK, DATA_END):
-                pos = after                 # its length agrees: its message index follows
+                last_chunk = Damage(pos, what, t0, t1)   # its length agrees: its message
+                res.damage.append(last_chunk)           # index follows
+                pos = after
                 continue
-            nxt = _resync(data, max(anchor, pos + 1))
+            nxt = _resync(data, pos + 1)                # (anchor <= pos)
+            if nxt is None and summary_start is None and (
+                    true == 0 or pos + 9 + true > len(data)):
+                res.truncated = True        # the writer died in this chunk
+                break
+            res.damage.append(Damage(pos, what, t0, t1))
             if nxt is None:
                 break
-            pos, last_chunk = nxt, None
+            pos = nxt
             continue
         if op not in KNOWN or pos + 9 + ln > end:
-            nxt = _resync(data, max(anchor, 8 if pos >= 8 else 0))
+            nxt = _resync(data, anchor)
             if op in KNOWN and pos + 9 + ln > len(data) and nxt is None:
                 res.truncated = True        # the writer died in this record
             else:

@@ -4,6 +4,7 @@ leg's foot trajectory, case 4 vs case 1) and a table per run (Markdown), as PNG 
 from __future__ import annotations
 
 from dataclasses import dataclass
+import functools
 import math
 from pathlib import Path
 from typing import Any, Dict, List, Optional, Sequence
@@ -129,12 +130,18 @@ def _shade(ax, t: np.ndarray, mask: np.ndarray, label: Optional[str] = None) -> 
                    label=label if k == 0 else None)
 
 
+@functools.lru_cache(maxsize=1)
+def _case4_legs() -> Dict[str, Any]:
+    """The shipped case4 config's legs section (read once)."""
+    from .cli import experiments_dir
+    from .experiment import load_experiment
+    return load_experiment(experiments_dir() / 'case4.yaml').legs
+
+
 def reference_run(runs: Sequence[RunData]) -> RunData:
     """The run the others are compared with: case 4's impedance (the shipped case4 config,
     the paper's best), else the first."""
-    from .cli import experiments_dir
-    from .experiment import load_experiment
-    case4 = load_experiment(experiments_dir() / 'case4.yaml').legs
+    case4 = _case4_legs()
     return next((r for r in runs if r.config.get('legs', {}).get('adaptive', True) and all(
         r.config.get('legs', {}).get(k) == case4[k] for k in ('omega_n', 'zeta'))), runs[0])
 

@@ -15,6 +15,7 @@ publishers, each from this side; once /joint_states is matched too, the leg says
 """
 from __future__ import annotations
 
+from dataclasses import replace
 import time
 from typing import Optional
 
@@ -127,11 +128,12 @@ class LegControllerNode(Node):
         if msg.leg != self.leg:
             self._invalid(f'target for {msg.leg!r}')
             return
-        problem = self.controller.input_problem(tick=leg_tick(msg))
+        tick = leg_tick(msg)        # its time is set when the tick is answered
+        problem = self.controller.input_problem(tick=tick)
         if problem:
             self._invalid(problem)
             return
-        self._store(msg.header.stamp, 'target', msg)
+        self._store(msg.header.stamp, 'target', (msg, tick))
 
     def _on_wrench(self, msg: WrenchStamped) -> None:
         f = msg.wrench.force
@@ -169,8 +171,9 @@ class LegControllerNode(Node):
 
     # --------------------------------------------------------------------------- outputs
     def _answer(self, ns: int, slot: dict) -> None:
-        msg = slot['target']
-        out = self.controller.step(leg_tick(msg, ns * 1e-9), slot['wrench'], slot['joints'])
+        msg, tick = slot['target']
+        out = self.controller.step(replace(tick, time=ns * 1e-9), slot['wrench'],
+                                   slot['joints'])
         if not np.isfinite(out.joint_targets).all():   # never sent: the last command is held
             self._invalid(f'tick {ns * 1e-9:.3f} s gave a non-finite command')
             hold = self._last_command if self._last_command is not None else slot['joints']
