@@ -70,6 +70,8 @@ def test_run_bag_decodes_completely_with_an_independent_reader(short_bag):
             f'/legs/{leg}/{k}' for leg in LEGS for k in ('target', 'state')]:
         assert counts[topic] == ticks, topic
     assert counts['/joint_commands'] == 6 * ticks
+    assert counts['/tf'] == ticks           # the state publisher: one tree a tick
+    assert counts['/tf_static'] == counts['/robot_description'] == 1
     meta = yaml.safe_load((short_bag / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
     assert meta['version'] == 9 and meta['storage_identifier'] == 'mcap'
     assert meta['message_count'] == sum(counts.values())
@@ -78,6 +80,42 @@ def test_run_bag_decodes_completely_with_an_independent_reader(short_bag):
     qos = {t['topic_metadata']['name']: t['topic_metadata']['offered_qos_profiles']
            for t in meta['topics_with_message_count']}
     assert qos['/joint_states'][0]['reliability'] == 'reliable'
+    # latched topics recorded as latched: a player offers them to late subscribers again
+    for topic in ('/robot_description', '/tf_static'):
+        assert qos[topic][0]['durability'] == 'transient_local', topic
+    assert qos['/tf'][0]['durability'] == 'volatile'
+
+
+def test_the_recorded_tf_is_the_model_of_the_recorded_joints_and_pose(short_bag):
+    """Read with the mcap library: every /tf is the URDF's kinematics of that tick's
+    /joint_states and /body/pose, and /robot_description is the URDF itself."""
+    from hexapod_description.mjcf import build_urdf
+    from hexapod_description.robot_state import RobotStateModel, Transform
+    import numpy as np
+    model = RobotStateModel(build_urdf())
+    by_tick = {}
+    urdf = None
+    for m in read_ros2_messages(str(next(short_bag.glob('*.mcap')))):
+        msg, topic = m.ros_msg, m.channel.topic
+        if topic == '/robot_description':
+            urdf = msg.data
+        elif topic in ('/tf', '/joint_states', '/body/pose'):
+            stamp = (msg.transforms[0].header if topic == '/tf' else msg.header).stamp
+            by_tick.setdefault(stamp.sec * 10**9 + stamp.nanosec, {})[topic] = msg
+    assert urdf == build_urdf()
+    assert len(by_tick) == 61
+    for tick in by_tick.values():
+        js, pose, tf = tick['/joint_states'], tick['/body/pose'], tick['/tf']
+        p, r = pose.pose.position, pose.pose.orientation
+        base = Transform('world', 'base_link', np.array([p.x, p.y, p.z]),
+                         np.array([r.w, r.x, r.y, r.z]))
+        want = [base] + model.transforms(dict(zip(js.name, js.position)))
+        assert [(t.header.frame_id, t.child_frame_id) for t in tf.transforms] == [
+            (w.parent, w.child) for w in want]
+        for t, w in zip(tf.transforms, want):
+            v, q = t.transform.translation, t.transform.rotation
+            assert np.allclose([v.x, v.y, v.z], w.translation, atol=1e-12)
+            assert np.allclose([q.w, q.x, q.y, q.z], w.rotation, atol=1e-12)
 
 
 def test_info_prints_the_summary(short_bag):

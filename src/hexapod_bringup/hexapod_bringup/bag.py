@@ -16,6 +16,7 @@ import time
 from typing import Any, Dict, Iterator, List, Optional, Sequence, Tuple, Union
 
 from mcap.writer import CompressionType, Writer as McapWriter
+from rosbags.interfaces import Nodetype
 import yaml
 
 from .mcap_scan import scan_mcap
@@ -46,15 +47,27 @@ _STAMPED_FIRST = ('std_msgs/msg/Header', 'builtin_interfaces/msg/Time')
 
 
 def stamp_reader(ts: Any, msgtype: str):
-    """A function raw CDR -> stamp (ns) for types whose first field is a Header or a Time
-    (read at a fixed offset, no deserialisation); None for other types."""
+    """A function raw CDR -> stamp (ns) for types whose first field is a Header or a Time, or
+    a sequence of such messages (tf2_msgs/TFMessage: its first transform's stamp, None when it
+    is empty), read at a fixed offset, no deserialisation; None for other types."""
     fields = ts.fielddefs[msgtype][1]
-    if not fields or fields[0][1][1] not in _STAMPED_FIRST:
+    if not fields:
+        return None
+    kind, detail = fields[0][1]
+    offset = 4                        # after the CDR encapsulation header
+    if kind == Nodetype.SEQUENCE and detail[0][0] == Nodetype.NAME:
+        element = ts.fielddefs[detail[0][1]][1]
+        if not element or element[0][1][1] not in _STAMPED_FIRST:
+            return None
+        offset = 8                    # and the sequence's uint32 length
+    elif detail not in _STAMPED_FIRST:
         return None
 
-    def read(data: bytes) -> int:
+    def read(data: bytes) -> Optional[int]:
         little = data[1] == 1    # CDR encapsulation: 0x0001 little endian, 0x0000 big
-        sec, nsec = struct.unpack_from('<iI' if little else '>iI', data, 4)
+        if offset == 8 and struct.unpack_from('<I' if little else '>I', data, 4)[0] == 0:
+            return None
+        sec, nsec = struct.unpack_from('<iI' if little else '>iI', data, offset)
         return sec * 1_000_000_000 + nsec
     return read
 
@@ -371,7 +384,8 @@ def message_stamps(bag_dir: Union[str, Path]) -> Iterator[Tuple[str, int]]:
         if m.msgtype not in readers:
             readers[m.msgtype] = stamp_reader(ts, m.msgtype)
         read = readers[m.msgtype]
-        yield m.topic, read(m.data) if read else m.log_time
+        stamp = read(m.data) if read else None
+        yield m.topic, m.log_time if stamp is None else stamp
 
 
 def bag_info(bag_dir: Union[str, Path]) -> Dict[str, Any]:

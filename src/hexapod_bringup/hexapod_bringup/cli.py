@@ -7,6 +7,7 @@
     hexapod redrive BAG                                 recorded sensors -> fresh controllers,
                                                         commands compared with the recorded
     hexapod report BAG [BAG ...] [--out DIR]            figures + report.md
+    hexapod render BAG [BAG ...] -o run.mp4|run.gif     a video of the run(s), side by side
     hexapod info BAG                                    topics, types, counts, duration, config
     hexapod recover BAG                                 complete a bag whose recorder was killed
     hexapod conformance [--driver sim|dynamixel | -- ARGV]  driver vs the robot interface
@@ -260,6 +261,28 @@ def cmd_report(args) -> int:
     return 0
 
 
+def cmd_render(args) -> int:
+    from .render import render_in_child, RenderUnavailable
+    for bag in args.bags:
+        check_bag(bag)
+    try:
+        return render_in_child(dict(
+            bags=list(args.bags), out=args.out, width=args.size[0], height=args.size[1],
+            fps=args.fps, speed=args.speed, start=args.start, end=args.end),
+            progress=sys.stderr.isatty() and not args.quiet)
+    except RenderUnavailable as e:
+        print(f'hexapod: error: {e}', file=sys.stderr)
+        return 3
+
+
+def _size(text: str) -> Tuple[int, int]:
+    w, _, h = text.lower().partition('x')
+    try:
+        return int(w), int(h)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f'expected WIDTHxHEIGHT, e.g. 640x480, got {text!r}')
+
+
 def cmd_params(args) -> int:
     from .graph import params_file
     exp = load_experiment(_resolve_config(args.config))
@@ -393,6 +416,24 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument('bags', nargs='+', metavar='BAG', help='bag directories')
     p.add_argument('--out', help='report directory (default: report/ beside the first bag)')
     p.set_defaults(func=cmd_report)
+    p = sub.add_parser('render', help='a video (.mp4, .gif) of bags, side by side',
+                       description='Replays each bag\'s poses and joints on its model and '
+                       'terrain with MuJoCo\'s offscreen renderer (EGL, else OSMesa): a '
+                       'camera tracking the torso, sim time, contact and early-touchdown '
+                       'markers and foot-force arrows.')
+    p.add_argument('bags', nargs='+', metavar='BAG', help='bag directories (several: side by '
+                   'side, e.g. case 1 and case 4)')
+    p.add_argument('-o', '--out', required=True, help='video to create: .mp4 or .gif')
+    p.add_argument('--size', type=_size, default=(640, 480), metavar='WxH',
+                   help="each bag's panel in pixels (default: 640x480)")
+    p.add_argument('--fps', type=_positive_float, default=20.0,
+                   help='frames per second of video (default: %(default)s)')
+    p.add_argument('--speed', type=_positive_float, default=1.0,
+                   help='sim seconds per second of video (default: %(default)s)')
+    p.add_argument('--start', type=float, default=0.0, help='sim time of the first frame (s)')
+    p.add_argument('--end', type=float, default=None,
+                   help='sim time of the last frame (s; default: the end of the bags)')
+    p.set_defaults(func=cmd_render)
     p = sub.add_parser('params', help="a --params-file for every node of an experiment's graph")
     p.add_argument('config', help='experiment YAML, or a shipped name (case1..5, flat_demo)')
     p.add_argument('-o', '--out', help='file to write (default: standard output)')

@@ -70,6 +70,8 @@ NODE_KINDS: Dict[str, NodeKind] = {
     'gait_planner': NodeKind('hexapod_gait_planner.planner_node', 'GaitPlannerNode',
                              'gait_planner'),
     'leg': NodeKind('hexapod_leg_controller.leg_node', 'LegControllerNode', 'leg_controller'),
+    'state_publisher': NodeKind('hexapod_state_publisher.state_publisher_node',
+                                'StatePublisherNode', 'state_publisher'),
     'recorder': NodeKind('hexapod_bringup.recorder_node', 'Recorder', 'recorder'),
 }
 NODE_MODULES = {name: kind.module for name, kind in NODE_KINDS.items()}
@@ -92,13 +94,15 @@ def monitor_topics() -> List[str]:
 def graph_parameters(exp: Experiment, start_paused: bool = True, extra_subscribers: int = 0,
                      monitors: int = 0, recorder_barrier: bool = False
                      ) -> Dict[str, Tuple[str, Dict[str, Any]]]:
-    """Node name -> (module, parameters) for the bridge, the planner and the six legs.
+    """Node name -> (module, parameters) for the bridge, the planner, the six legs and the
+    state publisher.
 
     The chain readiness: each leg subscribes /joint_states once its commands reach the
     bridge (and its commands and state the extra_subscribers, e.g. a recorder) and it hears
-    its target and wrench, the planner once every leg (and the extra subscribers) hears it;
-    the bridge publishes its first tick once all of them (and the extra subscribers) listen
-    to /joint_states and the sensors, and it hears the six legs' commands.
+    its target and wrench, the planner once every leg (and the extra subscribers) hears it,
+    the state publisher (/joint_states and /body/pose) once the extra subscribers hear its
+    /tf; the bridge publishes its first tick once all of them (and the extra subscribers)
+    listen to /joint_states and the sensors, and it hears the six legs' commands.
 
     Every count is exact, so that no other listener can stand in for a missing one:
     extra_subscribers listen to every topic (a recorder), monitors to monitor_topics().
@@ -116,9 +120,10 @@ def graph_parameters(exp: Experiment, start_paused: bool = True, extra_subscribe
     bridge = dict(scene=exp.scene_spec(), mode=exp.mode, control_rate=exp.control_rate,
                   physics_dt=exp.physics_dt, max_sim_time=exp.duration,
                   start_paused=start_paused, use_sim_time=False,
-                  wait_for_subscribers=len(LEGS) + 1 + extra_subscribers + monitors,
+                  wait_for_subscribers=len(LEGS) + 2 + extra_subscribers + monitors,
                   wait_for_wrench_subscribers=1 + extra_subscribers,
                   wait_for_sensor_subscribers=extra_subscribers,
+                  wait_for_pose_subscribers=1 + extra_subscribers,
                   wait_for_command_publishers=len(LEGS),
                   wait_for_recorder=recorder_barrier,
                   load_threshold=exp.legs.get('force_threshold', ContactParams().threshold))
@@ -135,6 +140,8 @@ def graph_parameters(exp: Experiment, start_paused: bool = True, extra_subscribe
                       state_subscribers=extra_subscribers + monitors)
         params.update(exp.legs)
         nodes[f'leg_{leg}'] = (NODE_MODULES['leg'], params)
+    nodes['state_publisher'] = (NODE_MODULES['state_publisher'], dict(
+        use_sim_time=sim_time, tf_subscribers=extra_subscribers))
     return nodes
 
 
@@ -217,7 +224,8 @@ def expected_endpoints(extra_subscribers: int = 0, sim: bool = True
     """
     n = len(LEGS)
     e = {
-        '/joint_states': (1, n + 1 + extra_subscribers),
+        # the planner, the legs and the state publisher
+        '/joint_states': (1, n + 2 + extra_subscribers),
         '/joint_commands': (n, 1 + extra_subscribers),
     }
     if sim:
@@ -225,7 +233,8 @@ def expected_endpoints(extra_subscribers: int = 0, sim: bool = True
         e['/sim/feet'] = (1, extra_subscribers)
         e['/sim/foot_loads'] = (1, extra_subscribers)
     e['/imu'] = (1, extra_subscribers)
-    e['/body/pose'] = (1, extra_subscribers)
+    e['/body/pose'] = (1, 1 + extra_subscribers)
+    e['/tf'] = (1, extra_subscribers)
     for leg in LEGS:
         e[f'/feet/{leg}/wrench'] = (1, 1 + extra_subscribers)
         e[f'/legs/{leg}/target'] = (1, 1 + extra_subscribers)
@@ -242,6 +251,7 @@ def expected_publishers(exp: Experiment, recorder_barrier: bool) -> Dict[str, in
     out = {t: pubs for t, (pubs, _) in expected_endpoints(1, sim).items()}
     out['/cmd_vel'] = 0                       # an experiment walks its configured stroke
     out['/diagnostics'] = 2                   # the driver and the recorder
+    out['/tf_static'] = out['/robot_description'] = 1     # the state publisher
     out[READY_TOPIC] = len(ready_nodes(exp)) + 1
     out[RECORDED_TICK_TOPIC] = 1 if recorder_barrier else 0
     return out

@@ -2,9 +2,12 @@
 
 No deserialisation: each message is written as received. Log time is the message's own
 stamp when its first field is a Header or a Time (every topic of the robot interface, the
-planner and the legs, /clock), else the node's clock (sim time with use_sim_time), the same
-as `ros2 bag record --use-sim-time`. The bag is flushed every flush_period seconds (a SIGKILL
-loses at most that much; `hexapod recover` completes such a bag). Parameters:
+planner and the legs, /clock) or, for /tf, its first transform's, else the node's clock (sim
+time with use_sim_time), the same as `ros2 bag record --use-sim-time`. The bag is flushed
+every flush_period seconds (a SIGKILL loses at most that much; `hexapod recover` completes
+such a bag). A latched topic (the robot description, the static transforms) is recorded with
+transient local durability, so the bag has it however late the recorder subscribed.
+Parameters:
 
 - output: bag directory to create.
 - topics: topic names to record; empty: every topic seen (but `exclude`).
@@ -26,6 +29,7 @@ import time
 from typing import Dict, List
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from hexapod_interface import topics as interface
 from hexapod_interface.ros_interface import declare, die_with_parent, INTERFACE_QOS
 from hexapod_interface.ros_interface import make_executor
 from hexapod_interface.ros_interface import ReadinessGate, READY_TOPIC, RECORDED_TICK_TOPIC
@@ -34,7 +38,7 @@ from rclpy.clock import Clock, ClockType
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
-from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from std_msgs.msg import Header
 
@@ -45,6 +49,11 @@ from .ticks import parse_counts, TickLedger
 # deep reader history: DDS acknowledges into it, so a busy Python thread loses nothing
 RECORD_QOS = QoSProfile(depth=5000, history=HistoryPolicy.KEEP_LAST,
                         reliability=ReliabilityPolicy.RELIABLE)
+# a latched topic's reader (the robot description, the static transforms): transient local,
+# so that the bag has the publisher's last message however late the recorder subscribed
+RECORD_LATCHED_QOS = QoSProfile(depth=100, history=HistoryPolicy.KEEP_LAST,
+                                reliability=ReliabilityPolicy.RELIABLE,
+                                durability=DurabilityPolicy.TRANSIENT_LOCAL)
 DEFAULT_EXCLUDE = ['/rosout', '/parameter_events', READY_TOPIC, RECORDED_TICK_TOPIC]
 
 
@@ -156,15 +165,25 @@ class Recorder(Node):
         self.types[topic] = msgtype
         self._stamp[topic] = stamp_reader(self.ts, msgtype)
         self.subs[topic] = self.create_subscription(
-            cls, topic, lambda data, topic=topic: self._on_message(topic, data), RECORD_QOS,
-            raw=True)
+            cls, topic, lambda data, topic=topic: self._on_message(topic, data),
+            RECORD_LATCHED_QOS if self._latched(topic) else RECORD_QOS, raw=True)
+
+    def _latched(self, topic: str) -> bool:
+        """Record with transient local durability: an interface topic that is latched
+        (topics.latched()), or one whose every publisher offers it (as rosbag2 adapts)."""
+        if topic in interface.latched():
+            return True
+        offered = [i.qos_profile.durability for i in self.get_publishers_info_by_topic(topic)]
+        return bool(offered) and all(d == DurabilityPolicy.TRANSIENT_LOCAL for d in offered)
 
     def _on_message(self, topic: str, data: bytes) -> None:
         if topic not in self.writer.topics:
             qos = [qos_dict(i.qos_profile) for i in self.get_publishers_info_by_topic(topic)]
             self.writer.add_topic(topic, self.types[topic], qos)
         read = self._stamp[topic]
-        log_time = read(data) if read else self.get_clock().now().nanoseconds
+        log_time = read(data) if read else None
+        if log_time is None:
+            log_time = self.get_clock().now().nanoseconds
         self.writer.write(topic, log_time, data, time.time_ns())
         if self.ledger is not None and self.ledger.add(topic, log_time) is not None:
             ack = Header()

@@ -40,7 +40,7 @@ def replay(node, executor, bag: Path, rate: float = 1.0, topics: Optional[Sequen
     nodes (fully qualified names) announced on /graph/ready, which a node does when its own
     ends are matched (ros_interface.ReadinessGate): then nothing is lost to discovery.
     """
-    from hexapod_interface.ros_interface import INTERFACE_QOS, wait_for_acks
+    from hexapod_interface.ros_interface import topic_qos, wait_for_acks
 
     from .graph import wait_for_graph
     if not rate > 0:
@@ -50,8 +50,10 @@ def replay(node, executor, bag: Path, rate: float = 1.0, topics: Optional[Sequen
     unknown = set(topics or ()) - set(info['topics'])
     if unknown:
         raise ValueError(f'topics not in the bag: {", ".join(sorted(unknown))}')
+    # latched topics (the robot model, the static transforms) latched again: a viewer that
+    # starts later still gets them
     pubs = {t: node.create_publisher(import_message(info['topics'][t]['type']), t,
-                                     INTERFACE_QOS) for t in selected}
+                                     topic_qos(t)) for t in selected}
     deadline = time.monotonic() + wait_timeout
     while wait_subscribers and time.monotonic() < deadline and not all(
             p.get_subscription_count() >= wait_subscribers for p in pubs.values()):

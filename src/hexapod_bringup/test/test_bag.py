@@ -80,6 +80,23 @@ def test_stamp_reader_only_for_stamped_types():
     assert stamp_reader(TS, 'sensor_msgs/msg/JointState') is not None
     assert stamp_reader(TS, 'rosgraph_msgs/msg/Clock') is not None
     assert stamp_reader(TS, 'std_msgs/msg/String') is None
+    assert stamp_reader(TS, 'sensor_msgs/msg/JointState') is not None
+
+
+def test_a_tf_message_is_stamped_by_its_first_transform():
+    msgtype = 'tf2_msgs/msg/TFMessage'
+    T = TS.types['geometry_msgs/msg/TransformStamped']
+    H, Time = TS.types['std_msgs/msg/Header'], TS.types['builtin_interfaces/msg/Time']
+    V, Q = TS.types['geometry_msgs/msg/Vector3'], TS.types['geometry_msgs/msg/Quaternion']
+    Tr = TS.types['geometry_msgs/msg/Transform']
+
+    def tf(*stamps):
+        ts = [T(H(Time(s // 10**9, s % 10**9), 'world'), 'base_link',
+                Tr(V(0.0, 0.0, 0.0), Q(0.0, 0.0, 0.0, 1.0))) for s in stamps]
+        return bytes(TS.serialize_cdr(TS.types[msgtype](ts), msgtype))
+    read = stamp_reader(TS, msgtype)
+    assert read(tf(3_250_000_000, 7)) == 3_250_000_000
+    assert read(tf()) is None                   # no transform: the caller's clock stamps it
 
 
 def _raw(path: Path):

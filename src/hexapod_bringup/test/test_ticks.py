@@ -52,4 +52,7 @@ def test_the_tick_of_the_recorded_graph():
     assert ticks['/joint_commands'] == 6          # one per leg
     assert ticks['/clock'] == ticks['/legs/lf/state'] == ticks['/feet/rr/wrench'] == 1
     assert '/diagnostics' not in ticks             # published on wall time, not per tick
-    assert len(ticks) == len(RECORDED_TYPES) - 1
+    assert ticks['/tf'] == 1                       # the whole tree, one message a tick
+    # the latched ones are published once
+    latched = {'/diagnostics', '/robot_description', '/tf_static'}
+    assert set(ticks) == set(RECORDED_TYPES) - latched

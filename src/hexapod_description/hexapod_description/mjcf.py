@@ -68,6 +68,9 @@ def _inertial_el(parent: ET.Element, inertial: Inertial) -> None:
 
 
 ROBOT_CONTYPE, TERRAIN_CONAFFINITY = 1, 1   # robot geoms collide with terrain, not each other
+# colours (r g b a) of the MJCF geoms and the URDF materials alike
+COLOURS = {'torso': '0.2 0.4 0.7 1', 'leg': '0.25 0.3 0.35 1', 'foot': '0.1 0.1 0.1 1',
+           'terrain': '0.6 0.45 0.3 1'}
 
 
 def build_mjcf(robot: Optional[RobotParams] = None, scene: str | Scene = 'flat') -> str:
@@ -87,7 +90,7 @@ def build_mjcf(robot: Optional[RobotParams] = None, scene: str | Scene = 'flat')
     default = ET.SubElement(root, 'default')
     solref = _f(*sim.get('contact_solref', (0.02, 1.0)))
     ET.SubElement(default, 'geom', contype=str(ROBOT_CONTYPE), conaffinity='0', condim='3',
-                  friction=_f(*robot.foot_friction), solref=solref, rgba='0.25 0.3 0.35 1')
+                  friction=_f(*robot.foot_friction), solref=solref, rgba=COLOURS['leg'])
     s = robot.servo
     ET.SubElement(default, 'joint', damping=_f(s.damping), armature=_f(s.armature),
                   frictionloss=_f(s.frictionloss))
@@ -109,14 +112,14 @@ def build_mjcf(robot: Optional[RobotParams] = None, scene: str | Scene = 'flat')
         ET.SubElement(world, 'geom', name=box.name, type='box', pos=_f(*box.pos),
                       size=_f(*box.half_size),
                       quat=_f(*box.quat()),
-                      rgba='0.6 0.45 0.3 1', **terrain)
+                      rgba=COLOURS['terrain'], **terrain)
 
     h0 = robot.standing_body_height + scene.start_height   # standing on the terrain
     base = ET.SubElement(world, 'body', name='base_link', pos=_f(0, 0, h0))
     ET.SubElement(base, 'freejoint', name='base_free')
     _inertial_el(base, body_inertial(robot))
     ET.SubElement(base, 'geom', name='torso', type='cylinder',
-                  size=_f(robot.body_radius, robot.body_thickness / 2), rgba='0.2 0.4 0.7 1')
+                  size=_f(robot.body_radius, robot.body_thickness / 2), rgba=COLOURS['torso'])
     ET.SubElement(base, 'site', name='imu', pos='0 0 0', size='0.01')
     segs = (('coxa', robot.coxa, 'tc', '0 0 1'), ('femur', robot.femur, 'ctr', '0 -1 0'),
             ('tibia', robot.tibia, 'fti', '0 -1 0'))
@@ -144,7 +147,7 @@ def build_mjcf(robot: Optional[RobotParams] = None, scene: str | Scene = 'flat')
                              quat=_f(math.cos(-math.pi / 4), 0, math.sin(-math.pi / 4), 0))
         ET.SubElement(foot, 'geom', name=f'{leg}_foot_geom', type='sphere',
                       size=_f(robot.foot_radius), condim=str(sim.get('foot_condim', 3)),
-                      priority='1', rgba='0.1 0.1 0.1 1')
+                      priority='1', rgba=COLOURS['foot'])
         ET.SubElement(foot, 'site', name=f'{leg}_foot', size='0.005')
 
     actuator = ET.SubElement(root, 'actuator')
@@ -176,8 +179,12 @@ def build_urdf(robot: Optional[RobotParams] = None) -> str:
     robot = robot or load_robot()
     root = ET.Element('robot', name='hexapod')
 
-    def link(name: str, inertial: Optional[Inertial], visual: Optional[List[str]] = None
-             ) -> None:
+    for colour, rgba in COLOURS.items():
+        if colour != 'terrain':
+            ET.SubElement(ET.SubElement(root, 'material', name=colour), 'color', rgba=rgba)
+
+    def link(name: str, inertial: Optional[Inertial], visual: Optional[List[str]] = None,
+             colour: str = 'leg') -> None:
         el = ET.SubElement(root, 'link', name=name)
         if inertial is not None:
             i = ET.SubElement(el, 'inertial')
@@ -192,6 +199,8 @@ def build_urdf(robot: Optional[RobotParams] = None) -> str:
                 ET.SubElement(v, 'origin', xyz=visual[0], rpy=visual[1])
                 g = ET.SubElement(v, 'geometry')
                 ET.SubElement(g, visual[2], **dict(kv.split('=') for kv in visual[3:]))
+                if tag == 'visual':
+                    ET.SubElement(v, 'material', name=colour)
 
     def joint(name: str, jtype: str, parent: str, child: str, xyz: str, rpy: str,
               axis: Optional[str] = None, limit: Optional[Tuple[float, float]] = None) -> None:
@@ -209,7 +218,7 @@ def build_urdf(robot: Optional[RobotParams] = None) -> str:
 
     link('base_link', body_inertial(robot),
          ['0 0 0', '0 0 0', 'cylinder', f'radius={robot.body_radius:.9g}',
-          f'length={robot.body_thickness:.9g}'])
+          f'length={robot.body_thickness:.9g}'], 'torso')
     segs = (('coxa', robot.coxa, 'tc', '0 0 1'), ('femur', robot.femur, 'ctr', '0 -1 0'),
             ('tibia', robot.tibia, 'fti', '0 -1 0'))
     for leg in LEGS:
@@ -225,7 +234,7 @@ def build_urdf(robot: Optional[RobotParams] = None) -> str:
                   (lim.lower, lim.upper))
             parent, origin, rpy = child, _f(seg.length, 0, 0), '0 0 0'
         link(f'{leg}_foot', None,
-             ['0 0 0', '0 0 0', 'sphere', f'radius={robot.foot_radius:.9g}'])
+             ['0 0 0', '0 0 0', 'sphere', f'radius={robot.foot_radius:.9g}'], 'foot')
         joint(f'{leg}_foot_joint', 'fixed', parent, f'{leg}_foot', origin, _f(0, -math.pi / 2, 0))
     ET.indent(root)
     return '<?xml version="1.0"?>\n' + ET.tostring(root, encoding='unicode')

@@ -26,13 +26,24 @@ COMMAND_READER_QOS = QoSProfile(depth=120, reliability=ReliabilityPolicy.RELIABL
                                 history=HistoryPolicy.KEEP_LAST,
                                 durability=DurabilityPolicy.VOLATILE)
 
+# A latched topic (topics.latched(): the robot description, the static transforms): the last
+# message is kept for subscribers that join later (tf2's StaticBroadcasterQoS).
+LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                         history=HistoryPolicy.KEEP_LAST,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+def topic_qos(topic: str) -> QoSProfile:
+    """The QoS a publisher of an interface topic offers (LATCHED_QOS or INTERFACE_QOS)."""
+    from .topics import latched
+    return LATCHED_QOS if topic in latched() else INTERFACE_QOS
+
+
 # Start-up announcements (std_msgs/String, the node's fully qualified name): latched, so a
 # listener that matches late still hears every node that is ready. Not part of the robot
 # interface: a driver never needs it.
 READY_TOPIC = '/graph/ready'
-READY_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                       history=HistoryPolicy.KEEP_LAST,
-                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
+READY_QOS = LATCHED_QOS
 # a listener's history: the topic has no key, so every node's announcement shares it
 READY_LISTEN_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
                               history=HistoryPolicy.KEEP_LAST,

@@ -3,7 +3,10 @@ table the recorder, the conformance suite, the replay and the tests derive from;
 
 Roles: `driver`, what every driver publishes (the sim bridge and a robot driver alike);
 `sim`, what only the simulator adds (its clock and ground truth); `command`, what the graph
-sends the driver; `graph`, what the planner and the legs exchange.
+sends the driver; `graph`, what the planner and the legs exchange; `state`, what the state
+publisher derives for RViz and Foxglove (the robot model and its transforms, as
+robot_state_publisher gives them). A latched topic is transient local: a late subscriber, a
+recorder among them, still gets its last message.
 """
 from __future__ import annotations
 
@@ -19,6 +22,7 @@ class Topic:
     type: str
     role: str
     frame: str = ''         # header.frame_id of its messages ('' : no header, or free)
+    latched: bool = False   # transient local, depth 1 (ros_interface.LATCHED_QOS)
 
 
 TOPICS: Tuple[Topic, ...] = (
@@ -36,6 +40,9 @@ TOPICS: Tuple[Topic, ...] = (
       for leg in LEGS),
     *(Topic(f'/legs/{leg}/state', 'hexapod_msgs/msg/LegState', 'graph', 'base_link')
       for leg in LEGS),
+    Topic('/robot_description', 'std_msgs/msg/String', 'state', latched=True),
+    Topic('/tf', 'tf2_msgs/msg/TFMessage', 'state'),
+    Topic('/tf_static', 'tf2_msgs/msg/TFMessage', 'state', latched=True),
 )
 
 
@@ -47,3 +54,8 @@ def types(*roles: str) -> Dict[str, str]:
 def frames(*roles: str) -> Dict[str, str]:
     """topic -> header frame of the topics with these roles that have one."""
     return {t.name: t.frame for t in TOPICS if t.frame and (not roles or t.role in roles)}
+
+
+def latched() -> Tuple[str, ...]:
+    """The latched (transient local) topics."""
+    return tuple(t.name for t in TOPICS if t.latched)

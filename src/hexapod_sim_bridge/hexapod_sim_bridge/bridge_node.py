@@ -80,8 +80,11 @@ class SimBridge(Node):
             'wait_for_wrench_subscribers', 0, 'lockstep: and every /feet/<leg>/wrench this many',
             **ro)
         self.wait_for_sensor_subscribers = declare(
-            'wait_for_sensor_subscribers', 0, 'lockstep: and /clock, /imu, /body/pose, '
-            '/sim/feet this many (e.g. a recorder)', **ro)
+            'wait_for_sensor_subscribers', 0, 'lockstep: and /clock, /imu, /sim/feet, '
+            '/sim/foot_loads this many (e.g. a recorder)', **ro)
+        self.wait_for_pose_subscribers = declare(
+            'wait_for_pose_subscribers', 0, 'lockstep: and /body/pose this many (the state '
+            'publisher, a recorder)', **ro)
         self.wait_for_command_publishers = declare(
             'wait_for_command_publishers', 0, 'lockstep: and the /joint_commands subscription '
             'this many matched publishers (a tick sent earlier could lose its commands)', **ro)
@@ -282,7 +285,8 @@ class SimBridge(Node):
         sensors = self.wait_for_sensor_subscribers
         return matched([(self.out.joint_states, self.wait_for_subscribers),
                         *((p, self.wait_for_wrench_subscribers) for p in self.out.wrench.values()),
-                        *((p, sensors) for p in (self.pub_clock, self.out.imu, self.out.pose)),
+                        *((p, sensors) for p in (self.pub_clock, self.out.imu)),
+                        (self.out.pose, self.wait_for_pose_subscribers),
                         (self.pub_feet, sensors if self.ground_truth else 0),
                         (self.pub_loads, sensors if self.ground_truth else 0),
                         (self.sub_cmd, self.wait_for_command_publishers),

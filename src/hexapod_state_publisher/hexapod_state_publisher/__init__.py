@@ -1,0 +1,1 @@
+"""The robot model and its transforms for RViz and Foxglove (robot_state_publisher's job)."""

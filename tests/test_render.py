@@ -1,0 +1,149 @@
+"""hexapod render: a video of a bag (MuJoCo offscreen), its frame count and size, side by side,
+and what it says on a bad bag or without OpenGL. The bag is written here (no ROS graph)."""
+import math
+from pathlib import Path
+import subprocess
+import sys
+
+from hexapod_bringup.bag import BagWriter, typestore
+from hexapod_bringup.render import choose_gl_backend, frame_stamps, load_recording
+from hexapod_bringup.render import RenderUnavailable
+from hexapod_description.mjcf import standing_joint_angles
+from hexapod_description.robot import JOINT_NAMES, LEGS, load_robot
+import numpy as np
+import pytest
+import yaml
+
+CLI = [sys.executable, '-m', 'hexapod_bringup.cli', '-q']
+
+
+def _bag(path: Path, name: str = 'synthetic', duration: float = 1.0, rate: float = 20.0,
+         lift: float = 0.0) -> Path:
+    """A bag of a robot standing on the paper's blocks and drifting forward, its left front
+    foot in contact on odd ticks and early on every fourth (messages from rosbags' types)."""
+    robot = load_robot()
+    stand = standing_joint_angles(robot)
+    joints = np.array([float(q) for leg in LEGS for q in stand[leg]])
+    config = yaml.safe_dump(dict(name=name, scene='paper_blocks', duration=duration))
+    ts = typestore()
+    T = ts.types
+    w = BagWriter(path, flush_period=0.0, custom_data={'config': config}, ts=ts)
+    types = {'/joint_states': 'sensor_msgs/msg/JointState',
+             '/body/pose': 'geometry_msgs/msg/PoseStamped',
+             **{f'/feet/{leg}/wrench': 'geometry_msgs/msg/WrenchStamped' for leg in LEGS},
+             **{f'/legs/{leg}/state': 'hexapod_msgs/msg/LegState' for leg in LEGS}}
+    for topic, msgtype in types.items():
+        w.add_topic(topic, msgtype, [{}])
+    V, P = T['geometry_msgs/msg/Vector3'], T['geometry_msgs/msg/Point']
+    empty = np.array([], dtype=float)
+    for k in range(int(round(duration * rate)) + 1):
+        ns = int(round(k * 1e9 / rate))
+        header = T['std_msgs/msg/Header'](T['builtin_interfaces/msg/Time'](
+            ns // 10**9, ns % 10**9), '')
+        msgs = {
+            '/joint_states': T[types['/joint_states']](
+                header, list(JOINT_NAMES), joints, empty, empty),
+            '/body/pose': T[types['/body/pose']](header, T['geometry_msgs/msg/Pose'](
+                P(0.05 * k / rate, 0.0, robot.standing_body_height + lift),
+                T['geometry_msgs/msg/Quaternion'](0.0, 0.0, 0.0, 1.0)))}
+        for leg in LEGS:
+            msgs[f'/feet/{leg}/wrench'] = T['geometry_msgs/msg/WrenchStamped'](
+                header, T['geometry_msgs/msg/Wrench'](V(0.0, 0.0, 4.0), V(0.0, 0.0, 0.0)))
+            lf = leg == 'lf'
+            msgs[f'/legs/{leg}/state'] = T['hexapod_msgs/msg/LegState'](
+                header=header, leg=leg, planned_phase=1, phase=1,
+                contact=not lf or k % 2 == 1, normal_force=4.0,
+                early_touchdown=lf and k % 4 == 1, touchdown_event=False,
+                impedance_offset=0.0, reactive_offset=V(0.0, 0.0, 0.0),
+                commanded_foot_position=P(0.0, 0.0, 0.0), joint_targets=np.zeros(3),
+                ik_reachable=True, inputs_missing=False)
+        for topic, msg in msgs.items():
+            w.write(topic, ns, bytes(ts.serialize_cdr(msg, types[topic])))
+    w.close()
+    return path
+
+
+@pytest.fixture(scope='module')
+def gl():
+    try:
+        return choose_gl_backend()
+    except RenderUnavailable as e:
+        pytest.skip(f'no OpenGL backend on this machine: {e}')
+
+
+def _mp4_frames(path: Path):
+    import imageio_ffmpeg
+    gen = imageio_ffmpeg.read_frames(str(path))
+    meta = next(gen)
+    return meta, sum(1 for _ in gen)
+
+
+def test_the_recording_holds_every_tick_with_pose_and_joints(tmp_path):
+    rec = load_recording(_bag(tmp_path / 'b'))
+    assert len(rec.ticks) == 21 and rec.scene == 'paper_blocks' and rec.name == 'synthetic'
+    assert rec.at(int(0.52e9)).stamp == int(0.5e9) and rec.at(-1).stamp == 0
+    assert bool(rec.at(int(0.05e9)).early[0]) and not rec.at(0).contact[0]
+    assert frame_stamps([rec], 20.0, 1.0) == [int(round(k * 0.05e9)) for k in range(21)]
+    assert len(frame_stamps([rec], 10.0, 2.0)) == 6
+
+
+def test_an_mp4_has_the_frames_and_the_size_asked(tmp_path, gl):
+    bag = _bag(tmp_path / 'b')
+    out = tmp_path / 'run.mp4'
+    res = subprocess.run([*CLI, 'render', str(bag), '-o', str(out), '--size', '320x240'],
+                         capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stderr
+    meta, n = _mp4_frames(out)
+    assert n == 21 and tuple(meta['size']) == (320, 240) and meta['fps'] == 20
+    assert not list(tmp_path.glob('.*partial*'))
+
+
+def test_side_by_side_gif_of_two_bags(tmp_path, gl):
+    from PIL import Image
+    a, b = _bag(tmp_path / 'a', 'case1'), _bag(tmp_path / 'b', 'case4', lift=0.05)
+    out = tmp_path / 'pair.gif'
+    res = subprocess.run([*CLI, 'render', str(a), str(b), '-o', str(out), '--size', '160x120',
+                          '--fps', '10', '--end', '0.5'], capture_output=True, text=True,
+                         timeout=300)
+    assert res.returncode == 0, res.stderr
+    with Image.open(out) as img:
+        assert img.size == (320, 120) and img.n_frames == 6
+        frame = np.asarray(img.convert('RGB'))
+    # the two panels differ (the second robot stands 5 cm higher)
+    assert np.abs(frame[:, :160].astype(int) - frame[:, 160:].astype(int)).mean() > 1.0
+
+
+def test_a_corrupt_bag_gives_one_line_and_the_recover_hint(tmp_path):
+    bag = _bag(tmp_path / 'b')
+    mcap = next(bag.glob('*.mcap'))
+    mcap.write_bytes(mcap.read_bytes()[: mcap.stat().st_size // 2])
+    res = subprocess.run([*CLI, 'render', str(bag), '-o', str(tmp_path / 'x.mp4')],
+                         capture_output=True, text=True, timeout=120)
+    assert res.returncode != 0 and 'Traceback' not in res.stderr
+    assert 'hexapod recover' in res.stderr and len(res.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / 'x.mp4').exists()
+
+
+def test_an_existing_video_is_not_overwritten_and_bad_options_are_refused(tmp_path):
+    bag = _bag(tmp_path / 'b')
+    out = tmp_path / 'run.mp4'
+    out.write_bytes(b'mine')
+    for args, words in (([str(bag), '-o', str(out)], 'not overwritten'),
+                        ([str(bag), '-o', str(tmp_path / 'x.avi')], '.mp4 or .gif'),
+                        ([str(bag), '-o', str(tmp_path / 'y.mp4'), '--size', '321x240'],
+                         'even'),
+                        ([str(bag), '-o', str(tmp_path / 'z.mp4'), '--start', '5'],
+                         'nothing to render')):
+        res = subprocess.run([*CLI, 'render', *args], capture_output=True, text=True,
+                             timeout=120)
+        assert res.returncode == 2 and words in res.stderr, (args, res.stderr)
+    assert out.read_bytes() == b'mine'
+
+
+def test_without_any_gl_backend_the_message_says_what_to_install(monkeypatch):
+    import hexapod_bringup.render as render
+    monkeypatch.delenv('MUJOCO_GL', raising=False)
+    monkeypatch.setattr(render, '_probe', lambda backend: False)
+    with pytest.raises(RenderUnavailable, match='libegl1.*libosmesa6'):
+        render.choose_gl_backend()
+    assert math.isfinite(render.FORCE_SCALE)
