@@ -12,6 +12,7 @@ from hexapod_msgs.msg import FeetGroundTruth, FootLoads, LegState, LegTarget
 import numpy as np
 import pytest
 from sensor_msgs.msg import Imu, JointState
+from tf2_msgs.msg import TFMessage
 
 pytestmark = pytest.mark.ros
 
@@ -19,7 +20,7 @@ pytestmark = pytest.mark.ros
 def run_graph(procs, probe, **config):
     exp = parse_experiment(dict(name='test', **config))
     node = probe.node
-    rec = dict(pose=[], feet=[], state={leg: [] for leg in LEGS},
+    rec = dict(pose=[], feet=[], tf=[], state={leg: [] for leg in LEGS},
                target={leg: [] for leg in LEGS})
     # the probe listens to every topic of the chain, so that the graph (told of one extra
     # subscriber) starts only once the probe is matched; with the recorder's deep history,
@@ -34,7 +35,8 @@ def run_graph(procs, probe, **config):
                                      RECORD_QOS),
             node.create_subscription(FootLoads, '/sim/foot_loads', lambda m: None,
                                      RECORD_QOS),
-            node.create_subscription(Imu, '/imu', lambda m: None, RECORD_QOS)]
+            node.create_subscription(Imu, '/imu', lambda m: None, RECORD_QOS),
+            node.create_subscription(TFMessage, '/tf', rec['tf'].append, RECORD_QOS)]
     for leg in LEGS:
         subs.append(node.create_subscription(WrenchStamped, f'/feet/{leg}/wrench',
                                              lambda m: None, RECORD_QOS))
@@ -70,6 +72,7 @@ def test_walks_forward_on_flat_ground_with_alternating_tripods(procs, ros_probe)
                          gait=dict(start_time=0.0), legs=dict(adaptive=True))
     n = int(round(exp.duration * exp.control_rate)) + 1
     assert len(rec['pose']) == n
+    assert len(rec['tf']) == n and len(rec['tf'][0].transforms) == 1 + 18   # body + joints
     pos = np.array([[p.pose.position.x, p.pose.position.y, p.pose.position.z]
                     for p in rec['pose']])
     quat = np.array([[p.pose.orientation.w, p.pose.orientation.x, p.pose.orientation.y,

@@ -16,8 +16,8 @@ ROOT = Path(__file__).resolve().parents[1]
 PACKAGES = sorted(p.parent for p in (ROOT / 'src').glob('*/package.xml')
                   if (p.parent / p.parent.name).is_dir())
 ROSDEP = {'numpy': 'python3-numpy', 'yaml': 'python3-yaml', 'matplotlib': 'python3-matplotlib',
-          'serial': 'python3-serial'}
-PYPI_ONLY = {'mujoco', 'rosbags', 'mcap', 'mcap_ros2'}
+          'serial': 'python3-serial', 'PIL': 'python3-pil'}
+PYPI_ONLY = {'mujoco', 'rosbags', 'mcap', 'mcap_ros2', 'imageio_ffmpeg', 'foxglove'}
 
 
 def _imports(package: Path):

@@ -5,62 +5,13 @@ from pathlib import Path
 import subprocess
 import sys
 
-from hexapod_bringup.bag import BagWriter, typestore
 from hexapod_bringup.render import choose_gl_backend, frame_stamps, load_recording
 from hexapod_bringup.render import RenderUnavailable
-from hexapod_description.mjcf import standing_joint_angles
-from hexapod_description.robot import JOINT_NAMES, LEGS, load_robot
 import numpy as np
 import pytest
-import yaml
+from synthetic_bag import write_bag as _bag
 
 CLI = [sys.executable, '-m', 'hexapod_bringup.cli', '-q']
-
-
-def _bag(path: Path, name: str = 'synthetic', duration: float = 1.0, rate: float = 20.0,
-         lift: float = 0.0) -> Path:
-    """A bag of a robot standing on the paper's blocks and drifting forward, its left front
-    foot in contact on odd ticks and early on every fourth (messages from rosbags' types)."""
-    robot = load_robot()
-    stand = standing_joint_angles(robot)
-    joints = np.array([float(q) for leg in LEGS for q in stand[leg]])
-    config = yaml.safe_dump(dict(name=name, scene='paper_blocks', duration=duration))
-    ts = typestore()
-    T = ts.types
-    w = BagWriter(path, flush_period=0.0, custom_data={'config': config}, ts=ts)
-    types = {'/joint_states': 'sensor_msgs/msg/JointState',
-             '/body/pose': 'geometry_msgs/msg/PoseStamped',
-             **{f'/feet/{leg}/wrench': 'geometry_msgs/msg/WrenchStamped' for leg in LEGS},
-             **{f'/legs/{leg}/state': 'hexapod_msgs/msg/LegState' for leg in LEGS}}
-    for topic, msgtype in types.items():
-        w.add_topic(topic, msgtype, [{}])
-    V, P = T['geometry_msgs/msg/Vector3'], T['geometry_msgs/msg/Point']
-    empty = np.array([], dtype=float)
-    for k in range(int(round(duration * rate)) + 1):
-        ns = int(round(k * 1e9 / rate))
-        header = T['std_msgs/msg/Header'](T['builtin_interfaces/msg/Time'](
-            ns // 10**9, ns % 10**9), '')
-        msgs = {
-            '/joint_states': T[types['/joint_states']](
-                header, list(JOINT_NAMES), joints, empty, empty),
-            '/body/pose': T[types['/body/pose']](header, T['geometry_msgs/msg/Pose'](
-                P(0.05 * k / rate, 0.0, robot.standing_body_height + lift),
-                T['geometry_msgs/msg/Quaternion'](0.0, 0.0, 0.0, 1.0)))}
-        for leg in LEGS:
-            msgs[f'/feet/{leg}/wrench'] = T['geometry_msgs/msg/WrenchStamped'](
-                header, T['geometry_msgs/msg/Wrench'](V(0.0, 0.0, 4.0), V(0.0, 0.0, 0.0)))
-            lf = leg == 'lf'
-            msgs[f'/legs/{leg}/state'] = T['hexapod_msgs/msg/LegState'](
-                header=header, leg=leg, planned_phase=1, phase=1,
-                contact=not lf or k % 2 == 1, normal_force=4.0,
-                early_touchdown=lf and k % 4 == 1, touchdown_event=False,
-                impedance_offset=0.0, reactive_offset=V(0.0, 0.0, 0.0),
-                commanded_foot_position=P(0.0, 0.0, 0.0), joint_targets=np.zeros(3),
-                ik_reachable=True, inputs_missing=False)
-        for topic, msg in msgs.items():
-            w.write(topic, ns, bytes(ts.serialize_cdr(msg, types[topic])))
-    w.close()
-    return path
 
 
 @pytest.fixture(scope='module')

@@ -25,8 +25,10 @@
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-pil</exec_depend>
   <!-- not resolvable by rosdep, installed from PyPI (pinned in requirements/python.txt):
-       mujoco (the simulator), rosbags, mcap and mcap-ros2-support (bags) -->
+       mujoco (the simulator and the renderer), rosbags, mcap and mcap-ros2-support (bags),
+       imageio-ffmpeg (video), foxglove-sdk (the Foxglove WebSocket) -->
 
   <test_depend>python3-pytest</test_depend>
 

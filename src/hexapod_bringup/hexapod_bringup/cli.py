@@ -1,6 +1,7 @@
 """hexapod: the orchestrator. Runs experiments, records them, replays and reports bags.
 
-    hexapod run CONFIG.yaml [--bag DIR] [--composed]   one experiment -> one bag
+    hexapod run CONFIG.yaml [--bag DIR] [--composed] [--foxglove [PORT]]
+                                                        one experiment -> one bag
     hexapod sweep [--duration S] [--jobs N] [--processes]
                                                         Table 1's five cases + the report
     hexapod replay BAG [--rate R] [--topics T ...] [--loop] [--wait-ready NODE ...]
@@ -8,6 +9,7 @@
                                                         commands compared with the recorded
     hexapod report BAG [BAG ...] [--out DIR]            figures + report.md
     hexapod render BAG [BAG ...] -o run.mp4|run.gif     a video of the run(s), side by side
+    hexapod view BAG [--port P] [--rate R] [--loop]     serve a bag to Foxglove (WebSocket)
     hexapod info BAG                                    topics, types, counts, duration, config
     hexapod recover BAG                                 complete a bag whose recorder was killed
     hexapod conformance [--driver sim|dynamixel | -- ARGV]  driver vs the robot interface
@@ -32,6 +34,7 @@ from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 import yaml
 
 from .bag import check_bag
+from .foxglove_view import DEFAULT_PORT
 from .experiment import ConfigError, DURATION, load_experiment
 from .session import DomainInUse
 
@@ -85,7 +88,7 @@ def cmd_run(args) -> int:
     exp = load_experiment(_resolve_config(args.config))
     if args.duration is not None:
         exp.duration = args.duration
-    kwargs = dict(composed=args.composed, progress=not args.quiet)
+    kwargs = dict(composed=args.composed, progress=not args.quiet, foxglove=args.foxglove)
     res = run_experiment(exp, Path(args.bag), **kwargs) if args.bag else \
         run_to_new_bag(exp, _bags_root(args), **kwargs)
     print(res.message)
@@ -234,6 +237,31 @@ def cmd_replay(args) -> int:
                        args.wait_ready)
 
 
+def cmd_view(args) -> int:
+    from .foxglove_view import view_bag
+    check_bag(args.bag)
+
+    def ready(view) -> None:
+        print(f'view: serving {args.bag} on ws://{args.host}:{view.port} (Ctrl-C to stop)',
+              flush=True)
+    try:
+        n = view_bag(Path(args.bag), args.host, args.port, args.rate, args.loop, ready)
+    except KeyboardInterrupt:
+        return 0
+    print(f'view: {n} messages sent')
+    return 0
+
+
+def _port(text: str) -> int:
+    try:
+        port = int(text)
+    except ValueError:
+        port = -1
+    if not 0 <= port <= 65535:
+        raise argparse.ArgumentTypeError(f'a port is 0 to 65535, got {text!r}')
+    return port
+
+
 def cmd_redrive(args) -> int:
     from .replay import redrive
     check_bag(args.bag)
@@ -373,6 +401,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument('--bag', help='bag directory to create')
     p.add_argument('--duration', type=_duration, help='override the sim duration (s)')
     p.add_argument('--composed', action='store_true', help='all nodes in one process')
+    p.add_argument('--foxglove', type=_port, nargs='?', const=DEFAULT_PORT, metavar='PORT',
+                   help='serve the run live to Foxglove at ws://127.0.0.1:PORT (default port '
+                   f'{DEFAULT_PORT}; a lockstep run goes faster than real time: use a '
+                   "realtime config, or 'hexapod view' on the bag)")
     p.set_defaults(func=cmd_run)
     p = sub.add_parser('sweep', help="the paper's five configurations + report")
     p.add_argument('--duration', type=_duration, help='override the sim duration (s)')
@@ -409,6 +441,20 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument('--wait-ready', nargs='+', metavar='NODE',
                    help='and once these nodes (e.g. /leg_lf) announced on /graph/ready')
     p.set_defaults(func=cmd_replay)
+    p = sub.add_parser('view', help='serve a bag to Foxglove (WebSocket)',
+                       description='Serves the bag\'s topics with their recorded timing on a '
+                       'Foxglove WebSocket, with the terrain and foot forces as scene entities; '
+                       'connect Foxglove to ws://HOST:PORT and load the shipped layout '
+                       '(hexapod_state_publisher/config/foxglove_layout.json).')
+    p.add_argument('bag', help='bag directory')
+    p.add_argument('--host', default='127.0.0.1', help='address to listen on (default: '
+                   '%(default)s)')
+    p.add_argument('--port', type=_port, default=DEFAULT_PORT,
+                   help='port (default: %(default)s; 0: any free one)')
+    p.add_argument('--rate', type=_positive_float, default=1.0,
+                   help='playback speed, 1 = the recorded timing (default: %(default)s)')
+    p.add_argument('--loop', action='store_true', help='start again at the end, until Ctrl-C')
+    p.set_defaults(func=cmd_view)
     p = sub.add_parser('redrive', help='recorded sensors into fresh controllers; compare')
     p.add_argument('bag', help='bag directory recorded by `hexapod run`')
     p.set_defaults(func=cmd_redrive)

@@ -14,7 +14,7 @@ import resource
 import subprocess
 import sys
 import time
-from typing import Callable, Dict
+from typing import Callable, Dict, Optional
 
 from hexapod_description.robot import LEGS
 from hexapod_description.stamps import stamp_s
@@ -167,7 +167,7 @@ class Progress:
 
 def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
                    hang_timeout: float = 10.0, startup_timeout: float = 90.0,
-                   progress: bool = True) -> RunResult:
+                   progress: bool = True, foxglove: Optional[int] = None) -> RunResult:
     """Run one experiment into the bag directory `bag` (claimed first: claim_bag): start the
     recorder and the graph, wait until it is connected and alone, supervise it to the end
     (_supervise), stop it (_teardown). The caller's `exp` is not changed."""
@@ -248,6 +248,8 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
                 raise RunFailed(f'not alone on ROS_DOMAIN_ID {lock.domain}: '
                                 + '; '.join(foreign), 'foreign publisher')
         alone()
+        if foxglove is not None:
+            _start_foxglove(group, exp, foxglove, alive)
         if sim:
             resume_bridge(node, executor)
         result.startup_time = time.monotonic() - t_start
@@ -349,6 +351,25 @@ def default_bag_path(root: Path, name: str, attempt: int = 1) -> Path:
         if not p.exists() and not p.with_name(p.name + '.logs').exists():
             return p
         k += 1
+
+
+def _start_foxglove(group: ProcessGroup, exp: Experiment, port: int,
+                    alive: Callable[[], None], timeout: float = 30.0) -> None:
+    """The live Foxglove view (foxglove_view.live), once it serves."""
+    argv = [sys.executable, '-m', 'hexapod_bringup.foxglove_view', '--scene', exp.scene_spec(),
+            '--port', str(port)]
+    if exp.bridge.get('robot_file'):
+        argv += ['--robot-file', exp.bridge['robot_file']]
+    group.start('foxglove', argv)
+    deadline = time.monotonic() + timeout
+    while 'serving ws://' not in group.log_text('foxglove'):
+        alive()
+        if time.monotonic() > deadline:
+            raise RunFailed(f'the Foxglove server did not start within {timeout:g} s',
+                            'foxglove')
+        time.sleep(0.05)
+    line = next(x for x in group.log_text('foxglove').splitlines() if 'serving ws://' in x)
+    print(line, file=sys.stderr, flush=True)
 
 
 def run_to_new_bag(exp: Experiment, root: Path, **kwargs) -> RunResult:
