@@ -64,6 +64,17 @@ def test_side_by_side_gif_of_two_bags(tmp_path, gl):
     assert np.abs(frame[:, :160].astype(int) - frame[:, 160:].astype(int)).mean() > 1.0
 
 
+def test_a_png_is_the_one_frame_at_start(tmp_path, gl):
+    from PIL import Image
+    out = tmp_path / 'scene.png'
+    res = subprocess.run([*CLI, 'render', str(_bag(tmp_path / 'b')), '-o', str(out), '--start',
+                          '0.5', '--size', '200x150'], capture_output=True, text=True,
+                         timeout=300)
+    assert res.returncode == 0 and '1 frames' in res.stdout, res.stderr
+    with Image.open(out) as img:
+        assert img.size == (200, 150)
+
+
 def test_a_corrupt_bag_gives_one_line_and_the_recover_hint(tmp_path):
     bag = _bag(tmp_path / 'b')
     mcap = next(bag.glob('*.mcap'))
@@ -80,7 +91,7 @@ def test_an_existing_video_is_not_overwritten_and_bad_options_are_refused(tmp_pa
     out = tmp_path / 'run.mp4'
     out.write_bytes(b'mine')
     for args, words in (([str(bag), '-o', str(out)], 'not overwritten'),
-                        ([str(bag), '-o', str(tmp_path / 'x.avi')], '.mp4 or .gif'),
+                        ([str(bag), '-o', str(tmp_path / 'x.avi')], '.mp4, .gif or .png'),
                         ([str(bag), '-o', str(tmp_path / 'y.mp4'), '--size', '321x240'],
                          'even'),
                         ([str(bag), '-o', str(tmp_path / 'z.mp4'), '--start', '5'],

@@ -8,7 +8,7 @@
     hexapod redrive BAG                                 recorded sensors -> fresh controllers,
                                                         commands compared with the recorded
     hexapod report BAG [BAG ...] [--out DIR]            figures + report.md
-    hexapod render BAG [BAG ...] -o run.mp4|run.gif     a video of the run(s), side by side
+    hexapod render BAG [BAG ...] -o run.mp4|.gif|.png   a video of the run(s), side by side
     hexapod view BAG [--port P] [--rate R] [--loop]     serve a bag to Foxglove (WebSocket)
     hexapod info BAG                                    topics, types, counts, duration, config
     hexapod recover BAG                                 complete a bag whose recorder was killed
@@ -469,7 +469,8 @@ def build_parser() -> argparse.ArgumentParser:
                        'markers and foot-force arrows.')
     p.add_argument('bags', nargs='+', metavar='BAG', help='bag directories (several: side by '
                    'side, e.g. case 1 and case 4)')
-    p.add_argument('-o', '--out', required=True, help='video to create: .mp4 or .gif')
+    p.add_argument('-o', '--out', required=True,
+                   help='file to create: .mp4 or .gif, or .png (the frame at --start)')
     p.add_argument('--size', type=_size, default=(640, 480), metavar='WxH',
                    help="each bag's panel in pixels (default: 640x480)")
     p.add_argument('--fps', type=_positive_float, default=20.0,

@@ -9,7 +9,8 @@ the ground under it; the force on each foot (/feet/<leg>/wrench, rotated from th
 to the world: the ground's reaction) as a magenta arrow, 2 cm per N. Several bags render side
 by side (e.g. case 1 vs case 4), each on its own terrain.
 
-Output by extension: .mp4 (H.264 with the ffmpeg of imageio-ffmpeg), .gif (Pillow). GL:
+Output by extension: .mp4 (H.264 with the ffmpeg of imageio-ffmpeg), .gif (Pillow), .png (one
+frame, at `start`). GL:
 MUJOCO_GL if set, else EGL, else OSMesa (probed in a child process: a failed GL start can
 take the process with it); none gives RenderUnavailable saying what to install. mujoco picks
 its GL backend when it is imported, so `hexapod render` renders in a child process started with
@@ -219,18 +220,26 @@ class _View:
 
 
 def _overlay(image: np.ndarray, lines: Sequence[str], footer: str) -> np.ndarray:
+    """Text on a frame: `lines` at the top, `footer` at the bottom, wrapped at its double
+    spaces to the frame's width."""
     from PIL import Image, ImageDraw, ImageFont
     img = Image.fromarray(image)
     draw = ImageDraw.Draw(img)
-    size = max(11, image.shape[0] // 30)
+    height, width = image.shape[:2]
+    size = max(10, height // 30)
     font = ImageFont.load_default(size=size)
-    y = 6
-    for line in lines:
-        draw.text((8, y), line, fill=(255, 255, 255), font=font, stroke_width=2,
-                  stroke_fill=(0, 0, 0))
-        y += size + 4
-    draw.text((8, image.shape[0] - size - 8), footer, fill=(255, 255, 255), font=font,
-              stroke_width=2, stroke_fill=(0, 0, 0))
+    bottom: List[str] = []
+    for part in footer.split('  '):
+        joined = f'{bottom[-1]}  {part}' if bottom else part
+        if bottom and draw.textlength(joined, font=font) <= width - 16:
+            bottom[-1] = joined
+        else:
+            bottom.append(part)
+    style = dict(fill=(255, 255, 255), font=font, stroke_width=2, stroke_fill=(0, 0, 0))
+    for k, line in enumerate(lines):
+        draw.text((8, 6 + k * (size + 4)), line, **style)
+    for k, line in enumerate(bottom):
+        draw.text((8, height - (len(bottom) - k) * (size + 4) - 4), line, **style)
     return np.asarray(img)
 
 
@@ -254,12 +263,13 @@ def render(bags: Sequence[Path], out: Path, width: int = 640, height: int = 480,
            fps: float = 20.0, speed: float = 1.0, start: float = 0.0,
            end: Optional[float] = None, progress: Optional[Callable[[int, int], None]] = None
            ) -> int:
-    """Render `bags` side by side into `out` (.mp4 or .gif); returns the number of frames.
+    """Render `bags` side by side into `out` (.mp4, .gif, or .png: the frame at `start`);
+    returns the number of frames.
     width x height is each bag's panel (even numbers, for H.264)."""
     out = Path(out)
     kind = out.suffix.lower()
-    if kind not in ('.mp4', '.gif'):
-        raise ValueError(f'{out}: the video must end in .mp4 or .gif')
+    if kind not in ('.mp4', '.gif', '.png'):
+        raise ValueError(f'{out}: the output must end in .mp4, .gif or .png (one frame)')
     if width % 2 or height % 2 or not (16 <= width <= 4096 and 16 <= height <= 4096):
         raise ValueError(f'size {width}x{height}: width and height must be even, 16 to 4096')
     if not (0 < fps <= 120 and 0 < speed <= 100):
@@ -267,7 +277,7 @@ def render(bags: Sequence[Path], out: Path, width: int = 640, height: int = 480,
     if out.exists():
         raise FileExistsError(f'{out} exists: not overwritten')
     recordings = [load_recording(Path(b)) for b in bags]
-    stamps = frame_stamps(recordings, fps, speed, start, end)
+    stamps = frame_stamps(recordings, fps, speed, start, end)[:1 if kind == '.png' else None]
     choose_gl_backend()
     views = [_View(r, width, height) for r in recordings]
     tmp = out.with_name(f'.{out.name}.partial{out.suffix}')
@@ -317,8 +327,17 @@ class _Gif:
                    duration=int(round(1000 / self.fps)), optimize=True)
 
 
+class _Png(_Gif):
+    def send(self, frame: np.ndarray) -> None:
+        from PIL import Image
+        self.frames = [Image.fromarray(frame)]
+
+    def close(self) -> None:
+        self.frames[0].save(self.path)
+
+
 def _writer(path: Path, kind: str, size, fps: float):
-    return _Mp4(path, size, fps) if kind == '.mp4' else _Gif(path, size, fps)
+    return {'.mp4': _Mp4, '.gif': _Gif, '.png': _Png}[kind](path, size, fps)
 
 
 def progress_bar(done: int, total: int) -> None:
