@@ -172,6 +172,26 @@ def test_replay_loop_starts_again_at_the_end(short_bag, procs, ros_probe):
     assert procs.dead() == []
 
 
+def test_replay_offers_the_robot_model_latched_to_a_late_subscriber(
+        short_bag, procs, ros_probe):
+    from hexapod_description.mjcf import build_urdf
+    from hexapod_interface.ros_interface import LATCHED_QOS
+    from std_msgs.msg import String
+    # the 3 s bag at half speed: its one /robot_description goes out at the start
+    procs.start('replay', [*CLI, 'replay', str(short_bag), '--topics', '/robot_description',
+                           '/clock', '--rate', '0.5'])
+    node = ros_probe.node
+    # once the replay is 1 s of sim time in (its /clock is heard), subscribe: only a latched
+    # sample can reach a subscriber that joins after it was published
+    clock = []
+    node.create_subscription(Clock, '/clock', clock.append, RECORD_QOS)
+    assert ros_probe.spin_until(lambda: len(clock) > 20, 30), procs.log_text('replay')
+    got = []
+    node.create_subscription(String, '/robot_description', got.append, LATCHED_QOS)
+    assert ros_probe.spin_until(lambda: bool(got), 10), procs.log_text('replay')
+    assert got[0].data == build_urdf()
+
+
 def test_redrive_reproduces_the_recorded_commands(short_bag, ros_env):
     out = subprocess.run([*CLI, 'redrive', str(short_bag)], env=ros_env, capture_output=True,
                          text=True, timeout=180)
