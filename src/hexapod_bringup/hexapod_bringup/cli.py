@@ -88,6 +88,8 @@ def cmd_run(args) -> int:
     exp = load_experiment(_resolve_config(args.config))
     if args.duration is not None:
         exp.duration = args.duration
+    if args.namespace is not None:
+        exp.namespace = args.namespace
     kwargs = dict(composed=args.composed, progress=not args.quiet, foxglove=args.foxglove)
     res = run_experiment(exp, Path(args.bag), **kwargs) if args.bag else \
         run_to_new_bag(exp, _bags_root(args), **kwargs)
@@ -252,6 +254,14 @@ def cmd_view(args) -> int:
     return 0
 
 
+def _namespace(text: str) -> str:
+    from hexapod_interface.topics import check_namespace
+    try:
+        return check_namespace(text)
+    except ValueError as e:
+        raise argparse.ArgumentTypeError(str(e)) from None
+
+
 def _port(text: str) -> int:
     try:
         port = int(text)
@@ -401,6 +411,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument('--bag', help='bag directory to create')
     p.add_argument('--duration', type=_duration, help='override the sim duration (s)')
     p.add_argument('--composed', action='store_true', help='all nodes in one process')
+    p.add_argument('--namespace', type=_namespace, metavar='NS',
+                   help='run the graph in this ROS namespace (e.g. robot1): graphs in distinct '
+                   'namespaces share a ROS_DOMAIN_ID; the bag keeps the robot\'s topic names')
     p.add_argument('--foxglove', type=_port, nargs='?', const=DEFAULT_PORT, metavar='PORT',
                    help='serve the run live to Foxglove at ws://127.0.0.1:PORT (default port '
                    f'{DEFAULT_PORT}; a lockstep run goes faster than real time: use a '

@@ -21,7 +21,7 @@ from rclpy.parameter import Parameter
 import yaml
 
 from .experiment import ConfigError, load_experiment
-from .graph import graph_parameters, NODE_MODULES, node_kind
+from .graph import graph_parameters, namespace_args, NODE_MODULES, node_kind
 
 
 def main(argv: Optional[List[str]] = None) -> int:
@@ -46,7 +46,8 @@ def main(argv: Optional[List[str]] = None) -> int:
                                     recorder_barrier=barrier)
     if recorder:
         nodes_params['recorder'] = (NODE_MODULES['recorder'], recorder)
-    rclpy.init()
+    # the experiment's namespace for every node of the process (global remappings)
+    rclpy.init(args=['--ros-args', *namespace_args(exp.namespace)] if exp.namespace else None)
     die_with_parent()
     executor = make_executor()
     nodes = []

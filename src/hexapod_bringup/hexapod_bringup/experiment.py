@@ -15,6 +15,8 @@ key; no ROS.
     bridge: {lockstep_timeout: 1.0}            # extra sim_bridge parameters
     dynamixel: {port: /dev/ttyUSB0, sensor_port: /dev/ttyACM0}   # or {emulate: true}
     record: {topics: all}                      # or a list of topic names
+    namespace: /robot1           # the graph's ROS namespace (default: the root); bags keep
+                                 # the robot's names (/joint_states), custom_data the namespace
 """
 from __future__ import annotations
 
@@ -27,6 +29,7 @@ from hexapod_description.parameters import check_values, CONTROL_RATE, Param
 from hexapod_description.robot import physics_substeps
 from hexapod_description.scenes import parse_scene_spec
 from hexapod_gait_planner.parameters import GAIT_PARAMETERS, gait_params
+from hexapod_interface.topics import check_namespace
 from hexapod_leg_controller.parameters import LEG_PARAMETERS, leg_params
 from hexapod_sim_bridge.parameters import BRIDGE_PARAMETERS, PHYSICS_DT
 import yaml
@@ -39,7 +42,8 @@ DURATION = Param('duration', 30.0, 'sim seconds', (1e-3, 86400.0))
 TOP_NUMBERS = (DURATION, CONTROL_RATE, PHYSICS_DT)
 DYNAMIXEL_KEYS = {'port': str, 'sensor_port': str, 'emulate': bool, 'servo_config': str}
 TOP_KEYS = {'name', 'scene', 'duration', 'seed', 'driver', 'mode', 'control_rate',
-            'physics_dt', 'gait', 'legs', 'bridge', 'dynamixel', 'record', 'description'}
+            'physics_dt', 'gait', 'legs', 'bridge', 'dynamixel', 'record', 'description',
+            'namespace'}
 DRIVERS = ('sim', 'dynamixel')
 MODES = ('lockstep', 'realtime')
 
@@ -64,6 +68,7 @@ class Experiment:
     dynamixel: Dict[str, Any] = field(default_factory=dict)
     record_topics: Optional[List[str]] = None     # None: all
     description: str = ''
+    namespace: str = ''       # the graph's ROS namespace ('' : the root), e.g. /robot1
     source: Optional[str] = None
 
     def scene_spec(self) -> str:
@@ -82,7 +87,8 @@ class Experiment:
                     physics_dt=self.physics_dt, gait=dict(self.gait), legs=dict(self.legs),
                     bridge=dict(self.bridge), dynamixel=dict(self.dynamixel),
                     record=dict(topics=self.record_topics or 'all'),
-                    description=self.description)
+                    description=self.description,
+                    **({'namespace': self.namespace} if self.namespace else {}))
 
 
 def _typed(where: str, key: str, value: Any, kind: type) -> Any:
@@ -151,6 +157,11 @@ def parse_experiment(data: Any, source: Optional[str] = None) -> Experiment:
             setattr(exp, key, _typed('', key, data[key], str))
     if data.get('description'):
         exp.description = _typed('', 'description', data['description'], str)
+    if 'namespace' in data:
+        try:
+            exp.namespace = check_namespace(_typed('', 'namespace', data['namespace'], str))
+        except ValueError as e:
+            raise ConfigError(f'namespace: {e}') from None
     for param in TOP_NUMBERS:
         if param.name in data:
             try:

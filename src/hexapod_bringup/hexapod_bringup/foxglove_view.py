@@ -244,7 +244,8 @@ def live(scene_spec: str, robot_file: Optional[str], host: str, port: int,
         view.log_raw(topic, types[topic], data,
                      node.get_clock().now().nanoseconds if stamp is None else stamp)
     for topic, msgtype in types.items():
-        node.create_subscription(import_message(msgtype), topic,
+        # relative: in the graph's namespace (the ROS arguments may set one)
+        node.create_subscription(import_message(msgtype), interface.relative(topic),
                                  lambda data, topic=topic: forward(topic, data),
                                  LATCHED_QOS if topic in interface.latched() else INTERFACE_QOS,
                                  raw=True)

@@ -14,6 +14,7 @@ import time
 from typing import Any, Collection, Dict, List, Mapping, Sequence, Tuple
 
 from hexapod_description.robot import LEGS
+from hexapod_interface.topics import qualified, relative
 from hexapod_leg_controller.contact import ContactParams
 
 from .experiment import Experiment
@@ -35,8 +36,14 @@ def _param(key: str, value: Any) -> List[str]:
     return ['-p', f'{key}:={text}']
 
 
-def _ros_args(node_name: str, params: Mapping[str, Any]) -> List[str]:
-    argv = ['--ros-args', '-r', f'__node:={node_name}']
+def namespace_args(namespace: str) -> List[str]:
+    """ROS arguments that put a node in `namespace` ('' : none): its relative names resolve
+    there, and /clock, which rclpy's time source takes absolute, is the namespace's own."""
+    return ['-r', f'__ns:={namespace}', '-r', f'/clock:={namespace}/clock'] if namespace else []
+
+
+def _ros_args(node_name: str, params: Mapping[str, Any], namespace: str = '') -> List[str]:
+    argv = ['--ros-args', '-r', f'__node:={node_name}', *namespace_args(namespace)]
     for k, v in params.items():
         argv += _param(k, v)
     return argv
@@ -148,18 +155,20 @@ def graph_parameters(exp: Experiment, start_paused: bool = True, extra_subscribe
 def ready_nodes(exp: Experiment) -> List[str]:
     """Fully qualified names of the graph nodes that announce on /graph/ready (all but the
     driver, which gates its own first tick)."""
-    return ['/' + name for name in graph_parameters(exp)
+    return [qualified(exp.namespace, name) for name in graph_parameters(exp)
             if name not in ('sim_bridge', 'driver')]
 
 
 def launch_nodes(exp: Experiment) -> List[Dict[str, Any]]:
     """The nodes of the graph of `exp` for a launch file (launch/sim.launch.py): package,
-    executable, name and parameters of each, as graph_parameters gives them (not paused, no
-    recorder: record with ros2 bag)."""
+    executable, name, namespace, remappings and parameters of each, as graph_parameters gives
+    them (not paused, no recorder: record with ros2 bag)."""
     out = []
+    ns = exp.namespace
     for name, (module, params) in graph_parameters(exp, start_paused=False).items():
         kind = node_kind(module)
         out.append(dict(package=kind.package, executable=kind.executable, name=name,
+                        namespace=ns, remappings=[('/clock', f'{ns}/clock')] if ns else [],
                         parameters=dict(params)))
     return out
 
@@ -169,7 +178,7 @@ def params_file(exp: Experiment) -> Dict[str, Any]:
     section per node name, with the parameters graph_parameters gives it (not paused): the
     same node description the orchestrator starts, for a user who starts the nodes by hand or
     from a launch file. Table 1 lives only in the experiment configs; this derives from them."""
-    return {f'/{name}': {'ros__parameters': dict(params)}
+    return {qualified(exp.namespace, name): {'ros__parameters': dict(params)}
             for name, (_, params) in graph_parameters(exp, start_paused=False).items()}
 
 
@@ -177,7 +186,7 @@ def graph_commands(exp: Experiment, python: str = sys.executable, start_paused: 
                    extra_subscribers: int = 0, monitors: int = 0,
                    recorder_barrier: bool = False) -> Dict[str, List[str]]:
     """Process name -> argv, one process per node (see graph_parameters)."""
-    return {name: [python, '-m', module, *_ros_args(name, params)]
+    return {name: [python, '-m', module, *_ros_args(name, params, exp.namespace)]
             for name, (module, params) in graph_parameters(
                 exp, start_paused, extra_subscribers, monitors, recorder_barrier).items()}
 
@@ -210,9 +219,10 @@ def recorder_parameters(exp: Experiment, bag: Any, topic_types: Mapping[str, str
     return params, bool(ticks)
 
 
-def recorder_command(params: Mapping[str, Any], python: str = sys.executable) -> List[str]:
+def recorder_command(params: Mapping[str, Any], python: str = sys.executable,
+                     namespace: str = '') -> List[str]:
     """The recorder's argv (its own process) for recorder_parameters()."""
-    return [python, '-m', NODE_MODULES['recorder'], *_ros_args('recorder', params)]
+    return [python, '-m', NODE_MODULES['recorder'], *_ros_args('recorder', params, namespace)]
 
 
 def expected_endpoints(extra_subscribers: int = 0, sim: bool = True
@@ -277,7 +287,7 @@ def publisher_names(node: Any, topics: Sequence[str]) -> Dict[str, List[str]]:
     out = {}
     for topic in topics:
         out[topic] = [('' if i.node_namespace == '/' else i.node_namespace) + '/' + i.node_name
-                      for i in node.get_publishers_info_by_topic(topic)]
+                      for i in node.get_publishers_info_by_topic(relative(topic))]
     return out
 
 
@@ -285,7 +295,7 @@ def missing_endpoints(node: Any, expected: Mapping[str, Tuple[int, int]]) -> Lis
     """What is not there yet, as readable strings ([] when the graph is complete)."""
     out = []
     for topic, (pubs, subs) in expected.items():
-        p, s = node.count_publishers(topic), node.count_subscribers(topic)
+        p, s = node.count_publishers(relative(topic)), node.count_subscribers(relative(topic))
         if p < pubs or s < subs:
             out.append(f'{topic} ({p}/{pubs} publishers, {s}/{subs} subscriptions)')
     return out
@@ -329,14 +339,14 @@ def wait_for_graph(node: Any, executor: Any, expected: Mapping[str, Tuple[int, i
 def resume_bridge(node: Any, executor: Any, timeout: float = 10.0) -> None:
     """Call /sim/pause with data: false (the bridge started paused)."""
     from std_srvs.srv import SetBool
-    client = node.create_client(SetBool, '/sim/pause')
+    client = node.create_client(SetBool, 'sim/pause')
     try:
         if not client.wait_for_service(timeout_sec=timeout):
-            raise RuntimeError('/sim/pause service not available')
+            raise RuntimeError(f'{client.srv_name} service not available')
         future = client.call_async(SetBool.Request(data=False))
         executor.spin_until_future_complete(future, timeout_sec=timeout)
         if not future.done() or not future.result().success:
-            raise RuntimeError('/sim/pause did not answer')
+            raise RuntimeError(f'{client.srv_name} did not answer')
     finally:
         node.destroy_client(client)
 

@@ -19,12 +19,14 @@ from typing import Callable, Dict, Optional
 from hexapod_description.robot import LEGS
 from hexapod_description.stamps import stamp_s
 from hexapod_interface import topics
+from hexapod_interface.topics import qualified
 import yaml
 
 from .experiment import Experiment
 from .graph import expected_endpoints, graph_commands, monitor_topics, ready_nodes
 from .graph import expected_publishers, foreign_publishers, publisher_names
-from .graph import recorder_command, recorder_parameters, resume_bridge, wait_for_graph
+from .graph import namespace_args, recorder_command, recorder_parameters, resume_bridge
+from .graph import wait_for_graph
 from .monitor import RunMonitor
 from .process_group import ProcessGroup
 from .session import DomainLock, RosSession
@@ -106,20 +108,21 @@ def _watch(node, watch: RunMonitor, lockstep: bool) -> list:
         for status in msg.status:
             watch.diagnostics(status.name, {kv.key: kv.value for kv in status.values},
                               time.monotonic())
-    node.create_subscription(DiagnosticArray, '/diagnostics', on_diagnostics, 10)
+    node.create_subscription(DiagnosticArray, 'diagnostics', on_diagnostics, 10)
     if lockstep:
         return [node.create_subscription(Header, RECORDED_TICK_TOPIC,
                                          lambda m: on_tick(m.stamp), INTERFACE_QOS)]
-    own = [node.create_subscription(JointState, '/joint_states',
+    own = [node.create_subscription(JointState, 'joint_states',
                                     lambda m: on_tick(m.header.stamp), INTERFACE_QOS)]
     for leg in LEGS:
         own.append(node.create_subscription(
-            LegState, f'/legs/{leg}/state',
+            LegState, f'legs/{leg}/state',
             lambda m, n=f'leg_{leg}': watch.output(n, time.monotonic()), INTERFACE_QOS))
         own.append(node.create_subscription(
-            LegTarget, f'/legs/{leg}/target',
+            LegTarget, f'legs/{leg}/target',
             lambda m: watch.output('gait_planner', time.monotonic()), INTERFACE_QOS))
-    assert sorted(s.topic_name for s in own) == sorted(monitor_topics())
+    ns = node.get_namespace().rstrip('/')
+    assert sorted(s.topic_name for s in own) == sorted(qualified(ns, t) for t in monitor_topics())
     return own
 
 
@@ -174,7 +177,7 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
     exp = copy.deepcopy(exp)        # the emulator's links are filled in below
     bag = Path(bag)
     logs = claim_bag(bag)
-    lock = DomainLock()
+    lock = DomainLock(namespace=exp.namespace)
     env = lock.env()
     env['ROS_LOG_DIR'] = str(logs / 'ros')
     sim = exp.driver == 'sim'
@@ -193,7 +196,7 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
     if composed:     # the recorder is one of the composed process's nodes
         rec_file.write_text(yaml.safe_dump(recorder))
     group = ProcessGroup(logs, env)
-    session = RosSession('orchestrator', lock.domain)
+    session = RosSession('orchestrator', lock.domain, exp.namespace)
     node, executor = session.node, session.executor
     bridge = 'composed' if composed else ('sim_bridge' if sim else 'driver')
     watch = RunMonitor('sim_bridge' if sim else 'driver',
@@ -208,7 +211,7 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
     bar = Progress(exp.duration, exp.name) if progress else None
     try:
         if not composed:
-            group.start('recorder', recorder_command(recorder))
+            group.start('recorder', recorder_command(recorder, namespace=exp.namespace))
         if not sim and exp.dynamixel.get('emulate'):
             group.start('emulator', [sys.executable, '-m',
                                      'hexapod_dynamixel.emulator', '--servo-link',
@@ -234,7 +237,7 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
                                 f'{group.procs[name].returncode}); see {logs / (name + ".log")}',
                                 name)
         missing = wait_for_graph(node, executor, expected, startup_timeout, alive,
-                                 ready=ready_nodes(exp) + ['/recorder'],
+                                 ready=ready_nodes(exp) + [qualified(exp.namespace, 'recorder')],
                                  own=[(sub, 1) for sub in own])
         if missing:
             raise RunFailed('the graph did not connect within '
@@ -360,6 +363,8 @@ def _start_foxglove(group: ProcessGroup, exp: Experiment, port: int,
             '--port', str(port)]
     if exp.bridge.get('robot_file'):
         argv += ['--robot-file', exp.bridge['robot_file']]
+    if exp.namespace:
+        argv += ['--ros-args', *namespace_args(exp.namespace)]
     group.start('foxglove', argv)
     deadline = time.monotonic() + timeout
     while 'serving ws://' not in group.log_text('foxglove'):

@@ -54,7 +54,7 @@ RECORD_QOS = QoSProfile(depth=5000, history=HistoryPolicy.KEEP_LAST,
 RECORD_LATCHED_QOS = QoSProfile(depth=100, history=HistoryPolicy.KEEP_LAST,
                                 reliability=ReliabilityPolicy.RELIABLE,
                                 durability=DurabilityPolicy.TRANSIENT_LOCAL)
-DEFAULT_EXCLUDE = ['/rosout', '/parameter_events', READY_TOPIC, RECORDED_TICK_TOPIC]
+DEFAULT_EXCLUDE = ['/rosout', '/parameter_events', '/' + READY_TOPIC, '/' + RECORDED_TICK_TOPIC]
 
 
 def _duration(d) -> Dict[str, int]:
@@ -112,7 +112,8 @@ class Recorder(Node):
             except OSError as e:
                 raise ValueError(f'config_file {config_file}: {e}') from None
         self.ts = typestore()
-        custom = {'revision': revision, 'config': config, 'recorder': 'hexapod_bringup'}
+        custom = {'revision': revision, 'config': config, 'recorder': 'hexapod_bringup',
+                  'namespace': self.get_namespace()}
         self.writer = BagWriter(output, flush_period, custom, self.ts)
         self.subs: Dict[str, object] = {}
         self.types: Dict[str, str] = {}
@@ -130,7 +131,7 @@ class Recorder(Node):
             raise ValueError(f'parameter wait_for_publishers: {e}') from None
         self.pub_tick = self.create_publisher(Header, RECORDED_TICK_TOPIC, INTERFACE_QOS) \
             if self.ledger else None
-        self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
+        self.pub_diag = self.create_publisher(DiagnosticArray, 'diagnostics', 10)
         self.create_timer(1.0, self._publish_diagnostics, clock=steady)
         own = [(self.pub_tick, 1)] if self.pub_tick else []
         self.gate = ReadinessGate(self, lambda: [(self.subs.get(t), n)
@@ -142,9 +143,18 @@ class Recorder(Node):
             return False
         return not self.selected or topic in self.selected
 
+    def _local(self, full: str):
+        """A topic's name in the bag: its name within the recorder's namespace ('/a/imu' ->
+        '/imu' for a recorder in /a); None for a topic outside it."""
+        ns = self.get_namespace().rstrip('/')
+        if not ns:
+            return full
+        return full[len(ns):] if full.startswith(ns + '/') else None
+
     def _discover(self) -> None:
-        for topic, types in self.get_topic_names_and_types():
-            if topic in self.subs or not self._wanted(topic):
+        for full, types in self.get_topic_names_and_types():
+            topic = self._local(full)
+            if topic is None or topic in self.subs or not self._wanted(topic):
                 continue
             if len(types) != 1:
                 self.get_logger().warning(f'{topic} has several types {types}: not recorded',
@@ -164,8 +174,10 @@ class Recorder(Node):
             return
         self.types[topic] = msgtype
         self._stamp[topic] = stamp_reader(self.ts, msgtype)
+        # subscribed relative, in the recorder's namespace; recorded under the robot's name
         self.subs[topic] = self.create_subscription(
-            cls, topic, lambda data, topic=topic: self._on_message(topic, data),
+            cls, interface.relative(topic),
+            lambda data, topic=topic: self._on_message(topic, data),
             RECORD_LATCHED_QOS if self._latched(topic) else RECORD_QOS, raw=True)
 
     def _latched(self, topic: str) -> bool:
@@ -173,12 +185,14 @@ class Recorder(Node):
         (topics.latched()), or one whose every publisher offers it (as rosbag2 adapts)."""
         if topic in interface.latched():
             return True
-        offered = [i.qos_profile.durability for i in self.get_publishers_info_by_topic(topic)]
+        offered = [i.qos_profile.durability for i in self.get_publishers_info_by_topic(
+            interface.relative(topic))]
         return bool(offered) and all(d == DurabilityPolicy.TRANSIENT_LOCAL for d in offered)
 
     def _on_message(self, topic: str, data: bytes) -> None:
         if topic not in self.writer.topics:
-            qos = [qos_dict(i.qos_profile) for i in self.get_publishers_info_by_topic(topic)]
+            qos = [qos_dict(i.qos_profile) for i in self.get_publishers_info_by_topic(
+                interface.relative(topic))]
             self.writer.add_topic(topic, self.types[topic], qos)
         read = self._stamp[topic]
         log_time = read(data) if read else None

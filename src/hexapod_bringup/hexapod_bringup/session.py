@@ -32,23 +32,28 @@ class DomainInUse(RuntimeError):
 class DomainLock:
     """A ROS_DOMAIN_ID held with an flock on /tmp/hexapod-ros-domain-<id>.lock (the file
     names the holder's pid) until release(): the one in the environment if set (and
-    use_env), else a free one in 1..100.
+    use_env), else a free one in 1..100. A graph in a namespace holds the domain's lock of
+    that namespace (hexapod-ros-domain-<id>-<ns>.lock): graphs in distinct namespaces share a
+    domain, their names never meet.
 
     A domain set in the environment is locked too: if another run holds it, DomainInUse names
     that run's pid, unless the holder is one of this process's ancestors (e.g. a test that
     locked the domain and runs the orchestrator on it)."""
 
-    def __init__(self, use_env: bool = True) -> None:
+    def __init__(self, use_env: bool = True, namespace: str = '') -> None:
         self._file = None
+        self.namespace = namespace
         if use_env and os.environ.get('ROS_DOMAIN_ID'):
             self.domain = int(os.environ['ROS_DOMAIN_ID'])
             if not self._try(self.domain):
-                holder = self.holder(self.domain)
+                holder = self.holder(self.domain, namespace)
                 if holder not in _ancestors(os.getpid()):
                     raise DomainInUse(
                         f'ROS_DOMAIN_ID={self.domain} is in use by another hexapod run on this '
-                        f'machine (pid {holder}); two graphs on one domain would mix their '
-                        'messages. Unset ROS_DOMAIN_ID to get a free one, or choose another.')
+                        f'machine (pid {holder})' + (f' in namespace {namespace}' if namespace
+                                                     else '') + '; two graphs in one '
+                        'namespace on one domain would mix their messages. Unset ROS_DOMAIN_ID '
+                        'to get a free one, choose another, or run in another namespace.')
             return
         ids = list(range(1, 101))
         random.shuffle(ids)
@@ -59,19 +64,20 @@ class DomainLock:
         raise RuntimeError('no free ROS_DOMAIN_ID')
 
     @staticmethod
-    def path(domain: int) -> Path:
-        return Path(f'/tmp/hexapod-ros-domain-{domain}.lock')
+    def path(domain: int, namespace: str = '') -> Path:
+        ns = namespace.strip('/').replace('/', '.')
+        return Path(f'/tmp/hexapod-ros-domain-{domain}' + (f'-{ns}' if ns else '') + '.lock')
 
     @classmethod
-    def holder(cls, domain: int) -> int:
+    def holder(cls, domain: int, namespace: str = '') -> int:
         """pid written by the process that holds `domain` (0 if unknown)."""
         try:
-            return int(cls.path(domain).read_text().strip() or 0)
+            return int(cls.path(domain, namespace).read_text().strip() or 0)
         except (OSError, ValueError):
             return 0
 
     def _try(self, domain: int) -> bool:
-        path = self.path(domain)
+        path = self.path(domain, self.namespace)
         f = open(path, 'a+')
         try:
             fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
@@ -117,7 +123,7 @@ class RosSession:
     """rclpy context + node + executor (ros_interface.make_executor) on one domain; close()
     ends them."""
 
-    def __init__(self, node_name: str, domain: int) -> None:
+    def __init__(self, node_name: str, domain: int, namespace: str = '') -> None:
         import rclpy
         from hexapod_interface.ros_interface import make_executor
         self.context = rclpy.Context()
@@ -125,7 +131,8 @@ class RosSession:
         # starts log into the run's directory)
         rclpy.init(args=['--ros-args', '--disable-external-lib-logs'], context=self.context,
                    domain_id=domain)
-        self.node = rclpy.create_node(node_name, context=self.context)
+        self.node = rclpy.create_node(node_name, namespace=namespace or None,
+                                      context=self.context)
         self.executor = make_executor(self.context)
         self.executor.add_node(self.node)
 

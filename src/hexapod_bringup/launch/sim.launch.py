@@ -18,6 +18,7 @@ def _nodes(context):
     from hexapod_bringup.graph import launch_nodes
     exp = load_experiment(_resolve_config(LaunchConfiguration('config').perform(context)))
     return [Node(package=n['package'], executable=n['executable'], name=n['name'],
+                 namespace=n['namespace'], remappings=n['remappings'],
                  parameters=[n['parameters']], output='screen') for n in launch_nodes(exp)]
 
 

@@ -83,7 +83,7 @@ class DynamixelDriver(Node):
         self._seq = 0
         self._open_ports()
         self.out = InterfacePublishers(self, LEGS, JOINT_NAMES)
-        self.create_subscription(JointState, '/joint_commands', self._on_command,
+        self.create_subscription(JointState, 'joint_commands', self._on_command,
                                  COMMAND_READER_QOS)
         self._torque(True)
         self.get_logger().info(f'{len(self.ids)} servos on {self.port_name}, sensor board on '

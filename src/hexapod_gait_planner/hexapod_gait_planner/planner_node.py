@@ -52,9 +52,9 @@ class GaitPlannerNode(Node):
         self._last_cmd_vel = None
         self.rejected_cmd_vel = 0
         self._last_t = None
-        self.pubs = {leg: self.create_publisher(LegTarget, f'/legs/{leg}/target', QOS)
+        self.pubs = {leg: self.create_publisher(LegTarget, f'legs/{leg}/target', QOS)
                      for leg in LEGS}
-        self.create_subscription(Twist, '/cmd_vel', self._on_cmd_vel, 10)
+        self.create_subscription(Twist, 'cmd_vel', self._on_cmd_vel, 10)
         self._tick_sub = None
         first = tuple((pub, self.target_subscribers) for pub in self.pubs.values())
         self.gate = ReadinessGate(self, lambda: first if wait_for_legs else (),
@@ -65,7 +65,7 @@ class GaitPlannerNode(Node):
             f'{params.stroke:g} m, start at {params.start_time:g} s')
 
     def _subscribe_ticks(self) -> Endpoints:
-        self._tick_sub = self.create_subscription(JointState, '/joint_states', self._on_tick,
+        self._tick_sub = self.create_subscription(JointState, 'joint_states', self._on_tick,
                                                   QOS)
         return ((self._tick_sub, 1),)
 

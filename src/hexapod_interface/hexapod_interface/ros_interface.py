@@ -42,7 +42,7 @@ def topic_qos(topic: str) -> QoSProfile:
 # Start-up announcements (std_msgs/String, the node's fully qualified name): latched, so a
 # listener that matches late still hears every node that is ready. Not part of the robot
 # interface: a driver never needs it.
-READY_TOPIC = '/graph/ready'
+READY_TOPIC = 'graph/ready'      # relative: in the graph's namespace
 READY_QOS = LATCHED_QOS
 # a listener's history: the topic has no key, so every node's announcement shares it
 READY_LISTEN_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
@@ -51,7 +51,7 @@ READY_LISTEN_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
 
 # A lockstep recorder's acknowledgement of every tick it holds completely (std_msgs/Header,
 # stamp = the tick): the bridge's tick barrier includes the recorder (hexapod_bringup.ticks).
-RECORDED_TICK_TOPIC = '/recorder/tick'
+RECORDED_TICK_TOPIC = 'recorder/tick'
 
 # (publisher or subscription, matched peers it needs); None: the endpoint does not exist yet
 Endpoints = Sequence[Tuple[Any, int]]
@@ -309,12 +309,12 @@ class InterfacePublishers:
                            pose=PoseStamped)
         self.legs, self.joint_names = tuple(legs), list(joint_names)
         q = INTERFACE_QOS
-        self.joint_states = node.create_publisher(JointState, '/joint_states', q)
-        self.wrench = {leg: node.create_publisher(WrenchStamped, f'/feet/{leg}/wrench', q)
+        self.joint_states = node.create_publisher(JointState, 'joint_states', q)
+        self.wrench = {leg: node.create_publisher(WrenchStamped, f'feet/{leg}/wrench', q)
                        for leg in self.legs}
-        self.imu = node.create_publisher(Imu, '/imu', q)
-        self.pose = node.create_publisher(PoseStamped, '/body/pose', q)
-        self.diagnostics = node.create_publisher(DiagnosticArray, '/diagnostics', 10)
+        self.imu = node.create_publisher(Imu, 'imu', q)
+        self.pose = node.create_publisher(PoseStamped, 'body/pose', q)
+        self.diagnostics = node.create_publisher(DiagnosticArray, 'diagnostics', 10)
 
     def publish_joints(self, stamp: Any, position, velocity, effort) -> None:
         js = self._types['joint_state'](

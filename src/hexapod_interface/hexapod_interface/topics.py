@@ -11,6 +11,7 @@ recorder among them, still gets its last message.
 from __future__ import annotations
 
 from dataclasses import dataclass
+import re
 from typing import Dict, Tuple
 
 from hexapod_description.robot import LEGS
@@ -59,3 +60,34 @@ def frames(*roles: str) -> Dict[str, str]:
 def latched() -> Tuple[str, ...]:
     """The latched (transient local) topics."""
     return tuple(t.name for t in TOPICS if t.latched)
+
+
+def relative(name: str) -> str:
+    """An interface name as nodes create it: relative ('/joint_states' -> 'joint_states'), so
+    that it resolves in the node's namespace (in the root namespace: the same topic). The
+    names above are the robot's names in its own namespace, as a bag stores them."""
+    return name.lstrip('/')
+
+
+_NAMESPACE = re.compile(r'[A-Za-z][A-Za-z0-9_]*(/[A-Za-z][A-Za-z0-9_]*)*')
+
+
+def check_namespace(ns: str) -> str:
+    """A graph's namespace, normalised: '' (the root) or '/a' or '/a/b' (ValueError naming
+    what is wrong: ROS names are letters, digits and underscores, each token starting with a
+    letter)."""
+    if not isinstance(ns, str):
+        raise ValueError(f'namespace must be a string, got {ns!r}')
+    bare = ns.strip('/')
+    if not bare:
+        return ''
+    if not _NAMESPACE.fullmatch(bare) or '__' in bare:
+        raise ValueError(f'namespace {ns!r} is not a ROS namespace (tokens of letters, digits '
+                         'and single underscores, each starting with a letter, joined by /)')
+    return '/' + bare
+
+
+def qualified(namespace: str, name: str) -> str:
+    """The fully qualified name of `name` (absolute in the robot's namespace) in `namespace`
+    ('' : the root): qualified('/a', '/joint_states') == '/a/joint_states'."""
+    return check_namespace(namespace) + '/' + relative(name)

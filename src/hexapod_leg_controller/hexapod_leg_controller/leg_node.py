@@ -76,11 +76,11 @@ class LegControllerNode(Node):
         self.invalid = 0
 
         qos = INTERFACE_QOS
-        self.pub_cmd = self.create_publisher(JointState, '/joint_commands', qos)
-        self.pub_state = self.create_publisher(LegState, f'/legs/{self.leg}/state', qos)
-        sub_target = self.create_subscription(LegTarget, f'/legs/{self.leg}/target',
+        self.pub_cmd = self.create_publisher(JointState, 'joint_commands', qos)
+        self.pub_state = self.create_publisher(LegState, f'legs/{self.leg}/state', qos)
+        sub_target = self.create_subscription(LegTarget, f'legs/{self.leg}/target',
                                               self._on_target, qos)
-        sub_wrench = self.create_subscription(WrenchStamped, f'/feet/{self.leg}/wrench',
+        sub_wrench = self.create_subscription(WrenchStamped, f'feet/{self.leg}/wrench',
                                               self._on_wrench, qos)
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(0.02, self._check_timeouts, clock=steady)
@@ -93,7 +93,7 @@ class LegControllerNode(Node):
             f'{self.zeta:g}, threshold {self.force_threshold:g} N, {rate:g} Hz')
 
     def _subscribe_joints(self) -> Endpoints:
-        sub = self.create_subscription(JointState, '/joint_states', self._on_joints,
+        sub = self.create_subscription(JointState, 'joint_states', self._on_joints,
                                        INTERFACE_QOS)
         return ((sub, 1),)
 

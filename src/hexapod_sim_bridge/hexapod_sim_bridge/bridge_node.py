@@ -122,16 +122,16 @@ class SimBridge(Node):
 
         qos = INTERFACE_QOS
         self.out = InterfacePublishers(self, LEGS, JOINT_NAMES)
-        self.pub_clock = self.create_publisher(Clock, '/clock', qos)
-        self.pub_feet = self.create_publisher(FeetGroundTruth, '/sim/feet', qos)
-        self.pub_loads = self.create_publisher(FootLoads, '/sim/foot_loads', qos)
-        self.sub_cmd = self.create_subscription(JointState, '/joint_commands',
+        self.pub_clock = self.create_publisher(Clock, 'clock', qos)
+        self.pub_feet = self.create_publisher(FeetGroundTruth, 'sim/feet', qos)
+        self.pub_loads = self.create_publisher(FootLoads, 'sim/foot_loads', qos)
+        self.sub_cmd = self.create_subscription(JointState, 'joint_commands',
                                                 self._on_command, COMMAND_READER_QOS)
         self.sub_recorded = self.create_subscription(
             Header, RECORDED_TICK_TOPIC, self._on_recorded, qos) \
             if self.wait_for_recorder and self.mode == 'lockstep' else None
-        self.create_service(Trigger, '/sim/reset', self._on_reset)
-        self.create_service(SetBool, '/sim/pause', self._on_pause)
+        self.create_service(Trigger, 'sim/reset', self._on_reset)
+        self.create_service(SetBool, 'sim/pause', self._on_pause)
         self._next_stats = time.monotonic() + self.stats_period
         self.get_logger().info(
             f'scene {self.scene}, {self.mode}, control {rate:g} Hz, physics dt {physics_dt:g} s '

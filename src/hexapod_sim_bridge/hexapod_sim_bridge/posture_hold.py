@@ -15,8 +15,8 @@ class PostureHold(Node):
             'positions', [0.0], ParameterDescriptor(
                 description='18 joint targets (JOINT_NAMES order); [0.0]: hold the first '
                             'received joint state', read_only=True)).value)
-        self.pub = self.create_publisher(JointState, '/joint_commands', INTERFACE_QOS)
-        self.create_subscription(JointState, '/joint_states', self._on_state, INTERFACE_QOS)
+        self.pub = self.create_publisher(JointState, 'joint_commands', INTERFACE_QOS)
+        self.create_subscription(JointState, 'joint_states', self._on_state, INTERFACE_QOS)
         self.names = None
 
     def _on_state(self, msg: JointState) -> None:

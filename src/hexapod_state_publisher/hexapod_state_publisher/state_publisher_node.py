@@ -44,9 +44,9 @@ class StatePublisherNode(Node):
         self.model = RobotStateModel(self.urdf)
         self.pairing = StatePairing(self.model, body_pose)
         self.refused = 0
-        self.pub_description = self.create_publisher(String, '/robot_description', LATCHED_QOS)
-        self.pub_static = self.create_publisher(TFMessage, '/tf_static', LATCHED_QOS)
-        self.pub_tf = self.create_publisher(TFMessage, '/tf', INTERFACE_QOS)
+        self.pub_description = self.create_publisher(String, 'robot_description', LATCHED_QOS)
+        self.pub_static = self.create_publisher(TFMessage, 'tf_static', LATCHED_QOS)
+        self.pub_tf = self.create_publisher(TFMessage, 'tf', INTERFACE_QOS)
         self.pub_description.publish(String(data=self.urdf))
         self.pub_static.publish(tf_message(self.model.static_transforms(),
                                            self.get_clock().now().to_msg()))
@@ -57,10 +57,10 @@ class StatePublisherNode(Node):
                                f'frames, root {self.model.root}')
 
     def _subscribe(self, body_pose: bool) -> Endpoints:
-        self._subs = [self.create_subscription(JointState, '/joint_states', self._on_joints,
+        self._subs = [self.create_subscription(JointState, 'joint_states', self._on_joints,
                                                INTERFACE_QOS)]
         if body_pose:
-            self._subs.append(self.create_subscription(PoseStamped, '/body/pose', self._on_pose,
+            self._subs.append(self.create_subscription(PoseStamped, 'body/pose', self._on_pose,
                                                        INTERFACE_QOS))
         return tuple((s, 1) for s in self._subs)
 
