@@ -73,13 +73,45 @@ COLOURS = {'torso': '0.2 0.4 0.7 1', 'leg': '0.25 0.3 0.35 1', 'foot': '0.1 0.1 
            'terrain': '0.6 0.45 0.3 1'}
 
 
+def leg_segments(robot: RobotParams) -> Tuple[Tuple[str, Segment, str, str], ...]:
+    """(link, segment, joint suffix, joint axis) of a leg, from the body out: coxa about z
+    (TC), femur and tibia about -y (CTr, FTi; + lifts, eqs. 3-4). The MJCF and the URDF both
+    build their chains from it."""
+    return (('coxa', robot.coxa, 'tc', '0 0 1'), ('femur', robot.femur, 'ctr', '0 -1 0'),
+            ('tibia', robot.tibia, 'fti', '0 -1 0'))
+
+
 def build_mjcf(robot: Optional[RobotParams] = None, scene: str | Scene = 'flat') -> str:
     """Complete MJCF (robot + scene) as an XML string."""
     robot = robot or load_robot()
     if isinstance(scene, str):
         scene = make_scene(scene, {leg: tuple(robot.standing_foot(leg)[:2]) for leg in LEGS})
-    sim = robot.sim
     root = ET.Element('mujoco', model=f'hexapod_{scene.name}')
+    solref = _mjcf_header(root, robot)
+    world = ET.SubElement(root, 'worldbody')
+    _mjcf_terrain(world, robot, scene, solref)
+    h0 = robot.standing_body_height + scene.start_height   # standing on the terrain
+    base = ET.SubElement(world, 'body', name='base_link', pos=_f(0, 0, h0))
+    ET.SubElement(base, 'freejoint', name='base_free')
+    _inertial_el(base, body_inertial(robot))
+    ET.SubElement(base, 'geom', name='torso', type='cylinder',
+                  size=_f(robot.body_radius, robot.body_thickness / 2), rgba=COLOURS['torso'])
+    ET.SubElement(base, 'site', name='imu', pos='0 0 0', size='0.01')
+    for leg in LEGS:
+        _mjcf_leg(base, robot, leg)
+    _mjcf_actuators_and_sensors(root, robot)
+    stand = standing_joint_angles(robot)
+    joints = np.concatenate([stand[leg] for leg in LEGS])
+    keyframe = ET.SubElement(root, 'keyframe')
+    ET.SubElement(keyframe, 'key', name='stand', qpos=_f(0, 0, h0, 1, 0, 0, 0, *joints),
+                  ctrl=_f(*joints))
+    ET.indent(root)
+    return ET.tostring(root, encoding='unicode')
+
+
+def _mjcf_header(root: ET.Element, robot: RobotParams) -> str:
+    """compiler, options, defaults and assets; returns the contacts' solref."""
+    sim = robot.sim
     ET.SubElement(root, 'compiler', angle='radian', inertiafromgeom='false', autolimits='true')
     ET.SubElement(root, 'option', timestep=_f(sim.get('timestep', 0.001)),
                   gravity=_f(0, 0, sim.get('gravity', -9.81)),
@@ -96,13 +128,15 @@ def build_mjcf(robot: Optional[RobotParams] = None, scene: str | Scene = 'flat')
                   frictionloss=_f(s.frictionloss))
     ET.SubElement(default, 'position', kp=_f(s.kp), kv=_f(s.kv),
                   forcerange=_f(-s.torque_limit, s.torque_limit))
-
     asset = ET.SubElement(root, 'asset')
     ET.SubElement(asset, 'texture', name='grid', type='2d', builtin='checker', width='256',
                   height='256', rgb1='0.55 0.58 0.6', rgb2='0.45 0.48 0.5')
     ET.SubElement(asset, 'material', name='grid', texture='grid', texrepeat='10 10')
+    return solref
 
-    world = ET.SubElement(root, 'worldbody')
+
+def _mjcf_terrain(world: ET.Element, robot: RobotParams, scene: Scene, solref: str) -> None:
+    """The light, the ground plane and the scene's boxes (they collide with the robot)."""
     ET.SubElement(world, 'light', pos='0 0 2', dir='0 0 -1', directional='true')
     terrain = dict(contype='0', conaffinity=str(TERRAIN_CONAFFINITY), condim='3',
                    friction=_f(*robot.foot_friction), solref=solref)
@@ -114,49 +148,43 @@ def build_mjcf(robot: Optional[RobotParams] = None, scene: str | Scene = 'flat')
                       quat=_f(*box.quat()),
                       rgba=COLOURS['terrain'], **terrain)
 
-    h0 = robot.standing_body_height + scene.start_height   # standing on the terrain
-    base = ET.SubElement(world, 'body', name='base_link', pos=_f(0, 0, h0))
-    ET.SubElement(base, 'freejoint', name='base_free')
-    _inertial_el(base, body_inertial(robot))
-    ET.SubElement(base, 'geom', name='torso', type='cylinder',
-                  size=_f(robot.body_radius, robot.body_thickness / 2), rgba=COLOURS['torso'])
-    ET.SubElement(base, 'site', name='imu', pos='0 0 0', size='0.01')
-    segs = (('coxa', robot.coxa, 'tc', '0 0 1'), ('femur', robot.femur, 'ctr', '0 -1 0'),
-            ('tibia', robot.tibia, 'fti', '0 -1 0'))
-    for leg in LEGS:
-        parent = base
-        pos = robot.mount_position(leg)
-        quat = _quat_z(robot.mount_angles[leg])
-        prev_len = None
-        for link, seg, joint, axis in segs:
-            attrs = dict(name=f'{leg}_{link}')
-            if prev_len is None:
-                attrs.update(pos=_f(*pos), quat=quat)
-            else:
-                attrs.update(pos=_f(prev_len, 0, 0))
-            body = ET.SubElement(parent, 'body', **attrs)
-            lim = robot.limits[joint]
-            ET.SubElement(body, 'joint', name=f'{leg}_{joint}', axis=axis,
-                          range=_f(lim.lower, lim.upper))
-            _inertial_el(body, segment_inertial(seg))
-            ET.SubElement(body, 'geom', name=f'{leg}_{link}_geom', type='capsule',
-                          fromto=_f(0, 0, 0, seg.length, 0, 0), size=_f(seg.radius))
-            parent, prev_len = body, seg.length
-        # foot: welded to the tibia at its tip; site frame z along the tibia toward the knee
-        foot = ET.SubElement(parent, 'body', name=f'{leg}_foot', pos=_f(prev_len, 0, 0),
-                             quat=_f(math.cos(-math.pi / 4), 0, math.sin(-math.pi / 4), 0))
-        ET.SubElement(foot, 'geom', name=f'{leg}_foot_geom', type='sphere',
-                      size=_f(robot.foot_radius), condim=str(sim.get('foot_condim', 3)),
-                      priority='1', rgba=COLOURS['foot'])
-        ET.SubElement(foot, 'site', name=f'{leg}_foot', size='0.005')
 
+def _mjcf_leg(base: ET.Element, robot: RobotParams, leg: str) -> None:
+    """One leg's chain of bodies, joints and capsules, and its foot: welded to the tibia at
+    its tip, the foot sphere and the force/torque site, z along the tibia toward the knee."""
+    parent = base
+    prev_len = None
+    for link, seg, joint, axis in leg_segments(robot):
+        attrs = dict(name=f'{leg}_{link}')
+        if prev_len is None:
+            attrs.update(pos=_f(*robot.mount_position(leg)),
+                         quat=_quat_z(robot.mount_angles[leg]))
+        else:
+            attrs.update(pos=_f(prev_len, 0, 0))
+        body = ET.SubElement(parent, 'body', **attrs)
+        lim = robot.limits[joint]
+        ET.SubElement(body, 'joint', name=f'{leg}_{joint}', axis=axis,
+                      range=_f(lim.lower, lim.upper))
+        _inertial_el(body, segment_inertial(seg))
+        ET.SubElement(body, 'geom', name=f'{leg}_{link}_geom', type='capsule',
+                      fromto=_f(0, 0, 0, seg.length, 0, 0), size=_f(seg.radius))
+        parent, prev_len = body, seg.length
+    foot = ET.SubElement(parent, 'body', name=f'{leg}_foot', pos=_f(prev_len, 0, 0),
+                         quat=_f(math.cos(-math.pi / 4), 0, math.sin(-math.pi / 4), 0))
+    ET.SubElement(foot, 'geom', name=f'{leg}_foot_geom', type='sphere',
+                  size=_f(robot.foot_radius), condim=str(robot.sim.get('foot_condim', 3)),
+                  priority='1', rgba=COLOURS['foot'])
+    ET.SubElement(foot, 'site', name=f'{leg}_foot', size='0.005')
+
+
+def _mjcf_actuators_and_sensors(root: ET.Element, robot: RobotParams) -> None:
+    """A position servo per joint; per foot a force and a torque sensor; the IMU's."""
     actuator = ET.SubElement(root, 'actuator')
     for name in JOINT_NAMES:
         leg, j = name.split('_')
         lim = robot.limits[j]
         ET.SubElement(actuator, 'position', name=f'{name}_servo', joint=name,
                       ctrlrange=_f(lim.lower, lim.upper))
-
     sensor = ET.SubElement(root, 'sensor')
     for leg in LEGS:
         ET.SubElement(sensor, 'force', name=f'{leg}_foot_force', site=f'{leg}_foot')
@@ -164,14 +192,6 @@ def build_mjcf(robot: Optional[RobotParams] = None, scene: str | Scene = 'flat')
     ET.SubElement(sensor, 'accelerometer', name='imu_accel', site='imu')
     ET.SubElement(sensor, 'gyro', name='imu_gyro', site='imu')
     ET.SubElement(sensor, 'framequat', name='imu_quat', objtype='site', objname='imu')
-
-    stand = standing_joint_angles(robot)
-    joints = np.concatenate([stand[leg] for leg in LEGS])
-    keyframe = ET.SubElement(root, 'keyframe')
-    ET.SubElement(keyframe, 'key', name='stand', qpos=_f(0, 0, h0, 1, 0, 0, 0, *joints),
-                  ctrl=_f(*joints))
-    ET.indent(root)
-    return ET.tostring(root, encoding='unicode')
 
 
 def build_urdf(robot: Optional[RobotParams] = None) -> str:
@@ -219,12 +239,10 @@ def build_urdf(robot: Optional[RobotParams] = None) -> str:
     link('base_link', body_inertial(robot),
          ['0 0 0', '0 0 0', 'cylinder', f'radius={robot.body_radius:.9g}',
           f'length={robot.body_thickness:.9g}'], 'torso')
-    segs = (('coxa', robot.coxa, 'tc', '0 0 1'), ('femur', robot.femur, 'ctr', '0 -1 0'),
-            ('tibia', robot.tibia, 'fti', '0 -1 0'))
     for leg in LEGS:
         parent, origin, rpy = 'base_link', _f(*robot.mount_position(leg)), _f(
             0, 0, robot.mount_angles[leg])
-        for name, seg, j, axis in segs:
+        for name, seg, j, axis in leg_segments(robot):
             child = f'{leg}_{name}'
             link(child, segment_inertial(seg),
                  [_f(seg.length / 2, 0, 0), _f(0, math.pi / 2, 0), 'cylinder',
