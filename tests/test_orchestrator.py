@@ -154,6 +154,21 @@ def test_replay_publishes_every_message_in_order_with_its_timing(short_bag, proc
     assert sorted(errors)[len(errors) // 2] < 0.05
 
 
+def test_replay_waiting_for_subscribers_alone_loses_no_first_message(
+        short_bag, procs, ros_probe):
+    """Without --wait-ready the replay's clock starts once its first instant is acknowledged
+    by every matched subscriber: a subscriber whose side matches late still gets all."""
+    got = []
+    ros_probe.node.create_subscription(Clock, '/clock', lambda m: got.append(
+        m.clock.sec * 10**9 + m.clock.nanosec), RECORD_QOS)
+    procs.start('replay', [*CLI, 'replay', str(short_bag), '--rate', '4.0', '--topics',
+                           '/clock', '--wait-subscribers', '1'])
+    assert ros_probe.spin_until(lambda: procs.procs['replay'].poll() is not None, 60)
+    ros_probe.spin_until(lambda: len(got) >= 61, 5)
+    assert procs.procs['replay'].returncode == 0, procs.log_text('replay')
+    assert got == [k * 50_000_000 for k in range(61)]
+
+
 def test_replay_loop_starts_again_at_the_end(short_bag, procs, ros_probe):
     got = []
     node = ros_probe.node

@@ -108,13 +108,40 @@ def run_suite(driver: Sequence[str], setup: Sequence[Sequence[str]] = (), rate: 
     lock = DomainLock(use_env=False)
     group = ProcessGroup(log_dir, lock.env())
     session = RosSession('conformance', lock.domain)
-    checks: List[Check] = []
+    suite = _Suite(group, session, tolerance, command_timeout)
+    try:
+        if suite.start(driver, setup, start_timeout):
+            suite.interface(rate)
+            goal = suite.obeys()
+            suite.malformed(goal)
+            beyond = suite.out_of_range(goal)
+            suite.watchdog(goal, beyond)
+            suite.shutdown()
+    finally:
+        group.stop()
+        session.close()
+        lock.release()
+    return suite.checks
 
-    def check(name: str, ok: bool, detail: str = '') -> bool:
-        checks.append(Check(name, bool(ok), detail))
+
+class _Suite:
+    """The checks, in order, each recorded as a Check (module docstring)."""
+
+    def __init__(self, group: ProcessGroup, session: RosSession, tolerance: float,
+                 command_timeout: float) -> None:
+        self.group, self.session = group, session
+        self.tolerance, self.command_timeout = tolerance, command_timeout
+        self.checks: List[Check] = []
+        self.probe: Optional[Probe] = None
+        self.drv = None
+
+    def check(self, name: str, ok: bool, detail: str = '') -> bool:
+        self.checks.append(Check(name, bool(ok), detail))
         return bool(ok)
 
-    try:
+    def start(self, driver: Sequence[str], setup: Sequence[Sequence[str]],
+              start_timeout: float) -> bool:
+        group = self.group
         for k, argv in enumerate(setup):
             group.start(f'setup{k}', argv)
             # a setup process (e.g. the emulator) is ready once it printed its first line
@@ -122,54 +149,61 @@ def run_suite(driver: Sequence[str], setup: Sequence[Sequence[str]] = (), rate: 
             while not group.log_text(f'setup{k}').strip() and time.monotonic() < deadline \
                     and group.procs[f'setup{k}'].poll() is None:
                 time.sleep(0.05)
-        drv = group.start('driver', driver)
-        probe = Probe(session)
+        drv = self.drv = group.start('driver', driver)
+        probe = self.probe = Probe(self.session)
         probe.spin(0.1)
         deadline = time.monotonic() + start_timeout
         while time.monotonic() < deadline and len(probe.states) < 5 and drv.poll() is None:
             probe.spin(0.1)
-        if not check('driver starts and publishes /joint_states', len(probe.states) >= 5,
-                     f'exit code {drv.poll()}; log: {group.log_text("driver")[-800:]}'):
-            return checks
+        return self.check('driver starts and publishes /joint_states', len(probe.states) >= 5,
+                          f'exit code {drv.poll()}; log: {group.log_text("driver")[-800:]}')
+
+    def interface(self, rate: float) -> None:
+        """Topics and types, the command subscriber, frames, the rate, the joints."""
+        probe, node = self.probe, self.session.node
         probe.spin(1.5)
         # published by someone (the probe's own subscriptions make the topics exist anyway)
-        pubs = {t: sorted({i.topic_type for i in
-                           session.node.get_publishers_info_by_topic(t)})
+        pubs = {t: sorted({i.topic_type for i in node.get_publishers_info_by_topic(t)})
                 for t in EXPECTED_TYPES}
         missing = [t for t, ty in EXPECTED_TYPES.items() if pubs[t] != [ty]]
-        check('every topic present with its type', not missing,
-              'missing or wrong: ' + ', '.join(f'{t} (published as {pubs[t] or "nothing"})'
-                                               for t in missing))
-        check('/joint_commands is subscribed', session.node.count_subscribers(
+        self.check('every topic present with its type', not missing,
+                   'missing or wrong: ' + ', '.join(
+                       f'{t} (published as {pubs[t] or "nothing"})' for t in missing))
+        self.check('/joint_commands is subscribed', node.count_subscribers(
             '/joint_commands') >= 1, 'no subscriber on /joint_commands')
         want = topics.frames('driver')
         frames = {t: getattr(getattr(probe.last.get(t), 'header', None), 'frame_id', None)
                   for t in want}
         bad = [f'{t}: {frames[t]!r} != {w!r}' for t, w in want.items() if frames[t] != w]
-        check('frames', not bad, '; '.join(bad))
+        self.check('frames', not bad, '; '.join(bad))
         n0, t0 = len(probe.states), time.monotonic()
         probe.spin(2.0)
         measured = (len(probe.states) - n0) / (time.monotonic() - t0)
-        check(f'/joint_states at {rate:g} Hz (+-15%)', abs(measured - rate) <= 0.15 * rate,
-              f'measured {measured:.1f} Hz')
+        self.check(f'/joint_states at {rate:g} Hz (+-15%)', abs(measured - rate) <= 0.15 * rate,
+                   f'measured {measured:.1f} Hz')
         js = probe.states[-1][1]
-        check('all 18 joints, finite', list(js.name) == list(JOINT_NAMES) and
-              len(js.position) == len(js.velocity) == len(js.effort) == 18 and
-              all(math.isfinite(x) for x in list(js.position) + list(js.velocity)),
-              f'names {list(js.name)[:3]}..., lengths {len(js.position)}/{len(js.velocity)}/'
-              f'{len(js.effort)}')
-        # commands obeyed: hold the current posture, lift one joint by 0.2 rad
-        hold = probe.positions()
-        goal = list(hold)
-        j = JOINT_NAMES.index('lm_ctr')
-        goal[j] += 0.2
+        self.check('all 18 joints, finite', list(js.name) == list(JOINT_NAMES) and
+                   len(js.position) == len(js.velocity) == len(js.effort) == 18 and
+                   all(math.isfinite(x) for x in list(js.position) + list(js.velocity)),
+                   f'names {list(js.name)[:3]}..., lengths {len(js.position)}/'
+                   f'{len(js.velocity)}/{len(js.effort)}')
+
+    def obeys(self) -> List[float]:
+        """Commands obeyed: hold the current posture, lift one joint by 0.2 rad; the goal."""
+        probe = self.probe
+        goal = list(probe.positions())
+        goal[JOINT_NAMES.index('lm_ctr')] += 0.2
         probe.spin(2.5, lambda: probe.send(JOINT_NAMES, goal))
         err = max(abs(a - b) for a, b in zip(probe.positions(), goal))
-        check(f'commands obeyed within {tolerance:g} rad', err <= tolerance,
-              f'max error {err:.3f} rad')
-        # malformed commands: rejected whole and counted. Each carries a valid entry that
-        # would move lf_tc by 0.4 rad and follows a valid command holding it: a driver that
-        # applied the valid entries of a malformed message would move it.
+        self.check(f'commands obeyed within {self.tolerance:g} rad', err <= self.tolerance,
+                   f'max error {err:.3f} rad')
+        return goal
+
+    def malformed(self, goal: List[float]) -> None:
+        """Malformed commands: rejected whole and counted. Each carries a valid entry that
+        would move lf_tc by 0.4 rad and follows a valid command holding it: a driver that
+        applied the valid entries of a malformed message would move it."""
+        probe = self.probe
         r0 = probe.counter('rejected_commands')
         jt = JOINT_NAMES.index('lf_tc')
         lure = goal[jt] + 0.4
@@ -189,61 +223,66 @@ def run_suite(driver: Sequence[str], setup: Sequence[Sequence[str]] = (), rate: 
         probe.spin(2.5, valid_then_malformed)
         r1 = probe.counter('rejected_commands')
         finite = all(math.isfinite(x) for x in probe.positions())
-        check('malformed commands rejected whole and counted', r1 - r0 >= len(malformed) and
-              finite and moved[0] <= tolerance and drv.poll() is None,
-              f'rejected_commands {r0} -> {r1}, lf_tc moved {moved[0]:.3f} rad (a malformed '
-              f'message asked for +0.4), state finite {finite}, alive {drv.poll() is None}')
-        # out of range: clamped, counted, never reached
-        limits = load_robot().limits['tc']
+        alive = self.drv.poll() is None
+        self.check('malformed commands rejected whole and counted', r1 - r0 >= len(malformed)
+                   and finite and moved[0] <= self.tolerance and alive,
+                   f'rejected_commands {r0} -> {r1}, lf_tc moved {moved[0]:.3f} rad (a '
+                   f'malformed message asked for +0.4), state finite {finite}, alive {alive}')
+
+    def out_of_range(self, goal: List[float]) -> List[float]:
+        """Out of range: clamped, counted, never reached; the posture asked for."""
+        probe = self.probe
+        limit = load_robot().limits['tc'].upper
         c0 = probe.counter('clamped_joints')
         beyond = list(goal)
         k = JOINT_NAMES.index('rr_tc')
-        beyond[k] = limits.upper + 1.0
+        beyond[k] = limit + 1.0
         probe.spin(2.5, lambda: probe.send(JOINT_NAMES, beyond))
         c1 = probe.counter('clamped_joints')
         pos = probe.positions()[k]
-        check('out-of-range commands clamped and counted', c1 > c0 and
-              pos <= limits.upper + tolerance, f'clamped_joints {c0} -> {c1}, rr_tc at '
-              f'{pos:.3f} rad (limit {limits.upper:.3f})')
-        # watchdog: commands stop; it trips after command_timeout (reported on /diagnostics
-        # at once), and re-arms when commands resume
+        self.check('out-of-range commands clamped and counted', c1 > c0 and
+                   pos <= limit + self.tolerance, f'clamped_joints {c0} -> {c1}, rr_tc at '
+                   f'{pos:.3f} rad (limit {limit:.3f})')
+        return beyond
+
+    def watchdog(self, goal: List[float], beyond: List[float]) -> None:
+        """Commands stop: the watchdog trips after command_timeout (reported on /diagnostics
+        at once), the driver holds or disables torque; it re-arms when commands resume."""
+        probe, timeout = self.probe, self.command_timeout
         w0 = probe.counter('watchdog_trips')
         stopped = probe.sent_at
-        probe.spin(command_timeout * 1.5 + 1.5)
+        probe.spin(timeout * 1.5 + 1.5)
         w1 = probe.counter('watchdog_trips')
         latency = probe.changed.get('watchdog_trips', 0.0) - stopped
         torque = probe.diag.get('torque_enabled')
+        k = JOINT_NAMES.index('rr_tc')
         last = list(beyond)
-        last[k] = limits.upper          # the posture last commanded, as clamped
+        last[k] = load_robot().limits['tc'].upper     # the posture last commanded, clamped
         drift = max(abs(a - b) for a, b in zip(probe.positions(), last))
-        held = torque == 'False' or drift <= 0.1 + tolerance
-        check('watchdog trips when commands stop, and the driver holds or disables torque',
-              w1 > w0 and held, f'watchdog_trips {w0} -> {w1}, torque_enabled {torque}, '
-              f'drift from the last posture {drift:.3f} rad')
-        slow = command_timeout * 1.5 + 0.15
-        check('watchdog trips on time: command_timeout after the last command',
-              w1 > w0 and command_timeout * 0.8 <= latency <= slow,
-              f'tripped {latency:.3f} s after the last command (command_timeout '
-              f'{command_timeout:g} s: {command_timeout * 0.8:.2f}-{slow:.2f} s expected)'
-              if w1 > w0 else 'no trip')
+        held = torque == 'False' or drift <= 0.1 + self.tolerance
+        self.check('watchdog trips when commands stop, and the driver holds or disables '
+                   'torque', w1 > w0 and held, f'watchdog_trips {w0} -> {w1}, torque_enabled '
+                   f'{torque}, drift from the last posture {drift:.3f} rad')
+        slow = timeout * 1.5 + 0.15
+        self.check('watchdog trips on time: command_timeout after the last command',
+                   w1 > w0 and timeout * 0.8 <= latency <= slow,
+                   f'tripped {latency:.3f} s after the last command (command_timeout '
+                   f'{timeout:g} s: {timeout * 0.8:.2f}-{slow:.2f} s expected)'
+                   if w1 > w0 else 'no trip')
         probe.spin(2.5, lambda: probe.send(JOINT_NAMES, goal))
         err = max(abs(a - b) for a, b in zip(probe.positions(), goal))
-        check('watchdog re-arms: commands obeyed again once they resume',
-              err <= tolerance and probe.counter('watchdog_trips') == w1,
-              f'max error {err:.3f} rad, watchdog_trips {w1} -> '
-              f'{probe.counter("watchdog_trips")}')
-        # clean shutdown
-        drv.send_signal(signal.SIGINT)
+        self.check('watchdog re-arms: commands obeyed again once they resume',
+                   err <= self.tolerance and probe.counter('watchdog_trips') == w1,
+                   f'max error {err:.3f} rad, watchdog_trips {w1} -> '
+                   f'{probe.counter("watchdog_trips")}')
+
+    def shutdown(self) -> None:
+        self.drv.send_signal(signal.SIGINT)
         try:
-            code = drv.wait(timeout=10)
+            code = self.drv.wait(timeout=10)
         except subprocess.TimeoutExpired:
             code = None
-        check('clean shutdown on SIGINT', code == 0, f'exit code {code}')
-    finally:
-        group.stop()
-        session.close()
-        lock.release()
-    return checks
+        self.check('clean shutdown on SIGINT', code == 0, f'exit code {code}')
 
 
 def driver_commands(kind: str, links_dir: str, scene: str = 'flat') -> tuple:

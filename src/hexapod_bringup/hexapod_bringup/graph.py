@@ -16,6 +16,7 @@ from typing import Any, Collection, Dict, List, Mapping, Sequence, Tuple
 from hexapod_description.robot import LEGS
 from hexapod_interface.topics import qualified, relative
 from hexapod_leg_controller.contact import ContactParams
+from hexapod_sim_bridge.parameters import BRIDGE_PARAMETERS
 
 from .experiment import Experiment
 from .ticks import format_counts
@@ -135,16 +136,23 @@ def graph_parameters(exp: Experiment, start_paused: bool = True, extra_subscribe
                   wait_for_recorder=recorder_barrier,
                   load_threshold=exp.legs.get('force_threshold', ContactParams().threshold))
     bridge.update(exp.bridge)
+    bridge.setdefault('lockstep_timeout', next(
+        p.default for p in BRIDGE_PARAMETERS if p.name == 'lockstep_timeout'))
     if sim_time:
         nodes['sim_bridge'] = (NODE_MODULES['sim_bridge'], bridge)
     planner = dict(use_sim_time=sim_time,
                    target_subscribers=1 + extra_subscribers + monitors)
     planner.update(exp.gait)
     nodes['gait_planner'] = (NODE_MODULES['gait_planner'], planner)
+    lockstep = sim_time and exp.mode == 'lockstep'
     for leg in LEGS:
         params = dict(leg=leg, control_rate=exp.control_rate, use_sim_time=sim_time,
                       command_subscribers=1 + extra_subscribers,
                       state_subscribers=extra_subscribers + monitors)
+        if lockstep:
+            # a leg waits for a late input as long as the bridge waits for its command: on a
+            # loaded machine a run is then still the same run, tick for tick
+            params['input_timeout'] = bridge['lockstep_timeout']
         params.update(exp.legs)
         nodes[f'leg_{leg}'] = (NODE_MODULES['leg'], params)
     nodes['state_publisher'] = (NODE_MODULES['state_publisher'], dict(

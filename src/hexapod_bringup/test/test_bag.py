@@ -238,3 +238,19 @@ def test_reading_a_damaged_bag_says_what_is_wrong_in_one_line(tmp_path, damage, 
     if damage != 'not a directory':
         assert 'hexapod recover' in lines[0], lines[0]
     assert not (tmp_path / 'out').exists()
+
+
+def test_a_redrive_tick_counts_timeouts_and_keeps_the_first_differences():
+    from hexapod_bringup.replay import RedriveResult
+    joints = ('a', 'b')
+    res = RedriveResult()
+    res.add(0, {'a': 1.0, 'b': 2.0}, {'a': 1.0, 'b': 2.0}, joints)
+    assert res.ok and (res.ticks, res.compared, res.identical) == (1, 1, 1)
+    res.add(50_000_000, {'a': 1.0}, {'a': 1.0, 'b': 2.0}, joints)     # b never came
+    assert res.timeouts == 1 and not res.ok
+    assert res.differences == ["t = 0.050 s: {'b': (2.0, None)}"]
+    res.add(100_000_000, {'a': 1.0, 'b': 2.0}, None, joints)          # nothing recorded
+    assert (res.ticks, res.compared) == (3, 2)
+    for k in range(20):
+        res.add(k, {'a': 0.0, 'b': 0.0}, {'a': 1.0, 'b': 1.0}, joints)
+    assert len(res.differences) == 10 and res.compared == 22
