@@ -35,7 +35,10 @@ class LegParams:
     adaptive: bool = True
     omega_n: float = 300.0           # rad/s, Table 1
     zeta: float = 0.7                # Table 1
-    virtual_mass: float = 0.4491     # kg, M = m / 3 (Sect. 4)
+    # kg: the paper's value (Sect. 4: "one third of the system total mass, i.e. 0.4491 kg");
+    # robot.yaml's 1.347 kg / 3 is 0.4490 (tested to agree within 0.05 %), kept as printed so
+    # that Table 1's runs are the paper's
+    virtual_mass: float = 0.4491
     contact: ContactParams = field(default_factory=ContactParams)
     normal_axis: str = 'tibia'       # 'tibia': force z of the foot sensor; 'base_z': vertical
     ground_search_depth: float = 0.0  # m; 0 disables the late-touchdown ground search

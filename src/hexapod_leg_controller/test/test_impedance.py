@@ -80,3 +80,12 @@ def test_eqs_7_8_and_bad_values():
         kw.update(bad)
         with pytest.raises(ValueError):
             ImpedanceFilter(**kw)
+
+
+def test_the_virtual_mass_is_a_third_of_the_robot_mass():
+    """M_virt of Sect. 4 (one third of the total mass, three feet in stance) is written once,
+    in LegParams, as the paper prints it; it agrees with the robot model's mass."""
+    from hexapod_description.robot import load_robot
+    from hexapod_leg_controller.leg import LegParams
+    third = load_robot().total_mass / 3
+    assert abs(LegParams().virtual_mass - third) <= 5e-4 * third

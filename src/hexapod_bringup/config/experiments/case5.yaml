@@ -19,7 +19,6 @@ legs:
   adaptive: true
   omega_n: 240.0
   zeta: 0.7
-  virtual_mass: 0.4491
   force_threshold: 1.0
 record:
   topics: all
