@@ -210,32 +210,8 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
     result = RunResult(bag, False, '', logs=logs)
     bar = Progress(exp.duration, exp.name) if progress else None
     try:
-        if not composed:
-            group.start('recorder', recorder_command(recorder, namespace=exp.namespace))
-        if not sim and exp.dynamixel.get('emulate'):
-            group.start('emulator', [sys.executable, '-m',
-                                     'hexapod_dynamixel.emulator', '--servo-link',
-                                     exp.dynamixel['port'], '--sensor-link',
-                                     exp.dynamixel['sensor_port'], '--scene',
-                                     exp.scene_spec()])
-            from hexapod_dynamixel.emulator import wait_for_links
-            wait_for_links([exp.dynamixel['port'], exp.dynamixel['sensor_port']],
-                           lambda: group.procs['emulator'].poll() is None)
-        if composed:
-            group.start('composed', [sys.executable, '-m', 'hexapod_bringup.composed',
-                                     str(cfg), '--recorder', str(rec_file)])
-        else:
-            for name, argv in graph_commands(exp, extra_subscribers=1, monitors=monitors,
-                                             recorder_barrier=barrier).items():
-                group.start(name, argv)
-
-        def alive():
-            dead = group.dead()
-            if dead:
-                name = dead[0]
-                raise RunFailed(f'node {name} died during start-up (exit code '
-                                f'{group.procs[name].returncode}); see {logs / (name + ".log")}',
-                                name)
+        _start_processes(group, exp, composed, recorder, cfg, rec_file, monitors, barrier)
+        alive = _startup_watch(group, logs)
         missing = wait_for_graph(node, executor, expected, startup_timeout, alive,
                                  ready=ready_nodes(exp) + [qualified(exp.namespace, 'recorder')],
                                  own=[(sub, 1) for sub in own])
@@ -284,6 +260,41 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
         recover(bag)
         result.message += ' (bag recovered)'
     return result
+
+
+def _start_processes(group: ProcessGroup, exp: Experiment, composed: bool,
+                     recorder: Dict[str, object], cfg: Path, rec_file: Path, monitors: int,
+                     barrier: bool) -> None:
+    """The recorder, the emulator (an emulated robot: once its serial links exist) and the
+    graph, in processes of their own or composed in one."""
+    if not composed:
+        group.start('recorder', recorder_command(recorder, namespace=exp.namespace))
+    if exp.driver != 'sim' and exp.dynamixel.get('emulate'):
+        group.start('emulator', [sys.executable, '-m', 'hexapod_dynamixel.emulator',
+                                 '--servo-link', exp.dynamixel['port'], '--sensor-link',
+                                 exp.dynamixel['sensor_port'], '--scene', exp.scene_spec()])
+        from hexapod_dynamixel.emulator import wait_for_links
+        wait_for_links([exp.dynamixel['port'], exp.dynamixel['sensor_port']],
+                       lambda: group.procs['emulator'].poll() is None)
+    if composed:
+        group.start('composed', [sys.executable, '-m', 'hexapod_bringup.composed', str(cfg),
+                                 '--recorder', str(rec_file)])
+    else:
+        for name, argv in graph_commands(exp, extra_subscribers=1, monitors=monitors,
+                                         recorder_barrier=barrier).items():
+            group.start(name, argv)
+
+
+def _startup_watch(group: ProcessGroup, logs: Path) -> Callable[[], None]:
+    """A check for the start-up: RunFailed naming the first process that died."""
+    def alive() -> None:
+        dead = group.dead()
+        if dead:
+            name = dead[0]
+            raise RunFailed(f'node {name} died during start-up (exit code '
+                            f'{group.procs[name].returncode}); see {logs / (name + ".log")}',
+                            name)
+    return alive
 
 
 def _supervise(group: ProcessGroup, executor, watch: RunMonitor, bar, result: RunResult,
