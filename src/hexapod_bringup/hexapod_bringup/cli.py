@@ -1,6 +1,6 @@
 """hexapod: the orchestrator. Runs experiments, records them, replays and reports bags.
 
-    hexapod run CONFIG.yaml [--bag DIR] [--composed] [--foxglove [PORT]]
+    hexapod run CONFIG.yaml [--bag DIR] [--composed] [--namespace NS] [--foxglove [PORT]]
                                                         one experiment -> one bag
     hexapod sweep [--duration S] [--jobs N] [--processes]
                                                         Table 1's five cases + the report
