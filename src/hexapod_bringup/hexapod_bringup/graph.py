@@ -344,17 +344,29 @@ def wait_for_graph(node: Any, executor: Any, expected: Mapping[str, Tuple[int, i
         node.destroy_subscription(sub)
 
 
-def resume_bridge(node: Any, executor: Any, timeout: float = 10.0) -> None:
-    """Call /sim/pause with data: false (the bridge started paused)."""
+def resume_bridge(node: Any, executor: Any, timeout: float = 30.0, retry: float = 2.0
+                  ) -> None:
+    """Call sim/pause with data: false (the bridge started paused). The call is sent again
+    every `retry` s until answered: a service found by wait_for_service may not have matched
+    the client's ends yet (on a loaded machine a first request or its answer can be lost), and
+    resuming twice is resuming."""
     from std_srvs.srv import SetBool
     client = node.create_client(SetBool, 'sim/pause')
+    name = qualified(node.get_namespace().rstrip('/'), 'sim/pause')
     try:
+        deadline = time.monotonic() + timeout
         if not client.wait_for_service(timeout_sec=timeout):
-            raise RuntimeError(f'{client.srv_name} service not available')
-        future = client.call_async(SetBool.Request(data=False))
-        executor.spin_until_future_complete(future, timeout_sec=timeout)
-        if not future.done() or not future.result().success:
-            raise RuntimeError(f'{client.srv_name} did not answer')
+            raise RuntimeError(f'{name} service not available')
+        while time.monotonic() < deadline:
+            future = client.call_async(SetBool.Request(data=False))
+            executor.spin_until_future_complete(
+                future, timeout_sec=max(min(retry, deadline - time.monotonic()), 0.0))
+            if future.done():
+                if not future.result().success:
+                    raise RuntimeError(f'{name} refused: {future.result().message}')
+                return
+            client.remove_pending_request(future)
+        raise RuntimeError(f'{name} did not answer within {timeout:g} s')
     finally:
         node.destroy_client(client)
 
