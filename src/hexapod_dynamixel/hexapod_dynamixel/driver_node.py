@@ -90,6 +90,16 @@ class DynamixelDriver(Node):
                                f'{self.sensor_port}, {rate:g} Hz')
 
     # ---------------------------------------------------------------------------- the bus
+    def _ping(self, servo: int, tries: int = 5, pause: float = 0.05) -> bool:
+        """A busy bus (or a busy host) can let a status packet time out, and its late bytes
+        then spoil the next read: up to `tries` pings, the input cleared and a pause between."""
+        for k in range(tries):
+            if self.ph.ping(self.port, servo)[1] == self.dxl.COMM_SUCCESS:
+                return True
+            time.sleep(pause)
+            self.port.clearPort()
+        return False
+
     def _open_ports(self) -> None:
         import dynamixel_sdk as dxl
         import serial
@@ -100,9 +110,7 @@ class DynamixelDriver(Node):
         if not self.port.openPort() or not self.port.setBaudRate(self.config.baudrate):
             raise ValueError(f'cannot open {self.port_name} at {self.config.baudrate} baud')
         self.ph = dxl.PacketHandler(2.0)
-        # a busy bus (or a busy host) can let one status packet time out: three tries each
-        absent = [i for i in self.ids if all(
-            self.ph.ping(self.port, i)[1] != dxl.COMM_SUCCESS for _ in range(3))]
+        absent = [i for i in self.ids if not self._ping(i)]
         if absent:
             self.port.closePort()
             raise ValueError(f'servos not answering on {self.port_name}: ids {absent}')
