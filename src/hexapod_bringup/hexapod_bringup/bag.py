@@ -400,6 +400,13 @@ def bag_info(bag_dir: Union[str, Path]) -> Dict[str, Any]:
                     topics=topics, custom_data=custom)
 
 
+def require_topics(info: Dict[str, Any], bag: Any, topics: Sequence[str]) -> None:
+    """ValueError naming the `topics` a bag (`info` from bag_info) lacks."""
+    missing = [t for t in topics if t not in info['topics']]
+    if missing:
+        raise ValueError(f'{bag}: the bag lacks {", ".join(missing)}')
+
+
 def decode_topics(bag_dir: Union[str, Path], topics: Sequence[str], ts: Any = None
                   ) -> Dict[str, List[Tuple[int, Any]]]:
     """Deserialised messages per topic: {topic: [(log_time ns, message), ...]}."""

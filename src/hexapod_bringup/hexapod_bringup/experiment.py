@@ -228,3 +228,15 @@ def load_config(path: Union[str, Path], parse: Callable[[Any], T],
 
 def load_experiment(path: Union[str, Path]) -> Experiment:
     return load_config(path, lambda data: parse_experiment(data, str(path)))
+
+
+def recorded_experiment(info: Mapping[str, Any], bag: Any, required: bool = True
+                        ) -> Optional[Experiment]:
+    """The experiment a bag recorded: its config in the bag's custom_data (`info` from
+    bag.bag_info). Without one: ValueError, or None when not `required`."""
+    config = (info.get('custom_data') or {}).get('config')
+    if not config:
+        if required:
+            raise ValueError(f'{bag}: no experiment config stored in the bag')
+        return None
+    return parse_experiment(yaml.safe_load(config))

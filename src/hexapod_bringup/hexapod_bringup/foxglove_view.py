@@ -68,6 +68,7 @@ class FoxgloveView:
         self.ts = typestore()
         self.channels: Dict[str, Any] = {}
         self._latched: Dict[str, Tuple[bytes, int]] = {}
+        self._latched_topics = frozenset(interface.latched())
         self._lock = threading.Lock()
         self._feet: Dict[str, Dict[str, Any]] = {leg: dict(force=np.zeros(3), contact=False,
                                                            early=False) for leg in LEGS}
@@ -107,7 +108,7 @@ class FoxgloveView:
         """One ROS message (CDR) at `stamp` (ns), and the foot entities it changes."""
         self._channel(topic, msgtype).log(data, log_time=stamp)
         self._now = stamp
-        if topic in interface.latched():
+        if topic in self._latched_topics:
             with self._lock:
                 self._latched[topic] = (data, stamp)
         parts = topic.split('/')
@@ -189,15 +190,12 @@ def view_bag(bag, host: str = '127.0.0.1', port: int = DEFAULT_PORT, rate: float
     """Serve a bag's messages with their recorded timing scaled by 1/rate; returns the number
     sent. ready(view), if given, is called once the server listens (before the first
     message)."""
-    import yaml
-
     from .bag import bag_info, read_messages
-    from .experiment import parse_experiment
+    from .experiment import recorded_experiment
     if not (math.isfinite(rate) and rate > 0):
         raise ValueError(f'rate must be a finite number > 0, got {rate}')
     info = bag_info(bag)
-    config = (info['custom_data'] or {}).get('config')
-    exp = parse_experiment(yaml.safe_load(config)) if config else None
+    exp = recorded_experiment(info, bag, required=False)
     view = FoxgloveView(exp.scene_spec() if exp else 'flat',
                         (exp.bridge.get('robot_file') or None) if exp else None, host, port)
     view.advertise({t: v['type'] for t, v in info['topics'].items()})

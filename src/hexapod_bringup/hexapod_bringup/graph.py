@@ -13,6 +13,7 @@ import sys
 import time
 from typing import Any, Collection, Dict, List, Mapping, Sequence, Tuple
 
+from hexapod_description.parameters import defaults
 from hexapod_description.robot import LEGS
 from hexapod_interface.topics import qualified, relative
 from hexapod_leg_controller.contact import ContactParams
@@ -136,8 +137,7 @@ def graph_parameters(exp: Experiment, start_paused: bool = True, extra_subscribe
                   wait_for_recorder=recorder_barrier,
                   load_threshold=exp.legs.get('force_threshold', ContactParams().threshold))
     bridge.update(exp.bridge)
-    bridge.setdefault('lockstep_timeout', next(
-        p.default for p in BRIDGE_PARAMETERS if p.name == 'lockstep_timeout'))
+    bridge.setdefault('lockstep_timeout', defaults(BRIDGE_PARAMETERS)['lockstep_timeout'])
     if sim_time:
         nodes['sim_bridge'] = (NODE_MODULES['sim_bridge'], bridge)
     planner = dict(use_sim_time=sim_time,

@@ -27,12 +27,11 @@ import sys
 from typing import Callable, List, Optional, Sequence
 
 import numpy as np
-import yaml
 
 from hexapod_description.robot import JOINT_NAMES, LEGS
 
-from .bag import bag_info, read_messages, typestore
-from .experiment import parse_experiment
+from .bag import bag_info, read_messages, require_topics, typestore
+from .experiment import recorded_experiment
 
 FORCE_SCALE = 0.02          # m of arrow per N
 GL_BACKENDS = ('egl', 'osmesa')
@@ -90,23 +89,20 @@ class Recording:
     robot_file: Optional[str]
     ticks: List[Tick]
 
+    def __post_init__(self) -> None:
+        self._stamps = np.array([t.stamp for t in self.ticks], dtype=np.int64)
+
     def at(self, stamp: int) -> Tick:
         """The latest tick at or before `stamp` (the first one before the run starts)."""
-        stamps = [t.stamp for t in self.ticks]
-        k = int(np.searchsorted(stamps, stamp, side='right')) - 1
+        k = int(np.searchsorted(self._stamps, stamp, side='right')) - 1
         return self.ticks[max(k, 0)]
 
 
 def load_recording(bag: Path) -> Recording:
     """The ticks of a bag that has /joint_states and /body/pose (ValueError otherwise)."""
     info = bag_info(bag)
-    config = (info['custom_data'] or {}).get('config')
-    if not config:
-        raise ValueError(f'{bag}: no experiment config stored in the bag')
-    exp = parse_experiment(yaml.safe_load(config))
-    missing = [t for t in ('/joint_states', '/body/pose') if t not in info['topics']]
-    if missing:
-        raise ValueError(f'{bag}: the bag lacks {", ".join(missing)}')
+    exp = recorded_experiment(info, bag)
+    require_topics(info, bag, ('/joint_states', '/body/pose'))
     ts = typestore()
     legs = {leg: k for k, leg in enumerate(LEGS)}
     joint = {name: k for k, name in enumerate(JOINT_NAMES)}

@@ -20,10 +20,9 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 from hexapod_description.stamps import stamp_ns
 from hexapod_interface import topics
-import yaml
 
-from .bag import bag_info, read_messages, typestore
-from .experiment import parse_experiment
+from .bag import bag_info, read_messages, require_topics, typestore
+from .experiment import recorded_experiment
 from .msg_echo import import_message
 
 # what redrive feeds fresh controllers: the clock and what a driver publishes but diagnostics
@@ -150,15 +149,10 @@ class RedriveInput:
 
 def redrive_input(bag: Path, legs_config: Optional[dict] = None) -> RedriveInput:
     info = bag_info(bag)
-    config = (info['custom_data'] or {}).get('config')
-    if not config:
-        raise ValueError(f'{bag}: no experiment config stored in the bag')
-    exp = parse_experiment(yaml.safe_load(config))
+    exp = recorded_experiment(info, bag)
     if legs_config:
         exp.legs.update(legs_config)
-    missing = [t for t in SENSOR_TOPICS + ('/joint_commands',) if t not in info['topics']]
-    if missing:
-        raise ValueError(f'{bag}: the bag lacks {", ".join(missing)}')
+    require_topics(info, bag, SENSOR_TOPICS + ('/joint_commands',))
     ticks: Dict[int, List[Tuple[str, bytes]]] = defaultdict(list)
     for m in read_messages(bag, SENSOR_TOPICS):
         ticks[m.log_time].append((m.topic, m.data))
