@@ -16,8 +16,9 @@ import statistics
 import tempfile
 import time
 
-from hexapod_bringup.cli import experiments_dir, run_many, TABLE1
-from hexapod_bringup.experiment import load_experiment
+from hexapod_bringup.pool import run_many
+from hexapod_experiment.experiment import experiments_dir, TABLE1
+from hexapod_experiment.experiment import load_experiment
 from hexapod_bringup.orchestrator import run_experiment
 from hexapod_sim_bridge.sim_core import make_sim
 

@@ -2,7 +2,7 @@
 
 Runs N short lockstep experiments at each control rate beside H CPU hogs (busy Python
 processes) and checks every bag tick by tick: for every tick stamp of /clock, every per-tick
-topic holds its messages (hexapod_bringup.ticks.check_bag: the six joint commands, the six
+topic holds its messages (hexapod_recording.ticks.check_bag: the six joint commands, the six
 targets and states, the sensors).
 
     source scripts/env.sh && python benchmarks/bench_lossless.py [--runs 20] [--hogs 4] \
@@ -14,11 +14,11 @@ from pathlib import Path
 import tempfile
 import time
 
-from hexapod_bringup.bag import message_stamps
-from hexapod_bringup.experiment import parse_experiment
+from hexapod_recording.bag import message_stamps
+from hexapod_experiment.experiment import parse_experiment
 from hexapod_bringup.graph import tick_topics
 from hexapod_bringup.orchestrator import RECORDED_TYPES, run_experiment
-from hexapod_bringup.ticks import check_bag
+from hexapod_recording.ticks import check_bag
 
 
 def hog(stop) -> None:

@@ -23,9 +23,9 @@ import tempfile
 import time
 from typing import Callable, Dict
 
-from hexapod_bringup.bag import decode_topics
-from hexapod_bringup.cli import experiments_dir
-from hexapod_bringup.experiment import load_experiment
+from hexapod_recording.bag import decode_topics
+from hexapod_experiment.experiment import experiments_dir
+from hexapod_experiment.experiment import load_experiment
 from hexapod_bringup.orchestrator import run_experiment
 from hexapod_sim_bridge.sim_core import make_sim
 
@@ -90,7 +90,7 @@ def python_work() -> Dict[str, float]:
 
 
 def realtime_rows(seconds: float, tmp: str) -> None:
-    from hexapod_bringup.bag import bag_info
+    from hexapod_recording.bag import bag_info
     from hexapod_description.robot import LEGS
     print(f'\nreal time, case 4, {seconds:g} s, multi-process:\n')
     print('| rate | tick period median / p99 / max (ms) | late ticks | RTF | commands '

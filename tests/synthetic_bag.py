@@ -1,7 +1,7 @@
 """A bag written without a ROS graph (rosbags' types), for the tests of what reads bags."""
 from pathlib import Path
 
-from hexapod_bringup.bag import BagWriter, typestore
+from hexapod_recording.bag import BagWriter, typestore
 from hexapod_description.mjcf import build_urdf, standing_joint_angles
 from hexapod_description.robot import JOINT_NAMES, LEGS, load_robot
 from hexapod_description.robot_state import RobotStateModel, Transform

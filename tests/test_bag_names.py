@@ -7,12 +7,12 @@ import subprocess
 import sys
 import threading
 
-from hexapod_bringup.bag import bag_info
+from hexapod_recording.bag import bag_info
 from hexapod_bringup.orchestrator import BagTaken, claim_bag, default_bag_path, new_directory
 import pytest
 import yaml
 
-CLI = [sys.executable, '-m', 'hexapod_bringup.cli', '-q']
+CLI = [sys.executable, '-m', 'hexapod_cli.cli', '-q']
 
 
 def test_of_many_claims_of_one_name_exactly_one_wins(tmp_path):

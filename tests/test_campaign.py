@@ -9,13 +9,13 @@ import subprocess
 import sys
 import time
 
-from hexapod_bringup.campaign import estimate_seconds, parse_campaign, read_results
-from hexapod_bringup.cli import _resolve_config
-from hexapod_bringup.experiment import ConfigError
+from hexapod_studies.campaign import estimate_seconds, parse_campaign, read_results
+from hexapod_experiment.experiment import resolve_experiment
+from hexapod_experiment.experiment import ConfigError
 import pytest
 import yaml
 
-CLI = [sys.executable, '-m', 'hexapod_bringup.cli', '-q', 'campaign']
+CLI = [sys.executable, '-m', 'hexapod_cli.cli', '-q', 'campaign']
 SPEC = dict(name='tiny', duration=3.0, seeds=2, cases=['case1', 'case4'],
             families=['rough:difficulty=0.5', 'stairs:direction=0,difficulty=1'])
 MEASURED = ('name', 'ok', 'roll_rms_deg', 'height_rms_mm', 'slippage_mm', 'progress', 'fell')
@@ -83,19 +83,19 @@ def test_a_killed_campaign_resumes_to_the_same_table(tmp_path):
 ])
 def test_a_bad_spec_is_refused_by_name_before_anything_runs(change, words):
     with pytest.raises((ConfigError, ValueError), match=words):
-        parse_campaign({**SPEC, **change}, _resolve_config)
+        parse_campaign({**SPEC, **change}, resolve_experiment)
 
 
 def test_the_plan_is_the_product_and_keys_change_with_config_and_revision():
-    camp = parse_campaign(SPEC, _resolve_config)
+    camp = parse_campaign(SPEC, resolve_experiment)
     plan = camp.plan('rev1')
     assert len(plan) == 2 * 2 * 2 and len({r.key for r in plan}) == 8
     assert plan[0].experiment.scene_spec() == 'rough:difficulty=0.5,seed=0'
     assert {r.key for r in camp.plan('rev1')} == {r.key for r in plan}
     assert not {r.key for r in camp.plan('rev2')} & {r.key for r in plan}
     # the same experiment under two case names: two runs
-    twin = parse_campaign({**SPEC, 'cases': ['case4', str(_resolve_config('case4'))]},
-                          _resolve_config)
+    twin = parse_campaign({**SPEC, 'cases': ['case4', str(resolve_experiment('case4'))]},
+                          resolve_experiment)
     assert len({r.key for r in twin.plan('rev1')}) == 8
 
 
@@ -103,7 +103,7 @@ def test_over_an_hour_needs_yes(tmp_path):
     spec = tmp_path / 'big.yaml'
     big = {**SPEC, 'seeds': 1000, 'duration': 60.0}
     # checked first: a smaller estimate would start the runs below
-    plan = parse_campaign(big, _resolve_config).plan('x')
+    plan = parse_campaign(big, resolve_experiment).plan('x')
     assert estimate_seconds(plan, os.cpu_count() or 1) > 3600
     spec.write_text(yaml.safe_dump(big))
     out = subprocess.run([*CLI, str(spec), '--out', str(tmp_path / 'big')],
@@ -113,24 +113,24 @@ def test_over_an_hour_needs_yes(tmp_path):
 
 
 def test_every_shipped_spec_is_valid():
-    from hexapod_bringup.cli import experiments_dir
-    specs = sorted((experiments_dir().parent / 'campaigns').glob('*.yaml'))
+    from hexapod_studies.campaign import campaigns_dir
+    specs = sorted(campaigns_dir().glob('*.yaml'))
     assert {p.stem for p in specs} >= {'table1', 'beyond_paper', 'difficulty'}
     for p in specs:
-        from hexapod_bringup.campaign import load_campaign
-        assert load_campaign(p, _resolve_config).plan('x')
+        from hexapod_studies.campaign import load_campaign
+        assert load_campaign(p, resolve_experiment).plan('x')
 
 
 def test_the_report_gives_falls_against_difficulty(tmp_path):
-    from hexapod_bringup.campaign import result_row, write_report
+    from hexapod_studies.campaign import result_row, write_campaign_report
     camp = parse_campaign({**SPEC, 'families': ['rough:difficulty=0.25', 'rough:difficulty=1',
-                                                'flat']}, _resolve_config)
+                                                'flat']}, resolve_experiment)
     plan = camp.plan('x')
     results = {}
     for r in plan:                              # case 1 falls on seed 1 at difficulty 1
         fell = r.case == 'case1' and r.family == 'rough:difficulty=1' and r.seed == 1
         results[r.key] = result_row(r, True, '', '', '', dict(fell=fell, roll_rms_deg=1.0))
-    report = write_report(tmp_path, camp, plan, results).read_text()
+    report = write_campaign_report(tmp_path, camp, plan, results).read_text()
     assert '## Falls against difficulty' in report
     assert '| rough | 20 | case1 | 1 | 0/2 [0.00, 0.66] | 1/2 [0.09, 0.91] |' in report
     assert '| rough | 20 | case4 | none fell | 0/2' in report
@@ -141,7 +141,7 @@ def test_the_report_gives_falls_against_difficulty(tmp_path):
 
 
 def test_plot_labels_are_short():
-    from hexapod_bringup.campaign import short_label
+    from hexapod_studies.campaign import short_label
     assert short_label('slope:direction=0,difficulty=0.5') == 'slope direction 0, d 0.5'
     assert short_label('rough:difficulty=1') == 'rough, d 1'
     assert short_label('paper_blocks') == 'paper_blocks'

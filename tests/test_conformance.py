@@ -3,7 +3,7 @@ emulator, and fails, saying why, against drivers that are wrong."""
 from pathlib import Path
 import sys
 
-from hexapod_bringup.conformance import driver_commands, report, run_suite
+from hexapod_conformance.conformance import driver_commands, report, run_suite
 import pytest
 
 pytestmark = pytest.mark.ros

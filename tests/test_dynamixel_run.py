@@ -4,8 +4,8 @@ recorded like a sim run."""
 import subprocess
 import sys
 
-from hexapod_bringup.bag import bag_info
-from hexapod_bringup.report import load_run
+from hexapod_recording.bag import bag_info
+from hexapod_studies.report import load_run
 from hexapod_description.robot import LEGS
 import pytest
 import yaml
@@ -20,7 +20,7 @@ def test_dynamixel_driver_on_the_emulator_walks_and_records(tmp_path, ros_env):
     path = tmp_path / 'dxl.yaml'
     path.write_text(yaml.safe_dump(cfg))
     bag = tmp_path / 'bag'
-    out = subprocess.run([sys.executable, '-m', 'hexapod_bringup.cli', '-q', 'run', str(path),
+    out = subprocess.run([sys.executable, '-m', 'hexapod_cli.cli', '-q', 'run', str(path),
                           '--bag', str(bag)], env=ros_env, capture_output=True, text=True,
                          timeout=180)
     assert out.returncode == 0, out.stdout + out.stderr
@@ -40,7 +40,7 @@ def test_dynamixel_driver_on_the_emulator_walks_and_records(tmp_path, ros_env):
 def test_a_run_leaves_the_callers_experiment_as_it_was(tmp_path, monkeypatch):
     import copy
     monkeypatch.delenv('ROS_DOMAIN_ID', raising=False)      # a free domain of its own
-    from hexapod_bringup.experiment import parse_experiment
+    from hexapod_experiment.experiment import parse_experiment
     from hexapod_bringup.orchestrator import run_experiment
     exp = parse_experiment(dict(name='dxl2', scene='flat', duration=2.0, driver='dynamixel',
                                 mode='realtime', dynamixel=dict(emulate=True)))

@@ -7,16 +7,16 @@ import subprocess
 import sys
 import time
 
-from hexapod_bringup.bag import decode_topics, message_stamps
+from hexapod_recording.bag import decode_topics, message_stamps
 from hexapod_bringup.graph import expected_publishers, foreign_publishers, tick_topics
 from hexapod_bringup.orchestrator import RECORDED_TYPES
 from hexapod_bringup.session import DomainLock
-from hexapod_bringup.experiment import parse_experiment
-from hexapod_bringup.ticks import check_bag
+from hexapod_experiment.experiment import parse_experiment
+from hexapod_recording.ticks import check_bag
 import pytest
 import yaml
 
-CLI = [sys.executable, '-m', 'hexapod_bringup.cli', '-q']
+CLI = [sys.executable, '-m', 'hexapod_cli.cli', '-q']
 
 
 def _hog(stop) -> None:
@@ -196,7 +196,7 @@ def test_a_publish_racing_the_shutdown_is_a_clean_exit(ros_env):
 def test_the_sweep_end_to_end(tmp_path, jobs):
     """The README's main command, shortened: five cases, every run complete, the report."""
     env = {k: v for k, v in os.environ.items() if k != 'ROS_DOMAIN_ID'}
-    out = subprocess.run([sys.executable, '-m', 'hexapod_bringup.cli', '-q', '--bags-dir',
+    out = subprocess.run([sys.executable, '-m', 'hexapod_cli.cli', '-q', '--bags-dir',
                           str(tmp_path), 'sweep', '--duration', '1.5', '--jobs', jobs],
                          env=env, capture_output=True, text=True, timeout=600)
     assert out.returncode == 0, out.stdout + out.stderr

@@ -10,8 +10,8 @@ import subprocess
 import sys
 import threading
 
-from hexapod_bringup.bag import read_messages, typestore
-from hexapod_bringup.foxglove_view import arrow_quat, FEET_TOPIC, TERRAIN_TOPIC, view_bag
+from hexapod_recording.bag import read_messages, typestore
+from hexapod_viewing.foxglove_view import arrow_quat, FEET_TOPIC, TERRAIN_TOPIC, view_bag
 import numpy as np
 import pytest
 from synthetic_bag import write_bag
@@ -95,7 +95,7 @@ def test_arrow_orientation_points_x_along_the_force():
 def test_view_of_a_corrupt_bag_is_one_line_with_the_recover_hint(tmp_path):
     bag = write_bag(tmp_path / 'b')
     (bag / 'metadata.yaml').unlink()
-    out = subprocess.run([sys.executable, '-m', 'hexapod_bringup.cli', 'view', str(bag),
+    out = subprocess.run([sys.executable, '-m', 'hexapod_cli.cli', 'view', str(bag),
                           '--port', '0'], capture_output=True, text=True, timeout=60)
     assert out.returncode == 2 and 'Traceback' not in out.stderr
     assert 'hexapod recover' in out.stderr and len(out.stderr.strip().splitlines()) == 1
@@ -108,7 +108,7 @@ def test_a_live_run_is_served_to_a_websocket_client(tmp_path):
                                        mode='realtime')))
     env = {k: v for k, v in os.environ.items() if k != 'ROS_DOMAIN_ID'}
     env['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
-    run = subprocess.Popen([sys.executable, '-m', 'hexapod_bringup.cli', '-q', 'run', str(cfg),
+    run = subprocess.Popen([sys.executable, '-m', 'hexapod_cli.cli', '-q', 'run', str(cfg),
                             '--bag', str(tmp_path / 'bag'), '--foxglove', '0'], env=env,
                            stderr=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
     try:

@@ -2,11 +2,11 @@
 import time
 
 from geometry_msgs.msg import PoseStamped, WrenchStamped
-from hexapod_bringup.experiment import parse_experiment
+from hexapod_experiment.experiment import parse_experiment
 from hexapod_bringup.graph import expected_endpoints, ready_nodes, resume_bridge, start_graph
 from hexapod_bringup.graph import wait_for_graph
-from hexapod_bringup.metrics import quat_to_rpy, tripod_alternation
-from hexapod_bringup.recorder_node import RECORD_QOS
+from hexapod_studies.metrics import quat_to_rpy, tripod_alternation
+from hexapod_recording.recorder_node import RECORD_QOS
 from hexapod_description.robot import LEGS, TRIPODS
 from hexapod_msgs.msg import FeetGroundTruth, FootLoads, LegState, LegTarget
 import numpy as np

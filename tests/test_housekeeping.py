@@ -61,7 +61,7 @@ def test_a_run_leaves_nothing_in_the_ros_home_and_no_lock_file(tmp_path):
     cfg = tmp_path / 'short.yaml'
     cfg.write_text('name: short\nscene: flat\nduration: 1.0\n')
     locks = set(DomainLock.path(d) for d in range(1, 101) if DomainLock.path(d).exists())
-    out = subprocess.run([sys.executable, '-m', 'hexapod_bringup.cli', '-q', '--bags-dir',
+    out = subprocess.run([sys.executable, '-m', 'hexapod_cli.cli', '-q', '--bags-dir',
                           str(tmp_path / 'bags'), 'run', str(cfg)], env=env,
                          capture_output=True, text=True, timeout=180)
     assert out.returncode == 0, out.stdout + out.stderr

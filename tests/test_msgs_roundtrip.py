@@ -48,7 +48,7 @@ def _state() -> LegState:
 @pytest.mark.parametrize('msg_type,make', [(LegTarget, _target), (LegState, _state)])
 def test_every_field_survives_another_process(procs, ros_probe, msg_type, make):
     type_name = f'hexapod_msgs/msg/{msg_type.__name__}'
-    procs.start('echo', [sys.executable, '-m', 'hexapod_bringup.msg_echo', '--ros-args',
+    procs.start('echo', [sys.executable, '-m', 'hexapod_interface.msg_echo', '--ros-args',
                          '-p', f'type:={type_name}', '-p', 'input:=/probe/in',
                          '-p', 'output:=/probe/out', '-p', 'decode:=true'])
     node = ros_probe.node

@@ -5,14 +5,14 @@ from pathlib import Path
 import subprocess
 import sys
 
-from hexapod_bringup.experiment import ConfigError, parse_experiment
+from hexapod_experiment.experiment import ConfigError, parse_experiment
 from hexapod_bringup.graph import graph_commands, launch_nodes, params_file, ready_nodes
 from hexapod_interface.topics import check_namespace, qualified, relative
 from mcap.reader import make_reader
 import pytest
 import yaml
 
-CLI = [sys.executable, '-m', 'hexapod_bringup.cli', '-q']
+CLI = [sys.executable, '-m', 'hexapod_cli.cli', '-q']
 
 
 def test_namespace_names():

@@ -9,9 +9,9 @@ import sys
 import time
 
 from geometry_msgs.msg import PoseStamped
-from hexapod_bringup.bag import bag_info, recover, scan_mcap
+from hexapod_recording.bag import bag_info, recover, scan_mcap
 from hexapod_bringup.orchestrator import RECORDED_TYPES
-from hexapod_bringup.recorder_node import RECORD_QOS
+from hexapod_recording.recorder_node import RECORD_QOS
 from hexapod_description.robot import LEGS
 from hexapod_interface.ros_interface import INTERFACE_QOS, ReadinessGate
 from mcap_ros2.reader import read_ros2_messages
@@ -22,7 +22,7 @@ import yaml
 
 pytestmark = pytest.mark.ros
 
-CLI = [sys.executable, '-m', 'hexapod_bringup.cli', '-q']
+CLI = [sys.executable, '-m', 'hexapod_cli.cli', '-q']
 
 
 def _config(tmp_path, **over):
@@ -324,7 +324,7 @@ def test_a_hung_leg_is_named(tmp_path, ros_env, procs):
 def test_recorder_sigkill_leaves_a_recoverable_bag(tmp_path, procs, ros_probe):
     bag = tmp_path / 'killed'
     py = sys.executable
-    rec = procs.start('recorder', [py, '-m', 'hexapod_bringup.recorder_node', '--ros-args',
+    rec = procs.start('recorder', [py, '-m', 'hexapod_recording.recorder_node', '--ros-args',
                                    '-p', f'output:={bag}', '-p', 'use_sim_time:=true',
                                    '-p', 'flush_period:=0.5'])
     procs.start('hold', [py, '-m', 'hexapod_sim_bridge.posture_hold'])

@@ -9,7 +9,7 @@ import re
 import subprocess
 import sys
 
-from hexapod_bringup.cli import build_parser
+from hexapod_cli.cli import build_parser
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -87,7 +87,7 @@ def test_quiet_and_bags_dir_go_before_or_after_the_subcommand():
     assert args.quiet is False and args.bags_dir is None
 
 
-@pytest.mark.parametrize('module', ['hexapod_bringup.composed', 'hexapod_bringup.cli',
+@pytest.mark.parametrize('module', ['hexapod_bringup.composed', 'hexapod_cli.cli',
                                     'hexapod_dynamixel.emulator'])
 def test_help_of_every_python_entry_prints_usage_not_a_traceback(module):
     out = subprocess.run([sys.executable, '-m', module, '--help'], capture_output=True,
@@ -119,7 +119,7 @@ def test_the_description_package_is_free_of_ros():
 
 
 def test_every_topic_table_derives_from_the_interface():
-    from hexapod_bringup.conformance import EXPECTED_TYPES
+    from hexapod_conformance.conformance import EXPECTED_TYPES
     from hexapod_bringup.orchestrator import RECORDED_TYPES
     from hexapod_bringup.replay import SENSOR_TOPICS
     from hexapod_interface import topics
@@ -130,8 +130,8 @@ def test_every_topic_table_derives_from_the_interface():
 
 
 def test_the_launch_file_starts_the_nodes_graph_py_starts():
-    from hexapod_bringup.experiment import load_experiment
-    from hexapod_bringup.cli import experiments_dir
+    from hexapod_experiment.experiment import load_experiment
+    from hexapod_experiment.experiment import experiments_dir
     from hexapod_bringup.graph import graph_parameters, launch_nodes
     for config in ('case4', 'flat_demo'):
         exp = load_experiment(experiments_dir() / f'{config}.yaml')

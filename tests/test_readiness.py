@@ -25,7 +25,7 @@ def _listen(probe):
 def test_recorder_is_ready_once_it_hears_every_publisher_and_says_so_repeatedly(
         tmp_path, procs, ros_probe):
     heard = _listen(ros_probe)
-    procs.start('recorder', [sys.executable, '-m', 'hexapod_bringup.recorder_node',
+    procs.start('recorder', [sys.executable, '-m', 'hexapod_recording.recorder_node',
                              '--ros-args', '-p', f'output:={tmp_path / "bag"}',
                              '-p', "topic_types:=['/joint_states:sensor_msgs/msg/JointState']",
                              '-p', "wait_for_publishers:=['/joint_states:2']"])

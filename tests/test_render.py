@@ -5,13 +5,13 @@ from pathlib import Path
 import subprocess
 import sys
 
-from hexapod_bringup.render import choose_gl_backend, frame_stamps, load_recording
-from hexapod_bringup.render import RenderUnavailable
+from hexapod_viewing.render import choose_gl_backend, frame_stamps, load_recording
+from hexapod_viewing.render import RenderUnavailable
 import numpy as np
 import pytest
 from synthetic_bag import write_bag as _bag
 
-CLI = [sys.executable, '-m', 'hexapod_bringup.cli', '-q']
+CLI = [sys.executable, '-m', 'hexapod_cli.cli', '-q']
 
 
 @pytest.fixture(scope='module')
@@ -103,7 +103,7 @@ def test_an_existing_video_is_not_overwritten_and_bad_options_are_refused(tmp_pa
 
 
 def test_without_any_gl_backend_the_message_says_what_to_install(monkeypatch):
-    import hexapod_bringup.render as render
+    import hexapod_viewing.render as render
     monkeypatch.delenv('MUJOCO_GL', raising=False)
     monkeypatch.setattr(render, '_probe', lambda backend: False)
     with pytest.raises(RenderUnavailable, match='libegl1.*libosmesa6'):

@@ -11,22 +11,19 @@ setup(
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
-        ('share/' + package_name + '/config/experiments', glob('config/experiments/*.yaml')),
-        ('share/' + package_name + '/config/campaigns', glob('config/campaigns/*.yaml')),
         ('share/' + package_name + '/launch', glob('launch/*.launch.py')),
     ],
     install_requires=['setuptools'],
     zip_safe=True,
     maintainer='Hexapod reactive locomotion maintainers',
     maintainer_email='maintainers@hexapod-reactive.org',
-    description='Experiment configs, process orchestration, recording, replay and reports.',
+    description=('Running the graph: the node graph of an experiment, the orchestrator (one run as'
+                 ' an object: claim, start, wait ready, supervise, stop, close), composition, '
+                 'replay and redrive, the launch file.'),
     license='Apache-2.0',
     entry_points={
         'console_scripts': [
-            'msg_echo = hexapod_bringup.msg_echo:main',
-            'recorder = hexapod_bringup.recorder_node:main',
             'composed = hexapod_bringup.composed:main',
-            'hexapod = hexapod_bringup.cli:main',
         ],
     },
 )

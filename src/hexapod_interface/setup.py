@@ -17,4 +17,9 @@ setup(
     description='The robot interface: its topics, types, frames and QoS, command validation, '
                 'start-up readiness and the node main every node of the graph uses.',
     license='Apache-2.0',
+    entry_points={
+        'console_scripts': [
+            'msg_echo = hexapod_interface.msg_echo:main',
+        ],
+    },
 )

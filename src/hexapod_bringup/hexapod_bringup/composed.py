@@ -20,7 +20,7 @@ from rclpy.impl.implementation_singleton import rclpy_implementation
 from rclpy.parameter import Parameter
 import yaml
 
-from .experiment import ConfigError, load_experiment
+from hexapod_experiment.experiment import ConfigError, load_experiment
 from .graph import graph_parameters, namespace_args, NODE_MODULES, node_kind
 
 

@@ -19,8 +19,8 @@ from hexapod_interface.topics import qualified, relative
 from hexapod_leg_controller.contact import ContactParams
 from hexapod_sim_bridge.parameters import BRIDGE_PARAMETERS
 
-from .experiment import Experiment
-from .ticks import format_counts
+from hexapod_experiment.experiment import Experiment
+from hexapod_recording.ticks import format_counts
 
 
 def _param(key: str, value: Any) -> List[str]:
@@ -81,7 +81,7 @@ NODE_KINDS: Dict[str, NodeKind] = {
     'leg': NodeKind('hexapod_leg_controller.leg_node', 'LegControllerNode', 'leg_controller'),
     'state_publisher': NodeKind('hexapod_state_publisher.state_publisher_node',
                                 'StatePublisherNode', 'state_publisher'),
-    'recorder': NodeKind('hexapod_bringup.recorder_node', 'Recorder', 'recorder'),
+    'recorder': NodeKind('hexapod_recording.recorder_node', 'Recorder', 'recorder'),
 }
 NODE_MODULES = {name: kind.module for name, kind in NODE_KINDS.items()}
 
@@ -211,7 +211,7 @@ def recorder_parameters(exp: Experiment, bag: Any, topic_types: Mapping[str, str
     """The recorder's parameters for an experiment recording `topic_types` ({topic: type}),
     and whether it is in the lockstep tick barrier (a lockstep simulation whose recorded
     topics include per-tick ones: then every tick is acknowledged, see
-    hexapod_bringup.ticks)."""
+    hexapod_recording.ticks)."""
     sim = exp.driver == 'sim'
     expected = expected_endpoints(1, sim)
     ticks = tick_topics(list(topic_types), sim) if sim and exp.mode == 'lockstep' else {}

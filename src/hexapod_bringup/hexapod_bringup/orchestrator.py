@@ -22,7 +22,7 @@ from hexapod_interface import topics
 from hexapod_interface.topics import qualified
 import yaml
 
-from .experiment import Experiment
+from hexapod_experiment.experiment import Experiment
 from .graph import expected_endpoints, graph_commands, monitor_topics, ready_nodes
 from .graph import expected_publishers, foreign_publishers, publisher_names
 from .graph import namespace_args, recorder_command, recorder_parameters, resume_bridge
@@ -256,7 +256,7 @@ def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
         session.close()
         lock.release()
     if not (bag / 'metadata.yaml').exists() and bag.exists():
-        from .bag import recover
+        from hexapod_recording.bag import recover
         recover(bag)
         result.message += ' (bag recovered)'
     return result
@@ -370,7 +370,7 @@ def default_bag_path(root: Path, name: str, attempt: int = 1) -> Path:
 def _start_foxglove(group: ProcessGroup, exp: Experiment, port: int,
                     alive: Callable[[], None], timeout: float = 30.0) -> None:
     """The live Foxglove view (foxglove_view.live), once it serves."""
-    argv = [sys.executable, '-m', 'hexapod_bringup.foxglove_view', '--scene', exp.scene_spec(),
+    argv = [sys.executable, '-m', 'hexapod_viewing.foxglove_view', '--scene', exp.scene_spec(),
             '--port', str(port)]
     if exp.bridge.get('robot_file'):
         argv += ['--robot-file', exp.bridge['robot_file']]

@@ -21,9 +21,9 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple
 from hexapod_description.stamps import stamp_ns
 from hexapod_interface import topics
 
-from .bag import bag_info, read_messages, require_topics, typestore
-from .experiment import recorded_experiment
-from .msg_echo import import_message
+from hexapod_recording.bag import bag_info, read_messages, require_topics, typestore
+from hexapod_experiment.experiment import recorded_experiment
+from hexapod_interface.ros_interface import import_message
 
 # what redrive feeds fresh controllers: the clock and what a driver publishes but diagnostics
 SENSOR_TOPICS = ('/clock',) + tuple(t for t in topics.types('driver') if t != '/diagnostics')

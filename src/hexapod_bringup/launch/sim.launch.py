@@ -13,10 +13,9 @@ from launch_ros.actions import Node
 
 
 def _nodes(context):
-    from hexapod_bringup.cli import _resolve_config
-    from hexapod_bringup.experiment import load_experiment
+    from hexapod_experiment.experiment import load_experiment, resolve_experiment
     from hexapod_bringup.graph import launch_nodes
-    exp = load_experiment(_resolve_config(LaunchConfiguration('config').perform(context)))
+    exp = load_experiment(resolve_experiment(LaunchConfiguration('config').perform(context)))
     return [Node(package=n['package'], executable=n['executable'], name=n['name'],
                  namespace=n['namespace'], remappings=n['remappings'],
                  parameters=[n['parameters']], output='screen') for n in launch_nodes(exp)]

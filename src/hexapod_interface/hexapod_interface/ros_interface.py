@@ -8,6 +8,7 @@ and, inside the functions that need them, the message packages).
 """
 from __future__ import annotations
 
+import importlib
 import math
 from typing import Any, Callable, Iterable, Optional, Sequence, Tuple
 
@@ -50,7 +51,7 @@ READY_LISTEN_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
                               durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 # A lockstep recorder's acknowledgement of every tick it holds completely (std_msgs/Header,
-# stamp = the tick): the bridge's tick barrier includes the recorder (hexapod_bringup.ticks).
+# stamp = the tick): the bridge's tick barrier includes the recorder (hexapod_recording.ticks).
 RECORDED_TICK_TOPIC = 'recorder/tick'
 
 # (publisher or subscription, matched peers it needs); None: the endpoint does not exist yet
@@ -349,3 +350,17 @@ class InterfacePublishers:
         p.x, p.y, p.z = (float(v) for v in position)
         r.w, r.x, r.y, r.z = (float(v) for v in quat_wxyz)
         self.pose.publish(pose)
+
+
+def import_message(type_name: str) -> type:
+    """Return the message class for 'pkg/msg/Name' (or 'pkg/Name')."""
+    parts = type_name.split('/')
+    if len(parts) == 2:
+        parts = [parts[0], 'msg', parts[1]]
+    if len(parts) != 3 or not all(parts):
+        raise ValueError(f'bad message type name {type_name!r}; expected pkg/msg/Name')
+    module = importlib.import_module(f'{parts[0]}.{parts[1]}')
+    try:
+        return getattr(module, parts[2])
+    except AttributeError:
+        raise ValueError(f'no message {parts[2]!r} in {parts[0]}.{parts[1]}') from None

@@ -4,7 +4,7 @@ Publishes, every control tick: /clock, /joint_states, /feet/<leg>/wrench, /body/
 and simulator ground truth on /sim/feet; subscribes /joint_commands. Lockstep mode advances
 one control period once commands stamped with the current tick arrived for all 18 joints and,
 with wait_for_recorder, once the recorder acknowledged the tick on /recorder/tick (the bag then
-holds every message of every tick: hexapod_bringup.ticks), or after lockstep_timeout of wall
+holds every message of every tick: hexapod_recording.ticks), or after lockstep_timeout of wall
 time (counted, naming what was missing); realtime mode is paced by the wall clock.
 """
 from __future__ import annotations
@@ -38,10 +38,8 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Header
 from std_srvs.srv import SetBool, Trigger
 
-from .parameters import BRIDGE_PARAMETERS, PHYSICS_DT
+from .parameters import BRIDGE_PARAMETERS, MODES, PHYSICS_DT
 from .sim_core import make_sim
-
-MODES = ('lockstep', 'realtime')
 
 
 def _stamp(ns: int) -> Time:

@@ -6,8 +6,8 @@ from typing import Tuple
 
 from hexapod_description.parameters import COMMAND_TIMEOUT, Param
 
-from .sim_core import INTERPOLATIONS
-
+MODES = ('lockstep', 'realtime')         # lockstep: tick by tick; realtime: the wall clock
+INTERPOLATIONS = ('hold', 'linear')    # how a tick's joint target is applied over the tick
 PHYSICS_DT = Param('physics_dt', 0.001, 'MuJoCo time step (s)', (1e-5, 0.01), read_only=True)
 BRIDGE_PARAMETERS: Tuple[Param, ...] = (
     Param('lockstep_timeout', 1.0, "wall seconds to wait for a tick's commands before "

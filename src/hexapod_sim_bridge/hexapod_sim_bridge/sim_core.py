@@ -16,7 +16,8 @@ from hexapod_description.robot import RobotParams
 import mujoco
 import numpy as np
 
-INTERPOLATIONS = ('hold', 'linear')
+from .parameters import INTERPOLATIONS
+
 # MuJoCo resets the data to qpos0 by itself on these; the bridge resets to the keyframe instead
 _DIVERGENCE = (mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL,
                mujoco.mjtWarning.mjWARN_BADQACC)

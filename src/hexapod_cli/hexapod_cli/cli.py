@@ -1,0 +1,468 @@
+"""hexapod: the orchestrator. Runs experiments, records them, replays and reports bags.
+
+    hexapod run CONFIG.yaml [--bag DIR] [--composed] [--namespace NS] [--foxglove [PORT]]
+                                                        one experiment -> one bag
+    hexapod sweep [--duration S] [--jobs N] [--processes]
+                                                        Table 1's five cases + the report
+    hexapod replay BAG [--rate R] [--topics T ...] [--loop] [--wait-ready NODE ...]
+    hexapod redrive BAG                                 recorded sensors -> fresh controllers,
+                                                        commands compared with the recorded
+    hexapod report BAG [BAG ...] [--out DIR]            figures + report.md
+    hexapod render BAG [BAG ...] -o run.mp4|.gif|.png   a video of the run(s), side by side
+    hexapod view BAG [--port P] [--rate R] [--loop]     serve a bag to Foxglove (WebSocket)
+    hexapod info BAG                                    topics, types, counts, duration, config
+    hexapod recover BAG                                 complete a bag whose recorder was killed
+    hexapod conformance [--driver sim|dynamixel | -- ARGV]  driver vs the robot interface
+
+Experiment configs: see hexapod_bringup/experiment.py; the shipped ones are in
+share/hexapod_bringup/config/experiments (case1..case5, flat_demo). Runs use their own
+ROS_DOMAIN_ID (a free one, or the one you set) and localhost discovery.
+"""
+from __future__ import annotations
+
+import argparse
+import fcntl
+import math
+import os
+import shutil
+from pathlib import Path
+import sys
+import tempfile
+import time
+from typing import Any, Dict, List, Optional, Tuple
+
+import yaml
+
+from hexapod_bringup.session import DomainInUse
+from hexapod_experiment.experiment import ConfigError, DURATION
+from hexapod_experiment.experiment import load_experiment, resolve_experiment, shipped_names
+from hexapod_experiment.experiment import TABLE1
+from hexapod_recording.bag import check_bag
+from hexapod_viewing.foxglove_view import DEFAULT_PORT
+
+
+def _duration(text: str) -> float:
+    """--duration: a number within the config's bounds for `duration`."""
+    try:
+        return DURATION.check(float(text))
+    except ValueError as e:
+        raise argparse.ArgumentTypeError(str(e)) from None
+
+
+def _positive_float(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        v = float('nan')
+    if not (math.isfinite(v) and v > 0):
+        raise argparse.ArgumentTypeError(f'must be a finite number > 0, got {text!r}')
+    return v
+
+
+def _bags_root(args) -> Path:
+    root = os.environ.get('HEXAPOD_ROOT')
+    return Path(args.bags_dir) if args.bags_dir else Path(root or '.') / 'bags'
+
+
+def cmd_run(args) -> int:
+    from hexapod_bringup.orchestrator import run_experiment, run_to_new_bag
+    exp = load_experiment(resolve_experiment(args.config))
+    if args.duration is not None:
+        exp.duration = args.duration
+    if args.namespace is not None:
+        exp.namespace = args.namespace
+    kwargs = dict(composed=args.composed, progress=not args.quiet, foxglove=args.foxglove)
+    res = run_experiment(exp, Path(args.bag), **kwargs) if args.bag else \
+        run_to_new_bag(exp, _bags_root(args), **kwargs)
+    print(res.message)
+    print(f'bag: {res.bag}' + ('' if res.ok else f'  (logs: {res.logs})'))
+    if not res.ok:
+        print(f'failed: {res.culprit}', file=sys.stderr)
+    return 0 if res.ok else 1
+
+
+def cmd_campaign(args) -> int:
+    from hexapod_studies.campaign import append_result, estimate_seconds, execute, load_campaign
+    from hexapod_studies.campaign import pending, read_results, resolve_campaign
+    from hexapod_studies.campaign import write_campaign_report, write_table
+    from hexapod_bringup.orchestrator import code_revision
+    from hexapod_bringup.pool import run_many
+    camp = load_campaign(resolve_campaign(args.spec))
+    plan = camp.plan(code_revision())
+    root = Path(args.out) if args.out else _bags_root(args) / f'campaign_{camp.name}'
+    todo = pending(plan, read_results(root))
+    estimate = estimate_seconds(todo, args.jobs)
+    print(f'campaign {camp.name}: {len(plan)} runs ({len(camp.families)} terrains x '
+          f'{len(camp.seeds)} seeds x {len(camp.rates)} rates x {len(camp.cases)} cases), '
+          f'{len(plan) - len(todo)} done, {len(todo)} to run: about {estimate / 60:.0f} min '
+          f'{args.jobs} at a time; results in {root}', flush=True)
+    if estimate > 3600 and not args.yes:
+        print('campaign: over an hour; run again with --yes to start it', file=sys.stderr)
+        return 2
+    root.mkdir(parents=True, exist_ok=True)
+    lock = open(root / 'campaign.lock', 'a')     # held while this campaign runs; the kernel
+    try:                                         # drops it when the process dies
+        fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        print(f'campaign: {root} is in use by another campaign (it holds '
+              f'{root / "campaign.lock"}); wait for it or give --out', file=sys.stderr)
+        return 2
+    todo = pending(plan, read_results(root))     # as of now that the directory is ours
+    t0 = time.monotonic()
+    finished: List[str] = []
+    failed: List[str] = []
+
+    def on_done(k: int, row: Optional[Dict[str, Any]]) -> None:
+        if row is None:              # interrupted: no result, a resume runs it again
+            return
+        append_result(root, row)     # at once: a kill after this loses nothing of this run
+        finished.append(row['name'])
+        if not row['ok']:
+            failed.append(row['name'])
+        left = (time.monotonic() - t0) / len(finished) * (len(todo) - len(finished))
+        fell = ' (fell)' if row.get('fell') else ''
+        print(f'[{len(plan) - len(todo) + len(finished)}/{len(plan)}] {row["name"]}: '
+              f'{"ok" if row["ok"] else "FAILED " + row["culprit"]}{fell}; ETA '
+              f'{left / 60:.1f} min, {len(failed)} failed', flush=True)
+    runs = [(r, root / 'runs' / r.name) for r in todo]
+    run_many(runs, args.jobs, composed=not args.processes, progress=False, fn=execute,
+             on_done=on_done)
+    results = read_results(root)
+    table = write_table(root, plan, results)
+    report = write_campaign_report(root, camp, plan, results)
+    print(f'campaign {camp.name}: {len(todo)} runs in {time.monotonic() - t0:.0f} s, '
+          f'{len(failed)} failed; table {table}; report {report}')
+    return 0
+
+
+def cmd_sweep(args) -> int:
+    from hexapod_studies.report import write_report
+    from hexapod_bringup.orchestrator import new_directory
+    from hexapod_bringup.pool import run_many
+    exps = [load_experiment(resolve_experiment(case)) for case in TABLE1]
+    for exp in exps:
+        if args.duration is not None:
+            exp.duration = args.duration
+    root = new_directory(_bags_root(args), f'sweep_{time.strftime("%Y%m%d-%H%M%S")}')
+    runs = [(exp, root / case) for exp, case in zip(exps, TABLE1)]
+    t0 = time.monotonic()
+    results = run_many(runs, args.jobs, composed=not args.processes, progress=not args.quiet)
+    wall = time.monotonic() - t0
+    failed = [(case, r) for case, r in zip(TABLE1, results) if not r.ok]
+    for case, r in failed:
+        print(f'sweep: {case} failed ({r.culprit}); bag kept at {r.bag}', file=sys.stderr)
+    if failed:
+        return 1
+    bags = [r.bag for r in results]
+    out = Path(args.out) if args.out else root / 'report'
+    report = write_report(bags, out)
+    print(f'sweep: {len(bags)} runs in {wall:.1f} s wall ({args.jobs} at a time); '
+          f'bags in {root}')
+    print(f'report: {report}')
+    return 0
+
+
+def cmd_replay(args) -> int:
+    from hexapod_bringup.replay import main_replay
+    check_bag(args.bag)
+    return main_replay(args.bag, args.rate, args.topics, args.loop, args.wait_subscribers,
+                       args.wait_ready)
+
+
+def cmd_view(args) -> int:
+    from hexapod_viewing.foxglove_view import view_bag
+    check_bag(args.bag)
+
+    def ready(view) -> None:
+        print(f'view: serving {args.bag} on ws://{args.host}:{view.port} (Ctrl-C to stop)',
+              flush=True)
+    try:
+        n = view_bag(Path(args.bag), args.host, args.port, args.rate, args.loop, ready)
+    except KeyboardInterrupt:
+        return 0
+    print(f'view: {n} messages sent')
+    return 0
+
+
+def _namespace(text: str) -> str:
+    from hexapod_interface.topics import check_namespace
+    try:
+        return check_namespace(text)
+    except ValueError as e:
+        raise argparse.ArgumentTypeError(str(e)) from None
+
+
+def _port(text: str) -> int:
+    try:
+        port = int(text)
+    except ValueError:
+        port = -1
+    if not 0 <= port <= 65535:
+        raise argparse.ArgumentTypeError(f'a port is 0 to 65535, got {text!r}')
+    return port
+
+
+def cmd_redrive(args) -> int:
+    from hexapod_bringup.replay import redrive
+    check_bag(args.bag)
+    with tempfile.TemporaryDirectory() as logs:
+        res = redrive(Path(args.bag), Path(logs))
+    print(f'redrive: {res.ticks} ticks, {res.compared} recorded commands compared, '
+          f'{res.identical} identical, {res.timeouts} timeouts')
+    for d in res.differences:
+        print(f'  differs at {d}')
+    return 0 if res.ok else 1
+
+
+def cmd_report(args) -> int:
+    from hexapod_studies.report import write_report
+    for bag in args.bags:
+        check_bag(bag)
+    out = Path(args.out) if args.out else Path(args.bags[0]).parent / 'report'
+    existed = out.exists()
+    try:
+        print(f'report: {write_report([Path(b) for b in args.bags], out)}')
+    except BaseException:
+        if not existed:         # what this command created, and only that
+            shutil.rmtree(out, ignore_errors=True)
+        raise
+    return 0
+
+
+def cmd_render(args) -> int:
+    from hexapod_viewing.render import render_in_child, RenderUnavailable
+    for bag in args.bags:
+        check_bag(bag)
+    try:
+        return render_in_child(dict(
+            bags=list(args.bags), out=args.out, width=args.size[0], height=args.size[1],
+            fps=args.fps, speed=args.speed, start=args.start, end=args.end),
+            progress=sys.stderr.isatty() and not args.quiet)
+    except RenderUnavailable as e:
+        print(f'hexapod: error: {e}', file=sys.stderr)
+        return 3
+
+
+def _size(text: str) -> Tuple[int, int]:
+    w, _, h = text.lower().partition('x')
+    try:
+        return int(w), int(h)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f'expected WIDTHxHEIGHT, e.g. 640x480, got {text!r}')
+
+
+def cmd_params(args) -> int:
+    from hexapod_bringup.graph import params_file
+    exp = load_experiment(resolve_experiment(args.config))
+    text = (f'# ROS 2 parameters of every node of {exp.name}\'s graph, from '
+            f'{exp.source} (hexapod params); pass it to each node with --params-file\n'
+            + yaml.safe_dump(params_file(exp), sort_keys=False))
+    if args.out:
+        Path(args.out).write_text(text)
+        print(f'params: {args.out}')
+    else:
+        print(text, end='')
+    return 0
+
+
+def cmd_info(args) -> int:
+    from hexapod_recording.bag import bag_info
+    check_bag(args.bag)
+    info = bag_info(Path(args.bag))
+    print(f'bag:      {info["path"]}')
+    print(f'duration: {info["duration"]:.3f} s (from {info["start"]:.3f} s)')
+    print(f'messages: {info["message_count"]}')
+    width = max(len(t) for t in info['topics']) if info['topics'] else 0
+    for topic, t in sorted(info['topics'].items()):
+        print(f'  {topic:<{width}}  {t["count"]:7d}  {t["type"]}')
+    custom = info['custom_data'] or {}
+    if custom.get('revision'):
+        print(f'code:     {custom["revision"]}')
+    if custom.get('config'):
+        print('config:')
+        for line in custom['config'].splitlines():
+            print(f'  {line}')
+    return 0
+
+
+def cmd_recover(args) -> int:
+    from hexapod_recording.bag import recover
+    bag = Path(args.bag)
+    if not bag.is_dir():
+        raise FileNotFoundError(f'{bag}: not a bag directory')
+    print(recover(bag).summary())
+    return 0
+
+
+def cmd_conformance(args) -> int:
+    from hexapod_conformance.conformance import driver_commands, report, run_suite
+    with tempfile.TemporaryDirectory() as tmp:
+        if args.argv:
+            setup, driver = [], args.argv
+        else:
+            setup, driver = driver_commands(args.driver, tmp, args.scene)
+        checks = run_suite(driver, setup, rate=args.rate, tolerance=args.tolerance,
+                           command_timeout=args.command_timeout, log_dir=f'{tmp}/logs')
+    return report(checks)
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f'{text!r} is not an integer') from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f'must be >= 1, got {value}')
+    return value
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The `hexapod` command line; --bags-dir and -q go before or after the subcommand."""
+    def common(suppress: bool) -> argparse.ArgumentParser:
+        c = argparse.ArgumentParser(add_help=False)
+        default = dict(default=argparse.SUPPRESS) if suppress else {}
+        c.add_argument('--bags-dir', help='where runs are recorded (default: <repo>/bags)',
+                       **default)
+        c.add_argument('-q', '--quiet', action='store_true', help='no progress bar',
+                       **default)
+        return c
+    parser = argparse.ArgumentParser(prog='hexapod', description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter,
+                                     parents=[common(False)])
+    subparsers = parser.add_subparsers(dest='cmd', required=True)
+
+    class Sub:
+        def add_parser(self, name: str, **kw) -> argparse.ArgumentParser:
+            kw.setdefault('description', kw.get('help'))
+            return subparsers.add_parser(name, parents=[common(True)], **kw)
+    sub = Sub()
+    p = sub.add_parser('run', help='run one experiment')
+    p.add_argument('config', help='experiment YAML, or a shipped name (case1..5, flat_demo)')
+    p.add_argument('--bag', help='bag directory to create')
+    p.add_argument('--duration', type=_duration, help='override the sim duration (s)')
+    p.add_argument('--composed', action='store_true', help='all nodes in one process')
+    p.add_argument('--namespace', type=_namespace, metavar='NS',
+                   help='run the graph in this ROS namespace (e.g. robot1): graphs in distinct '
+                   'namespaces share a ROS_DOMAIN_ID; the bag keeps the robot\'s topic names')
+    p.add_argument('--foxglove', type=_port, nargs='?', const=DEFAULT_PORT, metavar='PORT',
+                   help='serve the run live to Foxglove at ws://127.0.0.1:PORT (default port '
+                   f'{DEFAULT_PORT}; a lockstep run goes faster than real time: use a '
+                   "realtime config, or 'hexapod view' on the bag)")
+    p.set_defaults(func=cmd_run)
+    p = sub.add_parser('sweep', help="the paper's five configurations + report")
+    p.add_argument('--duration', type=_duration, help='override the sim duration (s)')
+    p.add_argument('--out', help='report directory')
+    p.add_argument('--processes', action='store_true',
+                   help="one process per node (default: each run's nodes composed in one "
+                   'process; the same nodes, parameters and bags, about 3x faster)')
+    p.add_argument('--jobs', type=_positive_int, default=os.cpu_count() or 1,
+                   help='runs at a time, each on its own ROS domain (default: the cores, '
+                   '%(default)s)')
+    p.set_defaults(func=cmd_sweep)
+    p = sub.add_parser('campaign', help='terrains x seeds x cases x rates, resumable',
+                       description='Run a campaign spec (hexapod_bringup/campaign.py): every '
+                       'run recorded, results keyed by config and code revision so that a '
+                       'killed campaign goes on where it stopped.')
+    from hexapod_studies.campaign import campaigns_dir
+    shipped = shipped_names(campaigns_dir())
+    p.add_argument('spec', help=f'campaign YAML, or a shipped one: {", ".join(shipped)}')
+    p.add_argument('--out', help='campaign directory (default: <bags>/campaign_<name>)')
+    p.add_argument('--jobs', type=_positive_int, default=os.cpu_count() or 1,
+                   help='runs at a time, each on its own ROS domain (default: %(default)s)')
+    p.add_argument('--processes', action='store_true',
+                   help='one process per node (default: composed, the same bags)')
+    p.add_argument('--yes', action='store_true', help='start even if it takes over an hour')
+    p.set_defaults(func=cmd_campaign)
+    p = sub.add_parser('replay', help='publish a bag with its timing')
+    p.add_argument('bag', help='bag directory')
+    p.add_argument('--rate', type=_positive_float, default=1.0,
+                   help='playback speed, 1 = the recorded timing (default: %(default)s)')
+    p.add_argument('--topics', nargs='+', metavar='TOPIC',
+                   help='publish only these topics (default: every recorded topic)')
+    p.add_argument('--loop', action='store_true', help='start again at the end, until Ctrl-C')
+    p.add_argument('--wait-subscribers', type=int, default=0, metavar='N',
+                   help='start once every topic has N subscribers (30 s at most)')
+    p.add_argument('--wait-ready', nargs='+', metavar='NODE',
+                   help='and once these nodes (e.g. /leg_lf) announced on /graph/ready')
+    p.set_defaults(func=cmd_replay)
+    p = sub.add_parser('view', help='serve a bag to Foxglove (WebSocket)',
+                       description='Serves the bag\'s topics with their recorded timing on a '
+                       'Foxglove WebSocket, with the terrain and foot forces as scene entities; '
+                       'connect Foxglove to ws://HOST:PORT and load the shipped layout '
+                       '(hexapod_state_publisher/config/foxglove_layout.json).')
+    p.add_argument('bag', help='bag directory')
+    p.add_argument('--host', default='127.0.0.1', help='address to listen on (default: '
+                   '%(default)s)')
+    p.add_argument('--port', type=_port, default=DEFAULT_PORT,
+                   help='port (default: %(default)s; 0: any free one)')
+    p.add_argument('--rate', type=_positive_float, default=1.0,
+                   help='playback speed, 1 = the recorded timing (default: %(default)s)')
+    p.add_argument('--loop', action='store_true', help='start again at the end, until Ctrl-C')
+    p.set_defaults(func=cmd_view)
+    p = sub.add_parser('redrive', help='recorded sensors into fresh controllers; compare')
+    p.add_argument('bag', help='bag directory recorded by `hexapod run`')
+    p.set_defaults(func=cmd_redrive)
+    p = sub.add_parser('report', help='figures and tables from bags')
+    p.add_argument('bags', nargs='+', metavar='BAG', help='bag directories')
+    p.add_argument('--out', help='report directory (default: report/ beside the first bag)')
+    p.set_defaults(func=cmd_report)
+    p = sub.add_parser('render', help='a video (.mp4, .gif) of bags, side by side',
+                       description='Replays each bag\'s poses and joints on its model and '
+                       'terrain with MuJoCo\'s offscreen renderer (EGL, else OSMesa): a '
+                       'camera tracking the torso, sim time, contact and early-touchdown '
+                       'markers and foot-force arrows.')
+    p.add_argument('bags', nargs='+', metavar='BAG', help='bag directories (several: side by '
+                   'side, e.g. case 1 and case 4)')
+    p.add_argument('-o', '--out', required=True,
+                   help='file to create: .mp4 or .gif, or .png (the frame at --start)')
+    p.add_argument('--size', type=_size, default=(640, 480), metavar='WxH',
+                   help="each bag's panel in pixels (default: 640x480)")
+    p.add_argument('--fps', type=_positive_float, default=20.0,
+                   help='frames per second of video (default: %(default)s)')
+    p.add_argument('--speed', type=_positive_float, default=1.0,
+                   help='sim seconds per second of video (default: %(default)s)')
+    p.add_argument('--start', type=float, default=0.0, help='sim time of the first frame (s)')
+    p.add_argument('--end', type=float, default=None,
+                   help='sim time of the last frame (s; default: the end of the bags)')
+    p.set_defaults(func=cmd_render)
+    p = sub.add_parser('params', help="a --params-file for every node of an experiment's graph")
+    p.add_argument('config', help='experiment YAML, or a shipped name (case1..5, flat_demo)')
+    p.add_argument('-o', '--out', help='file to write (default: standard output)')
+    p.set_defaults(func=cmd_params)
+    p = sub.add_parser('conformance', help='check a driver against the robot interface')
+    p.add_argument('--driver', default='sim', help='sim or dynamixel (on the emulator)')
+    p.add_argument('--scene', default='flat',
+                   help='scene of the simulated driver (default: %(default)s)')
+    p.add_argument('--rate', type=float, default=20.0, help='expected tick rate (Hz)')
+    p.add_argument('--tolerance', type=float, default=0.05, help='rad')
+    p.add_argument('--command-timeout', type=float, default=0.5, help="the driver's (s)")
+    p.add_argument('argv', nargs=argparse.REMAINDER, help='-- then a driver command line')
+    p.set_defaults(func=cmd_conformance)
+    for name, func, text in (
+            ('info', cmd_info, 'topics, types, message counts, duration and config of a bag'),
+            ('recover', cmd_recover, 'rebuild the intact part of a bag whose recorder was '
+             'killed or whose file is damaged; the original is kept')):
+        p = sub.add_parser(name, help=text)
+        p.add_argument('bag', help='bag directory')
+        p.set_defaults(func=func)
+    return parser
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if getattr(args, 'argv', None) and args.argv[0] == '--':
+        args.argv = args.argv[1:]
+    try:
+        return args.func(args)
+    except (ConfigError, FileNotFoundError, FileExistsError, ValueError,
+            yaml.YAMLError, DomainInUse) as e:
+        print(f'hexapod: error: {e}', file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print('hexapod: interrupted', file=sys.stderr)
+        return 130
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,308 @@
+"""Driver conformance suite: checks a driver node against the robot interface contract
+(docs/robot_interface.md), with the driver in real-time mode.
+
+    hexapod conformance --driver sim            # the MuJoCo bridge
+    hexapod conformance --driver dynamixel      # the Dynamixel driver on the emulator
+    hexapod conformance -- <argv of any driver> # yours
+
+Checks, in order: every topic present with its type; frames; /joint_states at the expected
+rate with all 18 joints, finite; commands obeyed within a tolerance; malformed commands
+rejected and counted in /diagnostics; out-of-range commands clamped (counted, never reached);
+the command watchdog trips when commands stop (and the driver holds or disables torque, both
+reported); clean shutdown on SIGINT. Each result says why it failed.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+import math
+import signal
+import subprocess
+import sys
+import time
+from typing import Callable, Dict, List, Optional, Sequence
+
+from hexapod_description.robot import JOINT_NAMES, LEGS, load_robot
+from hexapod_interface import topics
+
+from hexapod_bringup.process_group import ProcessGroup
+from hexapod_bringup.session import DomainLock, RosSession
+
+EXPECTED_TYPES = topics.types('driver')     # what every driver publishes
+
+
+@dataclass
+class Check:
+    name: str
+    ok: bool
+    detail: str = ''
+
+
+class Probe:
+    """What the suite sees of the driver."""
+
+    def __init__(self, session: RosSession) -> None:
+        from diagnostic_msgs.msg import DiagnosticArray
+        from geometry_msgs.msg import PoseStamped, WrenchStamped
+        from hexapod_interface.ros_interface import INTERFACE_QOS
+        from sensor_msgs.msg import Imu, JointState
+        self.s = session
+        node = session.node
+        self.states: List = []
+        self.last: Dict[str, object] = {}
+        self.diag: Dict[str, str] = {}
+        self.changed: Dict[str, float] = {}     # key -> monotonic time its value last changed
+        self.sent_at = 0.0                      # monotonic time of the last command sent
+        node.create_subscription(JointState, '/joint_states', self._on_state, INTERFACE_QOS)
+        for topic, cls in [('/body/pose', PoseStamped), ('/imu', Imu)] + [
+                (f'/feet/{leg}/wrench', WrenchStamped) for leg in LEGS]:
+            node.create_subscription(cls, topic, lambda m, t=topic: self.last.__setitem__(t, m),
+                                     INTERFACE_QOS)
+        node.create_subscription(DiagnosticArray, '/diagnostics', self._on_diag, 10)
+        self.pub = node.create_publisher(JointState, '/joint_commands', INTERFACE_QOS)
+        self.JointState = JointState
+
+    def _on_state(self, msg) -> None:
+        self.states.append((time.monotonic(), msg))
+        del self.states[:-400]
+
+    def _on_diag(self, msg) -> None:
+        now = time.monotonic()
+        for st in msg.status:
+            for kv in st.values:
+                if self.diag.get(kv.key) != kv.value:
+                    self.changed[kv.key] = now
+                self.diag[kv.key] = kv.value
+
+    def counter(self, key: str) -> int:
+        try:
+            return int(float(self.diag.get(key, '0')))
+        except ValueError:
+            return 0
+
+    def spin(self, seconds: float, each: Optional[Callable[[], None]] = None) -> None:
+        end = time.monotonic() + seconds
+        next_cmd = 0.0
+        while time.monotonic() < end:
+            if each is not None and time.monotonic() >= next_cmd:
+                each()
+                next_cmd = time.monotonic() + 0.05
+            self.s.executor.spin_once(timeout_sec=0.02)
+
+    def send(self, names: Sequence[str], positions: Sequence[float], velocity=()) -> None:
+        msg = self.JointState(name=list(names), position=[float(p) for p in positions],
+                              velocity=list(velocity))
+        msg.header.stamp = self.s.node.get_clock().now().to_msg()
+        self.pub.publish(msg)
+        self.sent_at = time.monotonic()
+
+    def positions(self) -> List[float]:
+        return list(self.states[-1][1].position) if self.states else []
+
+
+def run_suite(driver: Sequence[str], setup: Sequence[Sequence[str]] = (), rate: float = 20.0,
+              tolerance: float = 0.05, command_timeout: float = 0.5,
+              log_dir: str = '/tmp/hexapod-conformance', start_timeout: float = 30.0
+              ) -> List[Check]:
+    """Start setup processes (each ready once it printed its first line, as the emulator does
+    once its serial links exist) and the driver on a fresh domain, run the checks, stop them."""
+    lock = DomainLock(use_env=False)
+    group = ProcessGroup(log_dir, lock.env())
+    session = RosSession('conformance', lock.domain)
+    suite = _Suite(group, session, tolerance, command_timeout)
+    try:
+        if suite.start(driver, setup, start_timeout):
+            suite.interface(rate)
+            goal = suite.obeys()
+            suite.malformed(goal)
+            beyond = suite.out_of_range(goal)
+            suite.watchdog(goal, beyond)
+            suite.shutdown()
+    finally:
+        group.stop()
+        session.close()
+        lock.release()
+    return suite.checks
+
+
+class _Suite:
+    """The checks, in order, each recorded as a Check (module docstring)."""
+
+    def __init__(self, group: ProcessGroup, session: RosSession, tolerance: float,
+                 command_timeout: float) -> None:
+        self.group, self.session = group, session
+        self.tolerance, self.command_timeout = tolerance, command_timeout
+        self.checks: List[Check] = []
+        self.probe: Optional[Probe] = None
+        self.drv = None
+
+    def check(self, name: str, ok: bool, detail: str = '') -> bool:
+        self.checks.append(Check(name, bool(ok), detail))
+        return bool(ok)
+
+    def start(self, driver: Sequence[str], setup: Sequence[Sequence[str]],
+              start_timeout: float) -> bool:
+        group = self.group
+        for k, argv in enumerate(setup):
+            group.start(f'setup{k}', argv)
+            # a setup process (e.g. the emulator) is ready once it printed its first line
+            deadline = time.monotonic() + start_timeout
+            while not group.log_text(f'setup{k}').strip() and time.monotonic() < deadline \
+                    and group.procs[f'setup{k}'].poll() is None:
+                time.sleep(0.05)
+        drv = self.drv = group.start('driver', driver)
+        probe = self.probe = Probe(self.session)
+        probe.spin(0.1)
+        deadline = time.monotonic() + start_timeout
+        while time.monotonic() < deadline and len(probe.states) < 5 and drv.poll() is None:
+            probe.spin(0.1)
+        return self.check('driver starts and publishes /joint_states', len(probe.states) >= 5,
+                          f'exit code {drv.poll()}; log: {group.log_text("driver")[-800:]}')
+
+    def interface(self, rate: float) -> None:
+        """Topics and types, the command subscriber, frames, the rate, the joints."""
+        probe, node = self.probe, self.session.node
+        probe.spin(1.5)
+        # published by someone (the probe's own subscriptions make the topics exist anyway)
+        pubs = {t: sorted({i.topic_type for i in node.get_publishers_info_by_topic(t)})
+                for t in EXPECTED_TYPES}
+        missing = [t for t, ty in EXPECTED_TYPES.items() if pubs[t] != [ty]]
+        self.check('every topic present with its type', not missing,
+                   'missing or wrong: ' + ', '.join(
+                       f'{t} (published as {pubs[t] or "nothing"})' for t in missing))
+        self.check('/joint_commands is subscribed', node.count_subscribers(
+            '/joint_commands') >= 1, 'no subscriber on /joint_commands')
+        want = topics.frames('driver')
+        frames = {t: getattr(getattr(probe.last.get(t), 'header', None), 'frame_id', None)
+                  for t in want}
+        bad = [f'{t}: {frames[t]!r} != {w!r}' for t, w in want.items() if frames[t] != w]
+        self.check('frames', not bad, '; '.join(bad))
+        n0, t0 = len(probe.states), time.monotonic()
+        probe.spin(2.0)
+        measured = (len(probe.states) - n0) / (time.monotonic() - t0)
+        self.check(f'/joint_states at {rate:g} Hz (+-15%)', abs(measured - rate) <= 0.15 * rate,
+                   f'measured {measured:.1f} Hz')
+        js = probe.states[-1][1]
+        self.check('all 18 joints, finite', list(js.name) == list(JOINT_NAMES) and
+                   len(js.position) == len(js.velocity) == len(js.effort) == 18 and
+                   all(math.isfinite(x) for x in list(js.position) + list(js.velocity)),
+                   f'names {list(js.name)[:3]}..., lengths {len(js.position)}/'
+                   f'{len(js.velocity)}/{len(js.effort)}')
+
+    def obeys(self) -> List[float]:
+        """Commands obeyed: hold the current posture, lift one joint by 0.2 rad; the goal."""
+        probe = self.probe
+        goal = list(probe.positions())
+        goal[JOINT_NAMES.index('lm_ctr')] += 0.2
+        probe.spin(2.5, lambda: probe.send(JOINT_NAMES, goal))
+        err = max(abs(a - b) for a, b in zip(probe.positions(), goal))
+        self.check(f'commands obeyed within {self.tolerance:g} rad', err <= self.tolerance,
+                   f'max error {err:.3f} rad')
+        return goal
+
+    def malformed(self, goal: List[float]) -> None:
+        """Malformed commands: rejected whole and counted. Each carries a valid entry that
+        would move lf_tc by 0.4 rad and follows a valid command holding it: a driver that
+        applied the valid entries of a malformed message would move it."""
+        probe = self.probe
+        r0 = probe.counter('rejected_commands')
+        jt = JOINT_NAMES.index('lf_tc')
+        lure = goal[jt] + 0.4
+        malformed = [(['lf_tc', 'lf_knee'], [lure, 0.0], ()),
+                     (['lf_tc', 'lf_ctr'], [lure, float('nan')], ()),
+                     (['lf_tc', 'lf_ctr'], [lure], ()),
+                     (['lf_tc'], [lure], [1.0, 2.0]),
+                     (['lf_tc', 'lf_tc'], [lure, lure], ())]
+        moved = [0.0]
+
+        def valid_then_malformed() -> None:
+            probe.send(JOINT_NAMES, goal)
+            for names, pos, vel in malformed:
+                probe.send(names, pos, vel)
+            if probe.states:
+                moved[0] = max(moved[0], abs(probe.positions()[jt] - goal[jt]))
+        probe.spin(2.5, valid_then_malformed)
+        r1 = probe.counter('rejected_commands')
+        finite = all(math.isfinite(x) for x in probe.positions())
+        alive = self.drv.poll() is None
+        self.check('malformed commands rejected whole and counted', r1 - r0 >= len(malformed)
+                   and finite and moved[0] <= self.tolerance and alive,
+                   f'rejected_commands {r0} -> {r1}, lf_tc moved {moved[0]:.3f} rad (a '
+                   f'malformed message asked for +0.4), state finite {finite}, alive {alive}')
+
+    def out_of_range(self, goal: List[float]) -> List[float]:
+        """Out of range: clamped, counted, never reached; the posture asked for."""
+        probe = self.probe
+        limit = load_robot().limits['tc'].upper
+        c0 = probe.counter('clamped_joints')
+        beyond = list(goal)
+        k = JOINT_NAMES.index('rr_tc')
+        beyond[k] = limit + 1.0
+        probe.spin(2.5, lambda: probe.send(JOINT_NAMES, beyond))
+        c1 = probe.counter('clamped_joints')
+        pos = probe.positions()[k]
+        self.check('out-of-range commands clamped and counted', c1 > c0 and
+                   pos <= limit + self.tolerance, f'clamped_joints {c0} -> {c1}, rr_tc at '
+                   f'{pos:.3f} rad (limit {limit:.3f})')
+        return beyond
+
+    def watchdog(self, goal: List[float], beyond: List[float]) -> None:
+        """Commands stop: the watchdog trips after command_timeout (reported on /diagnostics
+        at once), the driver holds or disables torque; it re-arms when commands resume."""
+        probe, timeout = self.probe, self.command_timeout
+        w0 = probe.counter('watchdog_trips')
+        stopped = probe.sent_at
+        probe.spin(timeout * 1.5 + 1.5)
+        w1 = probe.counter('watchdog_trips')
+        latency = probe.changed.get('watchdog_trips', 0.0) - stopped
+        torque = probe.diag.get('torque_enabled')
+        k = JOINT_NAMES.index('rr_tc')
+        last = list(beyond)
+        last[k] = load_robot().limits['tc'].upper     # the posture last commanded, clamped
+        drift = max(abs(a - b) for a, b in zip(probe.positions(), last))
+        held = torque == 'False' or drift <= 0.1 + self.tolerance
+        self.check('watchdog trips when commands stop, and the driver holds or disables '
+                   'torque', w1 > w0 and held, f'watchdog_trips {w0} -> {w1}, torque_enabled '
+                   f'{torque}, drift from the last posture {drift:.3f} rad')
+        slow = timeout * 1.5 + 0.15
+        self.check('watchdog trips on time: command_timeout after the last command',
+                   w1 > w0 and timeout * 0.8 <= latency <= slow,
+                   f'tripped {latency:.3f} s after the last command (command_timeout '
+                   f'{timeout:g} s: {timeout * 0.8:.2f}-{slow:.2f} s expected)'
+                   if w1 > w0 else 'no trip')
+        probe.spin(2.5, lambda: probe.send(JOINT_NAMES, goal))
+        err = max(abs(a - b) for a, b in zip(probe.positions(), goal))
+        self.check('watchdog re-arms: commands obeyed again once they resume',
+                   err <= self.tolerance and probe.counter('watchdog_trips') == w1,
+                   f'max error {err:.3f} rad, watchdog_trips {w1} -> '
+                   f'{probe.counter("watchdog_trips")}')
+
+    def shutdown(self) -> None:
+        self.drv.send_signal(signal.SIGINT)
+        try:
+            code = self.drv.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            code = None
+        self.check('clean shutdown on SIGINT', code == 0, f'exit code {code}')
+
+
+def driver_commands(kind: str, links_dir: str, scene: str = 'flat') -> tuple:
+    """(setup argv list, driver argv) for the shipped drivers in real-time mode."""
+    py = sys.executable
+    if kind == 'sim':
+        return [], [py, '-m', 'hexapod_sim_bridge.bridge_node', '--ros-args',
+                    '-p', 'mode:=realtime', '-p', f'scene:={scene}']
+    if kind == 'dynamixel':
+        servo, board = f'{links_dir}/dxl', f'{links_dir}/board'
+        return ([[py, '-m', 'hexapod_dynamixel.emulator', '--servo-link', servo,
+                  '--sensor-link', board, '--scene', scene]],
+                [py, '-m', 'hexapod_dynamixel.driver_node', '--ros-args', '-p',
+                 f'port:={servo}', '-p', f'sensor_port:={board}'])
+    raise ValueError(f'unknown driver {kind!r}; use sim, dynamixel or -- <argv>')
+
+
+def report(checks: List[Check]) -> int:
+    for c in checks:
+        print(f'{"PASS" if c.ok else "FAIL"}  {c.name}' + (f': {c.detail}' if c.detail else ''))
+    passed = sum(c.ok for c in checks)
+    print(f'{passed} passed, {len(checks) - passed} failed')
+    return 0 if checks and passed == len(checks) else 1

@@ -1,0 +1,279 @@
+"""Experiment configuration (one YAML per experiment), validated with errors that name the bad
+key; no ROS.
+
+    name: case4_blocks
+    scene: paper_blocks          # scene spec of hexapod_description.scenes, or an .xml path
+    duration: 30.0               # sim seconds
+    seed: 0                      # for random scenes (rough, blocks) unless the scene spec sets it
+    driver: sim                  # sim (the MuJoCo bridge) | dynamixel (real robot driver)
+    mode: lockstep               # lockstep | realtime
+    control_rate: 20.0           # Hz
+    physics_dt: 0.001            # s
+    gait: {gait: tripod, swing_period: 1.0, stance_period: 1.0, step_height: 0.06,
+           stroke: 0.015, start_time: 0.5}
+    legs: {adaptive: true, omega_n: 300.0, zeta: 0.7, force_threshold: 1.0}
+    bridge: {lockstep_timeout: 1.0}            # extra sim_bridge parameters
+    dynamixel: {port: /dev/ttyUSB0, sensor_port: /dev/ttyACM0}   # or {emulate: true}
+    record: {topics: all}                      # or a list of topic names
+    namespace: /robot1           # the graph's ROS namespace (default: the root); bags keep
+                                 # the robot's names (/joint_states), custom_data the namespace
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+import math
+from pathlib import Path
+from typing import Any, Callable, Dict, List, Mapping, Optional, Tuple, TypeVar, Union
+
+from hexapod_description.parameters import check_values, CONTROL_RATE, Param
+from hexapod_description.robot import physics_substeps
+from hexapod_description.scenes import parse_scene_spec
+from hexapod_gait_planner.parameters import GAIT_PARAMETERS, gait_params
+from hexapod_interface.topics import check_namespace
+from hexapod_leg_controller.parameters import LEG_PARAMETERS, leg_params
+from hexapod_sim_bridge.parameters import BRIDGE_PARAMETERS, MODES, PHYSICS_DT
+import yaml
+
+# the node parameters each section sets: the nodes declare exactly these, with these bounds
+SECTIONS: Dict[str, Tuple[Param, ...]] = {'gait': GAIT_PARAMETERS, 'legs': LEG_PARAMETERS,
+                                          'bridge': BRIDGE_PARAMETERS}
+# top-level numbers: the nodes' own bounds, and a run of at most a day
+DURATION = Param('duration', 30.0, 'sim seconds', (1e-3, 86400.0))
+TOP_NUMBERS = (DURATION, CONTROL_RATE, PHYSICS_DT)
+DYNAMIXEL_KEYS = {'port': str, 'sensor_port': str, 'emulate': bool, 'servo_config': str}
+TOP_KEYS = {'name', 'scene', 'duration', 'seed', 'driver', 'mode', 'control_rate',
+            'physics_dt', 'gait', 'legs', 'bridge', 'dynamixel', 'record', 'description',
+            'namespace'}
+DRIVERS = ('sim', 'dynamixel')
+TABLE1 = tuple(f'case{i}' for i in range(1, 6))     # the paper's five configurations
+
+
+class ConfigError(ValueError):
+    """A malformed experiment config; the message names the key."""
+
+
+@dataclass
+class Experiment:
+    name: str
+    scene: str = 'paper_blocks'
+    duration: float = 30.0
+    seed: int = 0
+    driver: str = 'sim'
+    mode: str = 'lockstep'
+    control_rate: float = 20.0
+    physics_dt: float = 0.001
+    gait: Dict[str, Any] = field(default_factory=dict)
+    legs: Dict[str, Any] = field(default_factory=dict)
+    bridge: Dict[str, Any] = field(default_factory=dict)
+    dynamixel: Dict[str, Any] = field(default_factory=dict)
+    record_topics: Optional[List[str]] = None     # None: all
+    description: str = ''
+    namespace: str = ''       # the graph's ROS namespace ('' : the root), e.g. /robot1
+    source: Optional[str] = None
+
+    def scene_spec(self) -> str:
+        """The scene with the experiment's seed applied to random scenes."""
+        from hexapod_description.scenes import SCENES, scene_parameters
+        family = self.scene.partition(':')[0]
+        if family in SCENES and 'seed' in scene_parameters(family) and \
+                'seed=' not in self.scene:
+            sep = ',' if ':' in self.scene else ':'
+            return f'{self.scene}{sep}seed={self.seed}'
+        return self.scene
+
+    def to_dict(self) -> Dict[str, Any]:
+        return dict(name=self.name, scene=self.scene, duration=self.duration, seed=self.seed,
+                    driver=self.driver, mode=self.mode, control_rate=self.control_rate,
+                    physics_dt=self.physics_dt, gait=dict(self.gait), legs=dict(self.legs),
+                    bridge=dict(self.bridge), dynamixel=dict(self.dynamixel),
+                    record=dict(topics=self.record_topics or 'all'),
+                    description=self.description,
+                    **({'namespace': self.namespace} if self.namespace else {}))
+
+
+def _typed(where: str, key: str, value: Any, kind: type) -> Any:
+    if kind is float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or \
+                not math.isfinite(value):
+            raise ConfigError(f'{where}{key}: must be a finite number, got {value!r}')
+        return float(value)
+    if kind is bool:
+        if not isinstance(value, bool):
+            raise ConfigError(f'{where}{key}: must be true or false, got {value!r}')
+        return value
+    if kind is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ConfigError(f'{where}{key}: must be an integer, got {value!r}')
+        return value
+    if not isinstance(value, str) or not value:
+        raise ConfigError(f'{where}{key}: must be a non-empty string, got {value!r}')
+    return value
+
+
+def _section(data: Mapping[str, Any], name: str, keys: Mapping[str, type]) -> Dict[str, Any]:
+    sec = data.get(name) or {}
+    if not isinstance(sec, Mapping):
+        raise ConfigError(f'{name}: must be a mapping, got {type(sec).__name__}')
+    out = {}
+    for k, v in sec.items():
+        if k not in keys:
+            raise ConfigError(f'{name}.{k}: unknown key; known keys: {", ".join(sorted(keys))}')
+        out[k] = _typed(f'{name}.', k, v, keys[k])
+    return out
+
+
+def _params_section(data: Mapping[str, Any], name: str) -> Dict[str, Any]:
+    sec = data.get(name) or {}
+    if not isinstance(sec, Mapping):
+        raise ConfigError(f'{name}: must be a mapping, got {type(sec).__name__}')
+    try:
+        return check_values(SECTIONS[name], sec)
+    except ValueError as e:
+        raise ConfigError(f'{name}.{e}') from None
+
+
+def _check_scene(exp: Experiment) -> None:
+    if exp.scene.endswith('.xml'):
+        if not Path(exp.scene).is_file():
+            raise ConfigError(f'scene: MJCF file not found: {exp.scene}')
+        return
+    try:
+        parse_scene_spec(exp.scene_spec())
+    except ValueError as e:
+        raise ConfigError(f'scene: {e}') from None
+
+
+def parse_experiment(data: Any, source: Optional[str] = None) -> Experiment:
+    if not isinstance(data, Mapping):
+        raise ConfigError('the config must be a YAML mapping')
+    for k in data:
+        if k not in TOP_KEYS:
+            raise ConfigError(f'{k}: unknown key; known keys: {", ".join(sorted(TOP_KEYS))}')
+    if 'name' not in data:
+        raise ConfigError('name: missing')
+    exp = Experiment(name=_typed('', 'name', data['name'], str), source=source)
+    for key in ('scene', 'driver', 'mode'):
+        if key in data:
+            setattr(exp, key, _typed('', key, data[key], str))
+    if data.get('description'):
+        exp.description = _typed('', 'description', data['description'], str)
+    if 'namespace' in data:
+        try:
+            exp.namespace = check_namespace(_typed('', 'namespace', data['namespace'], str))
+        except ValueError as e:
+            raise ConfigError(f'namespace: {e}') from None
+    for param in TOP_NUMBERS:
+        if param.name in data:
+            try:
+                setattr(exp, param.name, param.check(data[param.name]))
+            except ValueError as e:
+                raise ConfigError(str(e)) from None
+    try:
+        physics_substeps(1.0 / exp.control_rate, exp.physics_dt)
+    except ValueError as e:
+        raise ConfigError(f'control_rate: {e}') from None
+    if 'seed' in data:
+        exp.seed = _typed('', 'seed', data['seed'], int)
+    if exp.driver not in DRIVERS:
+        raise ConfigError(f'driver: must be one of {", ".join(DRIVERS)}, got {exp.driver!r}')
+    if exp.mode not in MODES:
+        raise ConfigError(f'mode: must be one of {", ".join(MODES)}, got {exp.mode!r}')
+    exp.gait = _params_section(data, 'gait')
+    exp.legs = _params_section(data, 'legs')
+    exp.bridge = _params_section(data, 'bridge')
+    for name, check in (('gait', lambda: gait_params(exp.gait)),
+                        ('legs', lambda: leg_params(exp.legs, 1.0 / exp.control_rate))):
+        try:               # the constraints between parameters, as the node checks them
+            check()
+        except ValueError as e:
+            raise ConfigError(f'{name}: {e}') from None
+    _check_scene(exp)
+    exp.dynamixel = _section(data, 'dynamixel', DYNAMIXEL_KEYS)
+    if exp.driver == 'dynamixel':
+        if exp.mode != 'realtime':
+            raise ConfigError('mode: the dynamixel driver runs in real time; set mode: realtime')
+        if not exp.dynamixel.get('emulate') and not exp.dynamixel.get('port'):
+            raise ConfigError('dynamixel.port: required unless dynamixel.emulate is true')
+    record = data.get('record') or {}
+    if not isinstance(record, Mapping) or set(record) - {'topics'}:
+        raise ConfigError('record: must be a mapping with the key topics')
+    topics = record.get('topics', 'all')
+    if topics != 'all':
+        if not isinstance(topics, list) or not all(
+                isinstance(t, str) and t.startswith('/') for t in topics):
+            raise ConfigError('record.topics: must be "all" or a list of topic names '
+                              '(starting with /)')
+        exp.record_topics = list(topics)
+    return exp
+
+
+T = TypeVar('T')
+
+
+def load_config(path: Union[str, Path], parse: Callable[[Any], T],
+                what: str = 'config file') -> T:
+    """Read a YAML file and parse it; every ConfigError names the file."""
+    p = Path(path)
+    if not p.is_file():
+        raise ConfigError(f'{what} not found: {p}')
+    try:
+        data = yaml.safe_load(p.read_text())
+    except yaml.YAMLError as e:
+        raise ConfigError(f'{p}: not valid YAML: {e}') from None
+    try:
+        return parse(data)
+    except ConfigError as e:
+        raise ConfigError(f'{p}: {e}') from None
+
+
+def load_experiment(path: Union[str, Path]) -> Experiment:
+    return load_config(path, lambda data: parse_experiment(data, str(path)))
+
+
+def recorded_experiment(info: Mapping[str, Any], bag: Any, required: bool = True
+                        ) -> Optional[Experiment]:
+    """The experiment a bag recorded: its config in the bag's custom_data (`info` from
+    bag.bag_info). Without one: ValueError, or None when not `required`."""
+    config = (info.get('custom_data') or {}).get('config')
+    if not config:
+        if required:
+            raise ValueError(f'{bag}: no experiment config stored in the bag')
+        return None
+    return parse_experiment(yaml.safe_load(config))
+
+
+def share_directory(package: str, relative: str, source_file: str) -> Path:
+    """`relative` in an installed package's share directory, or beside the package's source
+    (`source_file`, a module of it) when it is run from the source tree."""
+    try:
+        from ament_index_python.packages import get_package_share_directory
+        return Path(get_package_share_directory(package)) / relative
+    except (ImportError, LookupError, ValueError):
+        return Path(source_file).resolve().parents[1] / relative
+
+
+def experiments_dir() -> Path:
+    """Where the shipped experiments are (config/experiments of this package)."""
+    return share_directory('hexapod_experiment', 'config/experiments', __file__)
+
+
+def shipped_file(name: Union[str, Path], directory: Path) -> Path:
+    """A YAML file, or the name of a shipped one (<directory>/<name>.yaml); ConfigError
+    naming both when neither exists."""
+    p = Path(name)
+    if p.is_file():
+        return p
+    shipped = Path(directory) / f'{name}.yaml'
+    if shipped.is_file():
+        return shipped
+    raise ConfigError(f'config file not found: {name} (nor {shipped})')
+
+
+def shipped_names(directory: Path) -> List[str]:
+    """The names of the shipped configs in `directory`."""
+    return sorted(f.stem for f in Path(directory).glob('*.yaml'))
+
+
+def resolve_experiment(name: Union[str, Path]) -> Path:
+    """An experiment YAML, or a shipped experiment's name (case1..case5, ...)."""
+    return shipped_file(name, experiments_dir())

@@ -1,0 +1,516 @@
+"""A campaign: terrain families x seeds x controller cases x control rates, run and recorded,
+resumable; no ROS in the planning and bookkeeping (the runs go through the orchestrator).
+
+    name: beyond_paper
+    duration: 20.0                 # sim s per run
+    seeds: 10                      # 0..9, or a list [0, 3, 7]
+    families:                      # scene specs (a block list: a spec has commas)
+      - rough:difficulty=0.5
+      - stairs:direction=0,difficulty=0.5
+    cases: [case1, case2, case3, case4, case5]   # shipped experiment names or YAML files
+    rates: [20.0]                  # control rates (Hz)
+
+Each run is the case's experiment with the family's scene, the seed, the rate and the
+duration. Its key is a hash of that experiment and of the code revision: results.jsonl in the
+campaign directory holds one line per finished run (ok or failed: a node that died, a robot
+that fell are outcomes, not errors of the campaign), so a campaign killed at any point goes on
+where it stopped, and a code change re-runs what it may change. runs.csv is the table of
+every finished run.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+import csv
+import hashlib
+import json
+import math
+from pathlib import Path
+import re
+from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence
+
+import numpy as np
+
+from hexapod_experiment.experiment import ConfigError, Experiment, load_config, load_experiment
+from hexapod_experiment.experiment import parse_experiment, resolve_experiment, share_directory
+from hexapod_experiment.experiment import shipped_file
+
+SPEC_KEYS = {'name', 'duration', 'seeds', 'families', 'cases', 'rates', 'description'}
+RESULTS = 'results.jsonl'
+TABLE = 'runs.csv'
+
+
+def campaigns_dir() -> Path:
+    """Where the shipped campaign specs are (config/campaigns of this package)."""
+    return share_directory('hexapod_studies', 'config/campaigns', __file__)
+
+
+def resolve_campaign(name: str) -> Path:
+    """A campaign YAML, or a shipped campaign's name (beyond_paper, difficulty, table1)."""
+    return shipped_file(name, campaigns_dir())
+
+
+@dataclass(frozen=True)
+class PlannedRun:
+    key: str
+    name: str
+    family: str
+    seed: int
+    case: str
+    rate: float
+    experiment: Experiment = field(compare=False, hash=False)
+
+
+@dataclass
+class Campaign:
+    name: str
+    duration: float
+    seeds: List[int]
+    families: List[str]
+    cases: List[str]
+    rates: List[float]
+    description: str = ''
+    case_experiments: Dict[str, Experiment] = field(default_factory=dict)
+
+    def plan(self, revision: str) -> List[PlannedRun]:
+        """Every run of the campaign, in a stable order: rate, seed, family, case (the cases
+        of one terrain and seed next to each other; a campaign stopped early has whole
+        seeds of every terrain, the first rate first)."""
+        runs = []
+        for rate in self.rates:
+            for seed in self.seeds:
+                for family in self.families:
+                    for case in self.cases:
+                        exp = self._experiment(case, family, seed, rate)
+                        key = run_key(exp, revision, case)
+                        runs.append(PlannedRun(key, exp.name, family, seed, case, rate, exp))
+        return runs
+
+    def _experiment(self, case: str, family: str, seed: int, rate: float) -> Experiment:
+        base = self.case_experiments[case]
+        d = base.to_dict()
+        d.update(name=f'{_slug(family)}_s{seed}_{rate:g}hz_{case}', scene=family, seed=seed,
+                 control_rate=rate, duration=self.duration)
+        return parse_experiment(d, base.source)
+
+
+def _slug(text: str) -> str:
+    return re.sub(r'[^A-Za-z0-9.]+', '-', text).strip('-')
+
+
+def run_key(exp: Experiment, revision: str, case: str = '') -> str:
+    """Hash of everything that defines a run's result: the experiment (its name aside), the
+    code revision, and the case it stands for (two cases with the same experiment are two
+    runs of the campaign)."""
+    d = exp.to_dict()
+    d.pop('name', None)
+    d.pop('description', None)
+    text = json.dumps({'experiment': d, 'revision': revision, 'case': case}, sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def _list(spec: Mapping[str, Any], key: str, kind: type, where: str) -> list:
+    value = spec.get(key)
+    if value is None:
+        raise ConfigError(f'{where}{key}: missing')
+    if not isinstance(value, list) or not value:
+        raise ConfigError(f'{where}{key}: must be a non-empty list')
+    out = []
+    for v in value:
+        if kind is float:
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) \
+                    or v <= 0:
+                raise ConfigError(f'{where}{key}: {v!r} is not a finite number > 0')
+            out.append(float(v))
+        elif not isinstance(v, str) or not v:
+            raise ConfigError(f'{where}{key}: {v!r} is not a non-empty string')
+        else:
+            out.append(v)
+    if len(set(out)) != len(out):
+        raise ConfigError(f'{where}{key}: repeated entries')
+    return out
+
+
+def parse_campaign(spec: Any, resolve_case: Callable[[str], Path]) -> Campaign:
+    """A campaign spec, validated before anything runs: unknown keys, families, family
+    parameters and cases are refused by name (ConfigError). `resolve_case` finds a case's
+    experiment file."""
+    from hexapod_description.scenes import parse_scene_spec
+    if not isinstance(spec, Mapping):
+        raise ConfigError('the campaign spec must be a YAML mapping')
+    for k in spec:
+        if k not in SPEC_KEYS:
+            raise ConfigError(f'{k}: unknown key; known keys: {", ".join(sorted(SPEC_KEYS))}')
+    name = spec.get('name')
+    if not isinstance(name, str) or not name:
+        raise ConfigError('name: must be a non-empty string')
+    duration = spec.get('duration', 30.0)
+    if isinstance(duration, bool) or not isinstance(duration, (int, float)) or \
+            not math.isfinite(duration) or duration <= 0:
+        raise ConfigError(f'duration: must be a finite number > 0, got {duration!r}')
+    seeds = spec.get('seeds', 1)
+    if isinstance(seeds, int) and not isinstance(seeds, bool):
+        if seeds < 1:
+            raise ConfigError(f'seeds: must be >= 1, got {seeds}')
+        seeds = list(range(seeds))
+    elif not (isinstance(seeds, list) and seeds and all(
+            isinstance(s, int) and not isinstance(s, bool) and s >= 0 for s in seeds)):
+        raise ConfigError('seeds: must be a count >= 1 or a list of integers >= 0')
+    families = _list(spec, 'families', str, '')
+    for f in families:
+        try:
+            parse_scene_spec(f)
+        except ValueError as e:
+            raise ConfigError(f'families: {e}') from None
+    cases = _list(spec, 'cases', str, '')
+    rates = _list(spec, 'rates', float, '') if 'rates' in spec else [20.0]
+    experiments = {}
+    for case in cases:
+        try:
+            experiments[case] = load_experiment(resolve_case(case))
+        except ConfigError as e:
+            raise ConfigError(f'cases: {case}: {e}') from None
+    camp = Campaign(name, float(duration), list(seeds), families, cases, rates,
+                    str(spec.get('description', '')), experiments)
+    for rate in rates:          # every run's experiment must be valid, e.g. the period
+        camp._experiment(cases[0], families[0], seeds[0], rate)
+    return camp
+
+
+def load_campaign(path: Path, resolve_case: Callable[[str], Path] = resolve_experiment
+                  ) -> Campaign:
+    return load_config(path, lambda data: parse_campaign(data, resolve_case),
+                       'campaign spec')
+
+
+def read_results(directory: Path) -> Dict[str, dict]:
+    """key -> result of every finished run (the last line of a key wins; a line cut short
+    by a kill is ignored)."""
+    out: Dict[str, dict] = {}
+    path = Path(directory) / RESULTS
+    if not path.exists():
+        return out
+    for line in path.read_text().splitlines():
+        try:
+            row = json.loads(line)
+        except json.JSONDecodeError:
+            continue
+        if isinstance(row, dict) and 'key' in row:
+            out[row['key']] = row
+    return out
+
+
+def append_result(directory: Path, row: Mapping[str, Any]) -> None:
+    """One finished run, appended and flushed to disk at once."""
+    import os
+    path = Path(directory) / RESULTS
+    with open(path, 'a') as f:
+        f.write(json.dumps(dict(row), sort_keys=True, default=_json_default) + '\n')
+        f.flush()
+        os.fsync(f.fileno())
+
+
+def _json_default(v: Any) -> Any:
+    if isinstance(v, float) and not math.isfinite(v):
+        return None
+    return str(v)
+
+
+def result_row(run: PlannedRun, ok: bool, message: str, culprit: str, bag: str,
+               metrics: Optional[Mapping[str, Any]]) -> Dict[str, Any]:
+    row: Dict[str, Any] = dict(key=run.key, name=run.name, family=run.family, seed=run.seed,
+                               case=run.case, rate=run.rate, ok=ok, message=message,
+                               culprit=culprit, bag=bag)
+    for k, v in (metrics or {}).items():
+        row[k] = None if isinstance(v, float) and not math.isfinite(v) else v
+    return row
+
+
+def write_table(directory: Path, plan: Sequence[PlannedRun],
+                results: Mapping[str, dict]) -> Path:
+    """runs.csv: one row per finished run of the plan, in plan order."""
+    rows = [results[r.key] for r in plan if r.key in results]
+    columns: List[str] = []
+    for row in rows:
+        columns += [c for c in row if c not in columns]
+    path = Path(directory) / TABLE
+    with open(path, 'w', newline='') as f:
+        w = csv.DictWriter(f, fieldnames=columns)
+        w.writeheader()
+        for row in rows:
+            w.writerow({c: ('' if row.get(c) is None else row.get(c)) for c in columns})
+    return path
+
+
+def pending(plan: Iterable[PlannedRun], results: Mapping[str, dict]) -> List[PlannedRun]:
+    return [r for r in plan if r.key not in results]
+
+
+def estimate_seconds(runs: Sequence[PlannedRun], jobs: int, tick: float = 0.0045,
+                     physics: float = 0.03, startup: float = 1.5) -> float:
+    """Wall seconds the runs should take, `jobs` at a time, from benchmarks/bench_profile.py
+    (composed graph, 2 cores): about `tick` s of messaging per control tick whatever the
+    rate, `physics` s of MuJoCo per sim second, `startup` s per run."""
+    total = sum(r.experiment.duration * (r.rate * tick + physics) + startup for r in runs)
+    return total / max(jobs, 1)
+
+
+def execute(run: PlannedRun, bag: Path, composed: bool = True,
+            progress: bool = False) -> Optional[Dict[str, Any]]:
+    """Run one planned run into `bag` and measure it: its result row. A failed run (a node
+    died or hung) is measured too when its bag holds data: how far it got is a result. An
+    interrupted run (Ctrl-C, the campaign killed) has no result (None): a resume runs it."""
+    from hexapod_bringup.orchestrator import run_experiment
+    from .report import load_run
+    bag = Path(bag)
+    logs = bag.with_name(f'{bag.name}.logs')
+    if bag.exists() or logs.exists():   # left by a killed campaign: kept, renamed, never
+        k = 1                           # overwritten (the bag and its logs alike)
+        while any(p.with_name(f'{bag.name}.interrupted-{k}{x}').exists()
+                  for p, x in ((bag, ''), (logs, '.logs'))):
+            k += 1
+        for p, x in ((bag, ''), (logs, '.logs')):
+            if p.exists():
+                p.rename(p.with_name(f'{bag.name}.interrupted-{k}{x}'))
+    res = run_experiment(run.experiment, bag, composed=composed, progress=progress)
+    if res.culprit == 'user':
+        return None
+    metrics = None
+    try:
+        metrics = load_run(bag, settle=0.5).metrics.as_dict()
+    except (ValueError, OSError, KeyError) as e:
+        if res.ok:
+            return result_row(run, False, f'bag unreadable: {e}', 'report', str(bag), None)
+    return result_row(run, res.ok, res.message, res.culprit, str(bag), metrics)
+
+
+# the measures the campaign summarises (RunMetrics fields)
+MEASURES = ('roll_rms_deg', 'pitch_rms_deg', 'height_rms_mm', 'relative_height_rms_mm',
+            'slippage_mm', 'progress',
+            'min_stability_margin_mm', 'early_touchdowns', 'touchdown_force_n',
+            'detection_latency_ms')
+LABELS = {'roll_rms_deg': 'roll RMS (deg)', 'pitch_rms_deg': 'pitch RMS (deg)',
+          'height_rms_mm': 'height RMS (mm)',
+          'relative_height_rms_mm': 'height above feet RMS (mm)', 'slippage_mm': 'slippage (mm)',
+          'progress': 'progress (m)', 'min_stability_margin_mm': 'min margin (mm)',
+          'early_touchdowns': 'early touchdowns',
+          'touchdown_force_n': 'load at detection (N)',
+          'detection_latency_ms': 'crossing to detection (ms)'}
+
+
+def _fmt(v: Any, digits: int = 2) -> str:
+    return '-' if v is None or (isinstance(v, float) and not math.isfinite(v)) else \
+        f'{v:.{digits}f}'
+
+
+def write_campaign_report(directory: Path, camp: Campaign, plan: Sequence[PlannedRun],
+                          results: Mapping[str, dict]) -> Path:
+    """report/: summary.csv (every family x rate x case: runs, failures, falls, each measure's
+    mean and bootstrap 95 % interval), claims.csv and report.md (the paper's claims over all
+    runs and per family and rate), and the plots. Returns report.md."""
+    from .stats import evaluate_claims, summary
+    out = Path(directory) / 'report'
+    out.mkdir(parents=True, exist_ok=True)
+    rows = [results[r.key] for r in plan if r.key in results]
+    summ = summary(rows, MEASURES)
+    _csv(out / 'summary.csv', summ)
+    claims = [('all', None)] + [(g, g) for g in ('rate', 'family')]
+    claim_rows, md = [], []
+    for title, group in claims:
+        for value, claim, verdict, comps in evaluate_claims(rows, group):
+            for c in comps:
+                claim_rows.append(dict(group=title, value='' if value is None else value,
+                                       claim=claim.text, verdict=verdict, worse=c.worse,
+                                       better=c.better, measure=c.measure, pairs=c.pairs,
+                                       mean=c.mean, low=c.low, high=c.high, dz=c.dz,
+                                       comparison=c.verdict))
+            md.append((title, value, claim, verdict, comps))
+    _csv(out / 'claims.csv', claim_rows)
+    plots = _plots(out, camp, rows)
+    done = len(rows)
+    failed = sum(1 for r in rows if not r.get('ok'))
+    fell = sum(1 for r in rows if r.get('ok') and r.get('fell'))
+    lines = [f'# Campaign {camp.name}', '', camp.description, '',
+             f'{done} of {len(plan)} runs finished ({failed} failed, {fell} fell): '
+             f'{len(camp.families)} terrains x {len(camp.seeds)} seeds x '
+             f'{len(camp.rates)} rates x {len(camp.cases)} cases, {camp.duration:g} s each. '
+             'A claim is tested on pairs of runs on the same terrain, seed and rate: it '
+             '*holds* when the bootstrap 95 % interval of the mean paired difference is above '
+             '0 for every comparison it makes, *does not hold* when one is below 0, and is '
+             '*undecided* otherwise. Effect: mean difference [95 % interval], d_z.', '',
+             '| over | claim | verdict | comparisons (worse - better) |',
+             '| --- | --- | --- | --- |']
+    for title, value, claim, verdict, comps in md:
+        over = 'all runs' if value is None else f'{title} {value:g}' if isinstance(
+            value, float) else f'{value}'
+        detail = '; '.join(f'{c.worse[-1]}-{c.better[-1]}: {_fmt(c.mean)} [{_fmt(c.low)}, '
+                           f'{_fmt(c.high)}], d_z {_fmt(c.dz, 1)}' for c in comps)
+        lines.append(f'| {over} | {claim.text} | **{verdict}** | {detail} |')
+    lines += ['', '## Per terrain, rate and case (mean [95 % interval])', '',
+              '| terrain | rate | case | runs | failed | fell | ' +
+              ' | '.join(LABELS[m] for m in MEASURES) + ' |',
+              '| --- | ---: | --- | ---: | ---: | ---: |' + ' ---: |' * len(MEASURES)]
+    for s in summ:
+        cells = [f'{_fmt(s[m])} [{_fmt(s[m + "_low"])}, {_fmt(s[m + "_high"])}]'
+                 for m in MEASURES]
+        lines.append(f'| {s["family"]} | {s["rate"]:g} | {s["case"]} | {s["runs"]} | '
+                     f'{s["failed"]} | {s["fell"]} | ' + ' | '.join(cells) + ' |')
+    lines += _fall_section(out, camp, rows, plots)
+    lines += [''] + [f'![{p.stem}]({p.name})' for p in plots]
+    report = out / 'report.md'
+    report.write_text('\n'.join(lines) + '\n')
+    return report
+
+
+def _fall_section(out: Path, camp: Campaign, rows: Sequence[Mapping[str, Any]],
+                  plots: List[Path]) -> List[str]:
+    """Where a terrain ran at several difficulties: falls / runs per difficulty with the
+    Wilson 95 % interval, the difficulty of the first fall per case (falls.csv, a plot)."""
+    from hexapod_description.scenes import split_difficulty
+    from .stats import fall_curves, fall_onset
+    curves = fall_curves(rows, {f: split_difficulty(f) for f in camp.families})
+    if not curves:
+        return []
+    table = [dict(terrain=t, rate=rate, case=case, difficulty=p.difficulty, runs=p.runs,
+                  falls=p.falls, low=p.low, high=p.high)
+             for (t, rate, case), pts in curves.items() for p in pts]
+    _csv(out / 'falls.csv', table)
+    diffs = sorted({p.difficulty for pts in curves.values() for p in pts})
+    lines = ['', '## Falls against difficulty (falls / runs [Wilson 95 % interval])', '',
+             '| terrain | rate | case | first fall at | ' +
+             ' | '.join(f'difficulty {d:g}' for d in diffs) + ' |',
+             '| --- | ---: | --- | ---: |' + ' ---: |' * len(diffs)]
+    for (t, rate, case), pts in curves.items():
+        at = {p.difficulty: p for p in pts}
+        onset = fall_onset(pts)
+        cells = [f'{at[d].falls}/{at[d].runs} [{at[d].low:.2f}, {at[d].high:.2f}]'
+                 if d in at else '-' for d in diffs]
+        lines.append(f'| {t} | {rate:g} | {case} | '
+                     f'{"none fell" if onset is None else f"{onset:g}"} | ' +
+                     ' | '.join(cells) + ' |')
+    plots.append(_fall_plot(out, curves))
+    return lines
+
+
+def _fall_plot(out: Path, curves: Mapping) -> Path:
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    terrains = sorted({k[0] for k in curves})
+    fig, axes = plt.subplots(1, len(terrains), figsize=(3.4 * len(terrains), 3.2),
+                             squeeze=False)
+    for ax, terrain in zip(axes[0], terrains):
+        for j, ((t, rate, case), pts) in enumerate(
+                (k, v) for k, v in curves.items() if k[0] == terrain):
+            d = np.array([p.difficulty for p in pts])
+            f = np.array([p.falls / p.runs for p in pts])
+            err = np.array([[fi - p.low, p.high - fi] for fi, p in zip(f, pts)]).T
+            ax.errorbar(d + (j - 1) * 0.008, f, yerr=err, fmt='o-', capsize=3,
+                        label=f'{case}, {rate:g} Hz')
+        ax.set_title(terrain, fontsize=8)
+        ax.set_xlabel('difficulty')
+        ax.set_ylim(-0.05, 1.05)
+        ax.grid(True, alpha=0.3)
+    axes[0][0].set_ylabel('fraction of runs that fell')
+    axes[0][-1].legend(fontsize=7)
+    fig.suptitle('Falls against difficulty (Wilson 95 % intervals)', fontsize=9)
+    fig.tight_layout()
+    return _save_png(fig, out / 'falls_vs_difficulty')
+
+
+def _csv(path: Path, rows: Sequence[Mapping[str, Any]]) -> None:
+    columns: List[str] = []
+    for r in rows:
+        columns += [c for c in r if c not in columns]
+    with open(path, 'w', newline='') as f:
+        w = csv.DictWriter(f, fieldnames=columns)
+        w.writeheader()
+        w.writerows(rows)
+
+
+def short_label(family: str) -> str:
+    """A terrain spec as a plot label: 'slope:direction=0,difficulty=0.5' -> 'slope
+    direction 0, d 0.5'."""
+    from hexapod_description.scenes import split_difficulty
+    base, d = split_difficulty(family)
+    name, _, params = base.partition(':')
+    label = name + ''.join(f' {p.replace("=", " ")}' for p in params.split(',') if p)
+    return label + ('' if d is None else f', d {d:g}')
+
+
+def _plots(out: Path, camp: Campaign, rows: Sequence[Mapping[str, Any]]) -> List[Path]:
+    """Per measure: one panel per terrain, the cases' means with 95 % intervals (a series per
+    rate); and the paired differences case 1 - case 4 per terrain (a dot per seed)."""
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    from .stats import bootstrap_ci
+    ok = [r for r in rows if r.get('ok')]
+    paths = []
+    n = len(camp.families)
+    for measure in ('roll_rms_deg', 'height_rms_mm', 'slippage_mm'):
+        cols = min(n, 4)                    # a grid of at most four panels a row
+        nrows = -(-n // cols)
+        fig, grid = plt.subplots(nrows, cols, figsize=(3.2 * cols, 3.0 * nrows + 0.4),
+                                 squeeze=False)
+        axes = grid.ravel()
+        for ax in axes[n:]:
+            ax.set_visible(False)
+        for ax, family in zip(axes, camp.families):
+            for j, rate in enumerate(camp.rates):
+                means, errs = [], []
+                for case in camp.cases:
+                    m, lo, hi = bootstrap_ci([r.get(measure) for r in ok if r['family'] ==
+                                              family and r['rate'] == rate and
+                                              r['case'] == case])
+                    means.append(m)
+                    errs.append([m - lo if math.isfinite(lo) else 0.0,
+                                 hi - m if math.isfinite(hi) else 0.0])
+                x = np.arange(len(camp.cases)) + (j - (len(camp.rates) - 1) / 2) * 0.15
+                ax.errorbar(x, means, yerr=np.array(errs).T, fmt='o', capsize=3,
+                            label=f'{rate:g} Hz')
+            ax.set_xticks(range(len(camp.cases)), camp.cases, rotation=45, fontsize=8)
+            ax.set_title(short_label(family), fontsize=8)
+            ax.grid(True, alpha=0.3)
+        for row in grid:
+            row[0].set_ylabel(LABELS[measure])
+        axes[0].legend(fontsize=7)
+        fig.suptitle(f'{LABELS[measure]}: mean and 95 % interval per terrain and case',
+                     fontsize=9)
+        fig.tight_layout()
+        paths.append(_save_png(fig, out / f'cases_{measure}'))
+    if {'case1', 'case4'} <= set(camp.cases):
+        fig, axes = plt.subplots(1, 3, figsize=(max(11.0, 1.0 * n), 3.4 + 0.12 * n))
+        for ax, measure in zip(axes, ('roll_rms_deg', 'height_rms_mm', 'slippage_mm')):
+            for j, rate in enumerate(camp.rates):
+                for i, family in enumerate(camp.families):
+                    pair: Dict[int, Dict[str, float]] = {}
+                    for r in ok:
+                        if r['family'] == family and r['rate'] == rate and \
+                                r.get(measure) is not None:
+                            pair.setdefault(r['seed'], {})[r['case']] = r[measure]
+                    d = [p['case1'] - p['case4'] for p in pair.values()
+                         if 'case1' in p and 'case4' in p]
+                    x = i + (j - (len(camp.rates) - 1) / 2) * 0.2
+                    ax.plot([x] * len(d), d, '.', alpha=0.5, color=f'C{j}',
+                            label=f'{rate:g} Hz' if i == 0 else None)
+                    m, lo, hi = bootstrap_ci(d)
+                    if math.isfinite(lo):
+                        ax.errorbar([x + 0.07], [m], yerr=[[m - lo], [hi - m]], fmt='s',
+                                    color=f'C{j}', capsize=3)
+            ax.axhline(0, color='k', lw=0.8)
+            ax.set_xticks(range(n), [short_label(f) for f in camp.families], rotation=60,
+                          fontsize=7, ha='right')
+            ax.set_title(f'{LABELS[measure]}: case 1 - case 4', fontsize=9)
+            ax.grid(True, alpha=0.3)
+        axes[0].legend(fontsize=7)
+        fig.tight_layout()
+        paths.append(_save_png(fig, out / 'paired_case1_minus_case4'))
+    return paths
+
+
+def _save_png(fig, stem: Path) -> Path:
+    import matplotlib.pyplot as plt
+    path = stem.with_suffix('.png')
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

@@ -1,0 +1,293 @@
+"""Bags -> the paper's results: Fig. 4 (roll, pitch, torso height over time), Fig. 5 (a middle
+leg's foot trajectory, case 4 vs case 1) and a table per run (Markdown), as PNG + SVG.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+import functools
+import math
+from pathlib import Path
+from typing import Any, Dict, List, Optional, Sequence
+
+from hexapod_description.stamps import stamp_ns
+import numpy as np
+import yaml
+
+from hexapod_recording.bag import bag_info, decode_topics, typestore
+from .metrics import FallCriteria, run_metrics, RunMetrics, unwrapped_rpy
+
+LEGS = ('lf', 'lm', 'lr', 'rf', 'rm', 'rr')
+
+
+@dataclass
+class RunData:
+    name: str
+    bag: Path
+    config: dict
+    t: np.ndarray
+    base_pos: np.ndarray
+    base_quat: np.ndarray
+    feet_t: np.ndarray
+    foot_world: np.ndarray      # (T, 6, 3)
+    foot_contact: np.ndarray    # (T, 6)
+    touchdowns: int
+    metrics: Optional[RunMetrics] = None
+
+
+def load_run(bag: Path, settle: float = 0.5, ts=None) -> RunData:
+    """Arrays of one run from its bag (ground-truth pose and feet, leg states)."""
+    ts = ts or typestore()
+    info = bag_info(bag)
+    config = yaml.safe_load((info['custom_data'] or {}).get('config') or '{}') or {}
+    topics = ['/body/pose', '/sim/feet', '/sim/foot_loads'] + [
+        f'/legs/{leg}/state' for leg in LEGS]
+    data = decode_topics(bag, [t for t in topics if t in info['topics']], ts)
+    poses = data.get('/body/pose', [])
+    if not poses:
+        raise ValueError(f'{bag}: no /body/pose messages')
+    t = np.array([stamp_ns(m.header.stamp) * 1e-9 for _, m in poses])
+    pos = np.array([[m.pose.position.x, m.pose.position.y, m.pose.position.z]
+                    for _, m in poses])
+    quat = np.array([[m.pose.orientation.w, m.pose.orientation.x, m.pose.orientation.y,
+                      m.pose.orientation.z] for _, m in poses])
+    feet = data.get('/sim/feet', [])
+    ft = np.array([stamp_ns(m.header.stamp) * 1e-9 for _, m in feet])
+    fw = np.array([[[p.x, p.y, p.z] for p in m.positions] for _, m in feet]).reshape(-1, 6, 3)
+    fc = np.array([list(m.contact) for _, m in feet], bool).reshape(-1, 6)
+    events = [(stamp_ns(m.header.stamp), k, m.normal_force) for k, leg in enumerate(LEGS)
+              for _, m in data.get(f'/legs/{leg}/state', []) if m.touchdown_event]
+    forces = [f for _, _, f in events]
+    touchdowns = len(forces)
+    # what the physics steps saw of each detected touchdown (sim only)
+    loads = {stamp_ns(m.header.stamp): m for _, m in data.get('/sim/foot_loads', [])}
+    detections = [(ns * 1e-9 - loads[ns].crossing_time[k], loads[ns].peak_load[k])
+                  for ns, k, _ in events
+                  if ns in loads and math.isfinite(loads[ns].crossing_time[k])]
+    run = RunData(config.get('name', bag.name), bag, config, t, pos, quat, ft, fw, fc,
+                  touchdowns)
+    # align the feet with the poses (both published every tick)
+    common = np.intersect1d(np.round(t, 6), np.round(ft, 6)) if len(ft) else np.array([])
+    if len(common):
+        ip = np.isin(np.round(t, 6), common)
+        jf = np.isin(np.round(ft, 6), common)
+        run.metrics = run_metrics(t[ip], pos[ip], quat[ip], fw[jf], fc[jf], touchdowns,
+                                  settle, touchdown_forces=forces, detections=detections)
+    else:
+        run.metrics = run_metrics(t, pos, quat, touchdowns=touchdowns, settle=settle,
+                                  touchdown_forces=forces, detections=detections)
+    return run
+
+
+def _case_label(run: RunData) -> str:
+    legs = run.config.get('legs', {})
+    if legs.get('adaptive') is False:
+        return f'{run.name} (non-adaptive)'
+    if 'omega_n' in legs:
+        return f'{run.name} (wn={legs["omega_n"]:g}, zeta={legs.get("zeta", 0):g})'
+    return run.name
+
+
+STYLES = ('-', '--', ':', '-.')
+
+
+def _style(k: int) -> Dict[str, Any]:
+    """Line k's style: colour and dash cycle apart, so that curves that overlap (cases 2-5
+    differ by hundredths of a degree) stay distinguishable."""
+    return dict(color=f'C{k % 10}', ls=STYLES[k % len(STYLES)], lw=1.6 - 0.25 * (k % 3))
+
+
+def blocks_of(run: RunData) -> List[Any]:
+    """The boxes of the run's scene (its config, as the simulator built it); [] if unknown."""
+    from hexapod_description.robot import load_robot
+    from hexapod_description.scenes import make_scene
+    from hexapod_experiment.experiment import parse_experiment
+    try:
+        spec = parse_experiment(run.config).scene_spec()
+        robot = load_robot()
+        return make_scene(spec, {leg: tuple(robot.standing_foot(leg)[:2])
+                                 for leg in LEGS}).boxes
+    except (ValueError, KeyError, TypeError):
+        return []
+
+
+def on_blocks(run: RunData, boxes: Sequence[Any]) -> np.ndarray:
+    """(T,) bool over run.feet_t: some foot in contact stands within a box's footprint."""
+    if not len(run.foot_world) or not boxes:
+        return np.zeros(len(run.feet_t), bool)
+    fw, fc = run.foot_world, run.foot_contact.astype(bool)
+    on = np.zeros(fw.shape[:2], bool)
+    for b in boxes:
+        (x, y, _), (hx, hy, _) = b.pos, b.half_size
+        on |= (np.abs(fw[:, :, 0] - x) <= hx) & (np.abs(fw[:, :, 1] - y) <= hy)
+    return (on & fc).any(axis=1)
+
+
+def _shade(ax, t: np.ndarray, mask: np.ndarray, label: Optional[str] = None) -> None:
+    """Shade the spans of t where mask holds."""
+    edges = np.flatnonzero(np.diff(np.r_[False, mask, False].astype(int)))
+    for k, (a, b) in enumerate(zip(edges[::2], edges[1::2])):
+        ax.axvspan(t[a], t[min(b, len(t) - 1)], color='0.85', zorder=0,
+                   label=label if k == 0 else None)
+
+
+@functools.lru_cache(maxsize=1)
+def _case4_legs() -> Dict[str, Any]:
+    """The shipped case4 config's legs section (read once)."""
+    from hexapod_experiment.experiment import load_experiment, resolve_experiment
+    return load_experiment(resolve_experiment('case4')).legs
+
+
+def reference_run(runs: Sequence[RunData]) -> RunData:
+    """The run the others are compared with: case 4's impedance (the shipped case4 config,
+    the paper's best), else the first."""
+    case4 = _case4_legs()
+    return next((r for r in runs if r.config.get('legs', {}).get('adaptive', True) and all(
+        r.config.get('legs', {}).get(k) == case4[k] for k in ('omega_n', 'zeta'))), runs[0])
+
+
+def figure_posture(runs: Sequence[RunData], out: Path) -> List[Path]:
+    """Fig. 4: (a) roll, (b) pitch, (c) torso height over time, a line per run, the times a
+    foot stands on a block shaded; with several runs, (d) each run's height minus the
+    reference run's (case 4), where curves that overlap in (c) come apart."""
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    ref = reference_run(runs)
+    n = 4 if len(runs) > 1 else 3
+    fig, axes = plt.subplots(n, 1, figsize=(8, 2.4 * n + 0.8), sharex=True)
+    for k, run in enumerate(runs):
+        rpy = np.degrees(unwrapped_rpy(run.base_quat))
+        style, label = _style(k), _case_label(run)
+        axes[0].plot(run.t, rpy[:, 0], label=label, **style)
+        axes[1].plot(run.t, rpy[:, 1], **style)
+        axes[2].plot(run.t, run.base_pos[:, 2] * 1e3, **style)
+        if n == 4 and run is not ref:
+            axes[3].plot(run.t, (run.base_pos[:, 2] - np.interp(
+                run.t, ref.t, ref.base_pos[:, 2])) * 1e3, **style)
+    mask = on_blocks(ref, blocks_of(ref))
+    for ax in axes:
+        if mask.any():
+            _shade(ax, ref.feet_t, mask, 'a foot on a block' if ax is axes[0] else None)
+        ax.grid(True, alpha=0.3)
+    titles = ['(a) roll (deg)', '(b) pitch (deg)', '(c) torso height (mm)',
+              f'(d) height - {_case_label(ref)} (mm)']
+    for ax, title in zip(axes, titles):
+        ax.set_ylabel(title, fontsize=8)
+    axes[-1].set_xlabel('sim time (s)')
+    axes[0].set_title('Torso posture (cf. the paper\'s Fig. 4)')
+    fig.legend(*axes[0].get_legend_handles_labels(), loc='lower center', fontsize=7,
+               ncol=min(3, len(runs) + 1), frameon=False)
+    fig.tight_layout(rect=(0, 0.06, 1, 1))
+    return _save(fig, out / 'fig4_posture')
+
+
+def figure_foot(runs: Sequence[RunData], out: Path, leg: str = 'lm') -> List[Path]:
+    """Fig. 5: a middle leg's foot trajectory (ground truth): (a) forward position vs height,
+    the blocks on its track shaded, (b) its lateral position over time."""
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    i = LEGS.index(leg)
+    fig, axes = plt.subplots(2, 1, figsize=(8, 6.5))
+    for k, run in enumerate(runs):
+        if not len(run.foot_world):
+            continue
+        style, label = _style(k), _case_label(run)
+        axes[0].plot(run.foot_world[:, i, 0], run.foot_world[:, i, 2] * 1e3, label=label,
+                     **style)
+        axes[1].plot(run.feet_t, run.foot_world[:, i, 1] * 1e3, **style)
+    ref = reference_run(runs)
+    if len(ref.foot_world):
+        y = float(np.median(ref.foot_world[:, i, 1]))
+        shaded = False
+        for b in blocks_of(ref):            # the blocks on this foot's track
+            (bx, by, bz), (hx, hy, hz) = b.pos, b.half_size
+            if abs(y - by) <= hy:
+                axes[0].axvspan(bx - hx, bx + hx, color='0.85', zorder=0,
+                                label=None if shaded else f'a block on {leg}\'s track '
+                                f'({(bz + hz) * 1e3:.0f} mm)')
+                shaded = True
+    axes[0].set_xlabel(f'(a) {leg} foot x, world (m)')
+    axes[0].set_ylabel('foot height (mm)')
+    axes[1].set_xlabel('sim time (s)')
+    axes[1].set_ylabel(f'(b) {leg} foot y, world (mm)')
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+    axes[0].set_title(f'Middle leg ({leg}) foot trajectory (cf. the paper\'s Fig. 5)')
+    fig.legend(*axes[0].get_legend_handles_labels(), loc='lower center', fontsize=7,
+               ncol=min(3, len(runs) + 1), frameon=False)
+    fig.tight_layout(rect=(0, 0.07, 1, 1))
+    return _save(fig, out / f'fig5_foot_{leg}')
+
+
+def _save(fig, stem: Path) -> List[Path]:
+    import matplotlib.pyplot as plt
+    paths = [stem.with_suffix('.png'), stem.with_suffix('.svg')]
+    fig.savefig(paths[0], dpi=110)
+    fig.savefig(paths[1])
+    plt.close(fig)
+    return paths
+
+
+COLUMNS = [('roll_rms_deg', 'roll RMS (deg)', 2), ('roll_p2p_deg', 'roll p-p (deg)', 2),
+           ('pitch_rms_deg', 'pitch RMS (deg)', 2), ('pitch_p2p_deg', 'pitch p-p (deg)', 2),
+           ('height_rms_mm', 'height RMS (mm)', 2), ('height_p2p_mm', 'height p-p (mm)', 2),
+           ('slippage_mm', 'stance slippage (mm)', 1), ('distance', 'distance (m)', 3),
+           ('progress', 'progress (m)', 3), ('early_touchdowns', 'early touchdowns', 0),
+           ('min_stability_margin_mm', 'min stability margin (mm)', 1),
+           ('fell_at', 'fell at (s)', 2)]
+
+
+def table_markdown(runs: Sequence[RunData]) -> str:
+    head = '| run | ' + ' | '.join(c[1] for c in COLUMNS) + ' |'
+    sep = '| --- |' + ' ---: |' * len(COLUMNS)
+    rows = [head, sep]
+    for run in runs:
+        m = run.metrics.as_dict()
+        cells = []
+        for key, _, digits in COLUMNS:
+            v = m[key]
+            cells.append('-' if isinstance(v, float) and math.isnan(v) else
+                         (f'{v:.{digits}f}' if digits else str(int(v))))
+        rows.append(f'| {_case_label(run)} | ' + ' | '.join(cells) + ' |')
+    return '\n'.join(rows)
+
+
+def write_report(bags: Sequence[Path], out: Path, settle: float = 0.5) -> Path:
+    """Figures and report.md for the given bags; returns the report path."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    ts = typestore()
+    runs = [load_run(Path(b), settle, ts) for b in bags]
+    fig4 = figure_posture(runs, out)
+    # Fig. 5 compares the non-adaptive case 1 with case 4 (reference_run): those, or all
+    ref = reference_run(runs)
+    chosen = [r for r in runs if r.config.get('legs', {}).get('adaptive') is False or
+              r is ref] or runs
+    fig5 = figure_foot(chosen, out)
+    lines = ['# Hexapod reactive locomotion: results', '',
+             f'Runs: {len(runs)}. Metrics from t = {settle:g} s (after the stand-up transient); '
+             'RMS about the mean, p-p = peak to peak; slippage = horizontal travel of feet '
+             'while MuJoCo reports them in contact, summed over the six feet; distance = '
+             'net horizontal displacement, progress = displacement along the commanded '
+             'direction (negative: backwards); stability margin = distance of the torso CoM '
+             'projection to the edge of the support polygon of the feet MuJoCo reports in '
+             'contact (ticks with at least three), negative outside; fell at = first tick '
+             f'with the torso tilted beyond {FallCriteria().tilt_deg:g} deg, upside down, or '
+             f'less than {FallCriteria().clearance * 100:g} cm above its feet (- : never). '
+             'Angles are unwrapped.', '',
+             table_markdown(runs), '',
+             '## Torso posture (Fig. 4)', '', f'![posture]({fig4[0].name})', '',
+             '## Middle-leg foot trajectory (Fig. 5)', '', f'![foot]({fig5[0].name})', '',
+             '## Bags', '']
+    for run in runs:
+        info = bag_info(run.bag)
+        rev = (info['custom_data'] or {}).get('revision', '')
+        lines.append(f'- `{run.bag}`: {info["message_count"]} messages, '
+                     f'{info["duration"]:.2f} s, code {rev}')
+    report = out / 'report.md'
+    report.write_text('\n'.join(lines) + '\n')
+    (out / 'metrics.yaml').write_text(yaml.safe_dump(
+        {r.name: {k: (None if isinstance(v, float) and math.isnan(v) else v)
+                  for k, v in r.metrics.as_dict().items()} for r in runs}, sort_keys=False))
+    return report
