@@ -34,7 +34,7 @@ def bridge_stats(mode: str, sim_time: float, log_dir: Path) -> dict:
         group.start('posture_hold', [sys.executable, '-m', 'hexapod_sim_bridge.posture_hold'])
         bridge = group.start('bridge', [sys.executable, '-m', 'hexapod_sim_bridge.bridge_node',
                                         '--ros-args', '-p', f'mode:={mode}',
-                                        '-p', f'max_sim_time:={sim_time}'])
+                                        '-p', f'duration:={sim_time}'])
         bridge.wait(timeout=sim_time * 5 + 60)
         log = group.log_text('bridge')
     lock.release()

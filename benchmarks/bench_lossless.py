@@ -2,7 +2,7 @@
 
 Runs N short lockstep experiments at each control rate beside H CPU hogs (busy Python
 processes) and checks every bag tick by tick: for every tick stamp of /clock, every per-tick
-topic holds its messages (hexapod_recording.ticks.check_bag: the six joint commands, the six
+topic holds its messages (hexapod_recording.ticks.incomplete_ticks: the six joint commands, the six
 targets and states, the sensors).
 
     source scripts/env.sh && python benchmarks/bench_lossless.py [--runs 20] [--hogs 4] \
@@ -18,7 +18,7 @@ from hexapod_recording.bag import message_stamps
 from hexapod_experiment.experiment import parse_experiment
 from hexapod_bringup.graph import tick_topics
 from hexapod_bringup.orchestrator import RECORDED_TYPES, run_experiment
-from hexapod_recording.ticks import check_bag
+from hexapod_recording.ticks import incomplete_ticks
 
 
 def hog(stop) -> None:
@@ -31,7 +31,7 @@ def bag_gaps(bag: Path):
     """(tick stamps, incomplete ticks) of a bag."""
     stamps = list(message_stamps(bag))
     return ([s for t, s in stamps if t == '/clock'],
-            check_bag(stamps, tick_topics(list(RECORDED_TYPES))))
+            incomplete_ticks(stamps, tick_topics(list(RECORDED_TYPES))))
 
 
 def main() -> None:

@@ -3,9 +3,9 @@ import time
 
 from geometry_msgs.msg import PoseStamped, WrenchStamped
 from hexapod_experiment.experiment import parse_experiment
-from hexapod_bringup.graph import expected_endpoints, ready_nodes, resume_bridge, start_graph
+from hexapod_bringup.graph import expected_endpoints, ready_nodes, resume_bridge
 from hexapod_bringup.graph import wait_for_graph
-from hexapod_studies.metrics import quat_to_rpy, tripod_alternation
+from hexapod_studies.metrics import quat_to_rpy
 from hexapod_recording.recorder_node import RECORD_QOS
 from hexapod_description.robot import LEGS, TRIPODS
 from hexapod_msgs.msg import FeetGroundTruth, FootLoads, LegState, LegTarget
@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 from sensor_msgs.msg import Imu, JointState
 from tf2_msgs.msg import TFMessage
+from walk_checks import start_graph, tripod_alternation
 
 pytestmark = pytest.mark.ros
 
@@ -99,19 +100,24 @@ def test_walks_forward_on_flat_ground_with_alternating_tripods(procs, ros_probe)
 def test_early_touchdown_on_the_paper_blocks(procs, ros_probe):
     exp, rec = run_graph(procs, ros_probe, scene='paper_blocks', duration=12.0,
                          legs=dict(adaptive=True, omega_n=300.0, zeta=0.7))
-    events = [(leg, s.header.stamp.sec + s.header.stamp.nanosec * 1e-9)
-              for leg in LEGS for s in rec['state'][leg] if s.touchdown_event]
-    assert events, 'no early touchdown detected'
-    # at least one of them is a foot on a block: ground truth foot height at that tick
-    feet = {f.header.stamp.sec * 10**9 + f.header.stamp.nanosec: f for f in rec['feet']}
-    on_block = 0
-    for leg in LEGS:
-        for s in rec['state'][leg]:
-            if s.touchdown_event:
-                f = feet.get(s.header.stamp.sec * 10**9 + s.header.stamp.nanosec)
-                if f is not None and f.positions[LEGS.index(leg)].z > 0.01 + 0.012:
-                    on_block += 1
-    assert on_block >= 1, events
+    from hexapod_description.robot import load_robot
+    from hexapod_description.scenes import PAPER_BLOCK_SIZE
+    from hexapod_description.stamps import stamp_ns
+    # the paper's reflex: a swing foot that meets a block stops on it. On the flat start
+    # nothing stops a swing early; every early touchdown is a foot on a block's top (its
+    # ground-truth centre a foot radius above the 0.02 m block), in contact, and the front
+    # and middle legs meet their blocks within 12 s (11 touchdowns in the sweep's case 4)
+    on_top = PAPER_BLOCK_SIZE[2] + load_robot().foot_radius
+    feet = {stamp_ns(f.header.stamp): f for f in rec['feet']}
+    events = [(leg, stamp_ns(s.header.stamp)) for leg in LEGS for s in rec['state'][leg]
+              if s.touchdown_event]
+    assert len(events) >= 8, events
+    assert {leg for leg, _ in events} >= {'lf', 'rf', 'lm', 'rm'}, events
+    for leg, ns in events:
+        foot = feet[ns]
+        i = LEGS.index(leg)
+        assert foot.contact[i], (leg, ns)
+        assert abs(foot.positions[i].z - on_top) < 0.002, (leg, ns, foot.positions[i].z)
     z = np.array([p.pose.position.z for p in rec['pose']])
     quat = [[p.pose.orientation.w, p.pose.orientation.x, p.pose.orientation.y,
              p.pose.orientation.z] for p in rec['pose']]

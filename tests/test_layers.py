@@ -76,6 +76,19 @@ def test_every_use_goes_down_a_layer(package):
     assert not wrong, '\n'.join(wrong)
 
 
+@pytest.mark.parametrize('package', [p for p in PACKAGES if (SRC / p / 'test').is_dir()])
+def test_a_packages_tests_use_only_it_and_lower_layers(package):
+    """A package's own tests run with it and what it depends on (the workspace tests in
+    tests/ are where the whole is tested)."""
+    wrong = []
+    for path in sorted((SRC / package / 'test').glob('*.py')):
+        for used in uses(path, f'{package}.test.{path.stem}'):
+            top = used.split('.')[0]
+            if top in LAYER and top != package and LAYER[top] >= LAYER[package]:
+                wrong.append(f'{path.name} uses {used}')
+    assert not wrong, '\n'.join(wrong)
+
+
 @pytest.mark.parametrize('package', [p for p in PACKAGES if (SRC / p / p).is_dir()])
 def test_no_import_cycle_between_the_modules_of_a_package(package):
     modules = dict(_modules(package))

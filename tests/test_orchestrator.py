@@ -10,7 +10,6 @@ import time
 
 from geometry_msgs.msg import PoseStamped
 from hexapod_recording.bag import bag_info, recover, scan_mcap
-from hexapod_bringup.orchestrator import RECORDED_TYPES
 from hexapod_recording.recorder_node import RECORD_QOS
 from hexapod_description.robot import LEGS
 from hexapod_interface.ros_interface import INTERFACE_QOS, ReadinessGate
@@ -21,6 +20,22 @@ from sensor_msgs.msg import JointState
 import yaml
 
 pytestmark = pytest.mark.ros
+
+# what a run records, written out here (ARCHITECTURE.md's robot interface, the simulator's
+# additions, the planner <-> leg topics and the state publisher's), not derived from the code
+RECORDED = {
+    '/joint_states': 'sensor_msgs/msg/JointState',
+    '/joint_commands': 'sensor_msgs/msg/JointState',
+    '/body/pose': 'geometry_msgs/msg/PoseStamped', '/imu': 'sensor_msgs/msg/Imu',
+    '/diagnostics': 'diagnostic_msgs/msg/DiagnosticArray', '/clock': 'rosgraph_msgs/msg/Clock',
+    '/sim/feet': 'hexapod_msgs/msg/FeetGroundTruth',
+    '/sim/foot_loads': 'hexapod_msgs/msg/FootLoads',
+    '/robot_description': 'std_msgs/msg/String', '/tf': 'tf2_msgs/msg/TFMessage',
+    '/tf_static': 'tf2_msgs/msg/TFMessage',
+    **{f'/feet/{leg}/wrench': 'geometry_msgs/msg/WrenchStamped' for leg in LEGS},
+    **{f'/legs/{leg}/target': 'hexapod_msgs/msg/LegTarget' for leg in LEGS},
+    **{f'/legs/{leg}/state': 'hexapod_msgs/msg/LegState' for leg in LEGS},
+}
 
 CLI = [sys.executable, '-m', 'hexapod_cli.cli', '-q']
 
@@ -63,8 +78,7 @@ def test_run_bag_decodes_completely_with_an_independent_reader(short_bag):
         types[m.channel.topic] = m.schema.name
         assert m.ros_msg is not None
     ticks = int(round(3.0 * 20)) + 1
-    assert set(counts) == set(RECORDED_TYPES)
-    assert {t: types[t] for t in RECORDED_TYPES} == RECORDED_TYPES
+    assert types == RECORDED
     for topic in ['/clock', '/joint_states', '/body/pose', '/imu', '/sim/feet'] + [
             f'/feet/{leg}/wrench' for leg in LEGS] + [
             f'/legs/{leg}/{k}' for leg in LEGS for k in ('target', 'state')]:

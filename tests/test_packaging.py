@@ -118,17 +118,6 @@ def test_the_description_package_is_free_of_ros():
     assert not {n for n in names if _is_ros(n) and n != 'hexapod_description'}, names
 
 
-def test_every_topic_table_derives_from_the_interface():
-    from hexapod_conformance.conformance import EXPECTED_TYPES
-    from hexapod_bringup.orchestrator import RECORDED_TYPES
-    from hexapod_bringup.replay import SENSOR_TOPICS
-    from hexapod_interface import topics
-    assert RECORDED_TYPES == topics.types()
-    assert EXPECTED_TYPES == topics.types('driver') and '/clock' not in EXPECTED_TYPES
-    assert set(SENSOR_TOPICS) == {'/clock'} | set(topics.types('driver')) - {'/diagnostics'}
-    assert topics.frames('driver')['/feet/lf/wrench'] == 'lf_foot'
-
-
 def test_the_launch_file_starts_the_nodes_graph_py_starts():
     from hexapod_experiment.experiment import load_experiment
     from hexapod_experiment.experiment import experiments_dir

@@ -66,13 +66,23 @@ def test_side_by_side_gif_of_two_bags(tmp_path, gl):
 
 def test_a_png_is_the_one_frame_at_start(tmp_path, gl):
     from PIL import Image
-    out = tmp_path / 'scene.png'
-    res = subprocess.run([*CLI, 'render', str(_bag(tmp_path / 'b')), '-o', str(out), '--start',
-                          '0.5', '--size', '200x150'], capture_output=True, text=True,
-                         timeout=300)
-    assert res.returncode == 0 and '1 frames' in res.stdout, res.stderr
-    with Image.open(out) as img:
-        assert img.size == (200, 150)
+    bag = _bag(tmp_path / 'b')
+
+    def png(start: str, name: str) -> np.ndarray:
+        out = tmp_path / f'{name}.png'
+        res = subprocess.run([*CLI, 'render', str(bag), '-o', str(out), '--start', start,
+                              '--size', '200x150'], capture_output=True, text=True,
+                             timeout=300)
+        assert res.returncode == 0 and '1 frames' in res.stdout, res.stderr
+        with Image.open(out) as img:
+            assert img.size == (200, 150)
+            return np.asarray(img.convert('RGB')).astype(int)
+    at_half = png('0.5', 'a')
+    # the frame of that instant, drawn the same way twice; not the bag's first frame, nor
+    # the tick before (the robot drifted and the lf foot's contact marker changed)
+    assert (png('0.5', 'again') == at_half).all()
+    for other, name in (('0', 'first'), ('0.45', 'before')):
+        assert np.abs(png(other, name) - at_half).mean() > 0.05, other
 
 
 def test_a_corrupt_bag_gives_one_line_and_the_recover_hint(tmp_path):

@@ -14,7 +14,6 @@
   <exec_depend>hexapod_gait_planner</exec_depend>
   <exec_depend>hexapod_interface</exec_depend>
   <exec_depend>hexapod_leg_controller</exec_depend>
-  <exec_depend>hexapod_msgs</exec_depend>
   <exec_depend>hexapod_recording</exec_depend>
   <exec_depend>hexapod_sim_bridge</exec_depend>
   <exec_depend>hexapod_state_publisher</exec_depend>

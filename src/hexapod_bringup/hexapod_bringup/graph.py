@@ -13,10 +13,10 @@ import sys
 import time
 from typing import Any, Collection, Dict, List, Mapping, Sequence, Tuple
 
-from hexapod_description.parameters import defaults
+from hexapod_description.parameters import defaults, FORCE_THRESHOLD
 from hexapod_description.robot import LEGS
-from hexapod_interface.topics import qualified, relative
-from hexapod_leg_controller.contact import ContactParams
+from hexapod_interface import topics as interface
+from hexapod_interface.topics import qualified, relative, SIM_PAUSE
 from hexapod_sim_bridge.parameters import BRIDGE_PARAMETERS
 
 from hexapod_experiment.experiment import Experiment
@@ -96,8 +96,8 @@ def monitor_topics() -> List[str]:
     leg's state and every leg's target (graph_parameters counts `monitors` such listeners on
     each). A lockstep run with the recorder in its barrier is watched through the recorder's
     acknowledgements alone (one message a tick, hexapod_bringup.monitor)."""
-    return ['/joint_states', *(f'/legs/{leg}/state' for leg in LEGS),
-            *(f'/legs/{leg}/target' for leg in LEGS)]
+    return [interface.JOINT_STATES, *(interface.leg_state_topic(leg) for leg in LEGS),
+            *(interface.leg_target_topic(leg) for leg in LEGS)]
 
 
 def graph_parameters(exp: Experiment, start_paused: bool = True, extra_subscribers: int = 0,
@@ -125,9 +125,9 @@ def graph_parameters(exp: Experiment, start_paused: bool = True, extra_subscribe
         nodes['driver'] = (NODE_MODULES['driver'], dict(
             port=d.get('port', ''), sensor_port=d.get('sensor_port', ''),
             servo_config=d.get('servo_config', ''), control_rate=exp.control_rate,
-            max_time=exp.duration))
+            duration=exp.duration))
     bridge = dict(scene=exp.scene_spec(), mode=exp.mode, control_rate=exp.control_rate,
-                  physics_dt=exp.physics_dt, max_sim_time=exp.duration,
+                  physics_dt=exp.physics_dt, duration=exp.duration,
                   start_paused=start_paused, use_sim_time=False,
                   wait_for_subscribers=len(LEGS) + 2 + extra_subscribers + monitors,
                   wait_for_wrench_subscribers=1 + extra_subscribers,
@@ -135,7 +135,7 @@ def graph_parameters(exp: Experiment, start_paused: bool = True, extra_subscribe
                   wait_for_pose_subscribers=1 + extra_subscribers,
                   wait_for_command_publishers=len(LEGS),
                   wait_for_recorder=recorder_barrier,
-                  load_threshold=exp.legs.get('force_threshold', ContactParams().threshold))
+                  force_threshold=exp.legs.get('force_threshold', FORCE_THRESHOLD.default))
     bridge.update(exp.bridge)
     bridge.setdefault('lockstep_timeout', defaults(BRIDGE_PARAMETERS)['lockstep_timeout'])
     if sim_time:
@@ -243,20 +243,20 @@ def expected_endpoints(extra_subscribers: int = 0, sim: bool = True
     n = len(LEGS)
     e = {
         # the planner, the legs and the state publisher
-        '/joint_states': (1, n + 2 + extra_subscribers),
-        '/joint_commands': (n, 1 + extra_subscribers),
+        interface.JOINT_STATES: (1, n + 2 + extra_subscribers),
+        interface.JOINT_COMMANDS: (n, 1 + extra_subscribers),
     }
     if sim:
-        e['/clock'] = (1, 0)
-        e['/sim/feet'] = (1, extra_subscribers)
-        e['/sim/foot_loads'] = (1, extra_subscribers)
-    e['/imu'] = (1, extra_subscribers)
-    e['/body/pose'] = (1, 1 + extra_subscribers)
-    e['/tf'] = (1, extra_subscribers)
+        e[interface.CLOCK] = (1, 0)
+        e[interface.SIM_FEET] = (1, extra_subscribers)
+        e[interface.SIM_FOOT_LOADS] = (1, extra_subscribers)
+    e[interface.IMU] = (1, extra_subscribers)
+    e[interface.BODY_POSE] = (1, 1 + extra_subscribers)
+    e[interface.TF] = (1, extra_subscribers)
     for leg in LEGS:
-        e[f'/feet/{leg}/wrench'] = (1, 1 + extra_subscribers)
-        e[f'/legs/{leg}/target'] = (1, 1 + extra_subscribers)
-        e[f'/legs/{leg}/state'] = (1, extra_subscribers)
+        e[interface.wrench_topic(leg)] = (1, 1 + extra_subscribers)
+        e[interface.leg_target_topic(leg)] = (1, 1 + extra_subscribers)
+        e[interface.leg_state_topic(leg)] = (1, extra_subscribers)
     return e
 
 
@@ -267,9 +267,9 @@ def expected_publishers(exp: Experiment, recorder_barrier: bool) -> Dict[str, in
     from hexapod_interface.ros_interface import READY_TOPIC, RECORDED_TICK_TOPIC
     sim = exp.driver == 'sim'
     out = {t: pubs for t, (pubs, _) in expected_endpoints(1, sim).items()}
-    out['/cmd_vel'] = 0                       # an experiment walks its configured stroke
-    out['/diagnostics'] = 2                   # the driver and the recorder
-    out['/tf_static'] = out['/robot_description'] = 1     # the state publisher
+    out[interface.CMD_VEL] = 0                       # an experiment walks its configured stroke
+    out[interface.DIAGNOSTICS] = 2                   # the driver and the recorder
+    out[interface.TF_STATIC] = out[interface.ROBOT_DESCRIPTION] = 1     # the state publisher
     out[READY_TOPIC] = len(ready_nodes(exp)) + 1
     out[RECORDED_TICK_TOPIC] = 1 if recorder_barrier else 0
     return out
@@ -351,8 +351,8 @@ def resume_bridge(node: Any, executor: Any, timeout: float = 30.0, retry: float 
     the client's ends yet (on a loaded machine a first request or its answer can be lost), and
     resuming twice is resuming."""
     from std_srvs.srv import SetBool
-    client = node.create_client(SetBool, 'sim/pause')
-    name = qualified(node.get_namespace().rstrip('/'), 'sim/pause')
+    client = node.create_client(SetBool, relative(SIM_PAUSE))
+    name = qualified(node.get_namespace().rstrip('/'), SIM_PAUSE)
     try:
         deadline = time.monotonic() + timeout
         if not client.wait_for_service(timeout_sec=timeout):
@@ -369,16 +369,3 @@ def resume_bridge(node: Any, executor: Any, timeout: float = 30.0, retry: float 
         raise RuntimeError(f'{name} did not answer within {timeout:g} s')
     finally:
         node.destroy_client(client)
-
-
-def start_graph(group: Any, exp: Experiment, names: Sequence[str] = (),
-                extra_subscribers: int = 0) -> List[str]:
-    """Start the graph's processes in a ProcessGroup; returns their names."""
-    cmds = graph_commands(exp, extra_subscribers=extra_subscribers)
-    started = []
-    for name, argv in cmds.items():
-        if names and name not in names:
-            continue
-        group.start(name, argv)
-        started.append(name)
-    return started

@@ -14,12 +14,12 @@ import resource
 import subprocess
 import sys
 import time
-from typing import Callable, Dict, Optional
+from typing import Any, Dict, Optional
 
 from hexapod_description.robot import LEGS
 from hexapod_description.stamps import stamp_s
 from hexapod_interface import topics
-from hexapod_interface.topics import qualified
+from hexapod_interface.topics import DIAGNOSTICS, qualified, relative
 import yaml
 
 from hexapod_experiment.experiment import Experiment
@@ -27,7 +27,7 @@ from .graph import expected_endpoints, graph_commands, monitor_topics, ready_nod
 from .graph import expected_publishers, foreign_publishers, publisher_names
 from .graph import namespace_args, recorder_command, recorder_parameters, resume_bridge
 from .graph import wait_for_graph
-from .monitor import RunMonitor
+from .monitor import RunMonitor, topic_owner
 from .process_group import ProcessGroup
 from .session import DomainLock, RosSession
 
@@ -91,41 +91,6 @@ class RunResult:
     ticks: int = 0
 
 
-def _watch(node, watch: RunMonitor, lockstep: bool) -> list:
-    """The orchestrator's listeners, feeding `watch`; returned so that they are matched
-    before the first tick. Lockstep: one message a tick (the recorder's acknowledgement) and
-    /diagnostics; real time: also every node's output (graph.monitor_topics)."""
-    from diagnostic_msgs.msg import DiagnosticArray
-    from hexapod_interface.ros_interface import INTERFACE_QOS, RECORDED_TICK_TOPIC
-    from hexapod_msgs.msg import LegState, LegTarget
-    from sensor_msgs.msg import JointState
-    from std_msgs.msg import Header
-
-    def on_tick(stamp):
-        watch.tick(stamp_s(stamp), time.monotonic())
-
-    def on_diagnostics(msg):
-        for status in msg.status:
-            watch.diagnostics(status.name, {kv.key: kv.value for kv in status.values},
-                              time.monotonic())
-    node.create_subscription(DiagnosticArray, 'diagnostics', on_diagnostics, 10)
-    if lockstep:
-        return [node.create_subscription(Header, RECORDED_TICK_TOPIC,
-                                         lambda m: on_tick(m.stamp), INTERFACE_QOS)]
-    own = [node.create_subscription(JointState, 'joint_states',
-                                    lambda m: on_tick(m.header.stamp), INTERFACE_QOS)]
-    for leg in LEGS:
-        own.append(node.create_subscription(
-            LegState, f'legs/{leg}/state',
-            lambda m, n=f'leg_{leg}': watch.output(n, time.monotonic()), INTERFACE_QOS))
-        own.append(node.create_subscription(
-            LegTarget, f'legs/{leg}/target',
-            lambda m: watch.output('gait_planner', time.monotonic()), INTERFACE_QOS))
-    ns = node.get_namespace().rstrip('/')
-    assert sorted(s.topic_name for s in own) == sorted(qualified(ns, t) for t in monitor_topics())
-    return own
-
-
 def code_revision() -> str:
     root = Path(__file__).resolve()
     for p in [Path(os.environ.get('HEXAPOD_ROOT', '')), *root.parents]:
@@ -168,191 +133,307 @@ class Progress:
         sys.stderr.flush()
 
 
-def run_experiment(exp: Experiment, bag: Path, composed: bool = False,
-                   hang_timeout: float = 10.0, startup_timeout: float = 90.0,
-                   progress: bool = True, foxglove: Optional[int] = None) -> RunResult:
-    """Run one experiment into the bag directory `bag` (claimed first: claim_bag): start the
-    recorder and the graph, wait until it is connected and alone, supervise it to the end
-    (_supervise), stop it (_teardown). The caller's `exp` is not changed."""
-    exp = copy.deepcopy(exp)        # the emulator's links are filled in below
-    bag = Path(bag)
-    logs = claim_bag(bag)
-    lock = DomainLock(namespace=exp.namespace)
-    env = lock.env()
-    env['ROS_LOG_DIR'] = str(logs / 'ros')
-    sim = exp.driver == 'sim'
-    if not sim and exp.dynamixel.get('emulate'):
-        exp.dynamixel.setdefault('port', str(logs / 'dxl'))
-        exp.dynamixel.setdefault('sensor_port', str(logs / 'board'))
-    # the configs the nodes read live with the run's logs (nothing left in /tmp)
-    cfg = logs / 'experiment.yaml'
-    cfg.write_text(yaml.safe_dump(exp.to_dict(), sort_keys=False))
-    topics = exp.record_topics or list(RECORDED_TYPES)
-    expected = expected_endpoints(1, sim)
-    recorder, barrier = recorder_parameters(
-        exp, bag, {t: RECORDED_TYPES[t] for t in topics if t in RECORDED_TYPES}, str(cfg),
-        code_revision())
-    rec_file = logs / 'recorder.yaml'
-    if composed:     # the recorder is one of the composed process's nodes
-        rec_file.write_text(yaml.safe_dump(recorder))
-    group = ProcessGroup(logs, env)
-    session = RosSession('orchestrator', lock.domain, exp.namespace)
-    node, executor = session.node, session.executor
-    bridge = 'composed' if composed else ('sim_bridge' if sim else 'driver')
-    watch = RunMonitor('sim_bridge' if sim else 'driver',
-                       ['gait_planner'] + [f'leg_{leg}' for leg in LEGS], hang_timeout,
-                       lockstep=barrier)
-    own = _watch(node, watch, barrier)
-    monitors = 0 if barrier else 1
-    t_start = time.monotonic()
-    cpu_start: Dict[str, float] = {}
-    cpu0 = 0.0
-    result = RunResult(bag, False, '', logs=logs)
-    bar = Progress(exp.duration, exp.name) if progress else None
-    try:
-        _start_processes(group, exp, composed, recorder, cfg, rec_file, monitors, barrier)
-        alive = _startup_watch(group, logs)
-        missing = wait_for_graph(node, executor, expected, startup_timeout, alive,
-                                 ready=ready_nodes(exp) + [qualified(exp.namespace, 'recorder')],
-                                 own=[(sub, 1) for sub in own])
-        if missing:
-            raise RunFailed('the graph did not connect within '
-                            f'{startup_timeout:g} s: missing ' + '; '.join(missing[:5]),
-                            'startup')
-        publishers = expected_publishers(exp, barrier)
+class Run:
+    """One experiment run, read top-down as its life:
 
-        def alone() -> None:
-            foreign = foreign_publishers(publisher_names(node, list(publishers)), publishers)
-            if foreign:
-                raise RunFailed(f'not alone on ROS_DOMAIN_ID {lock.domain}: '
-                                + '; '.join(foreign), 'foreign publisher')
-        alone()
-        if foxglove is not None:
-            _start_foxglove(group, exp, foxglove, alive)
-        if sim:
-            resume_bridge(node, executor)
-        result.startup_time = time.monotonic() - t_start
-        cpu_start = group.cpu_seconds()
-        cpu0 = sum(resource.getrusage(resource.RUSAGE_SELF)[:2])
-        t_run = time.monotonic()
-        watch.start(t_run)      # the hang watch counts from the first tick, not the launch
-        if bar:
-            bar.start = t_run   # and so does the bar's real-time factor
-        _supervise(group, executor, watch, bar, result, alone, bridge, composed, logs)
-        result.wall_time = time.monotonic() - t_run
-        result.real_time_factor = exp.duration / result.wall_time if result.wall_time else 0.0
-        if bar:
-            bar.update(watch.sim_time, force=True)
-        result.ok, result.message = True, f'{exp.name}: {exp.duration:g} s sim in ' \
-            f'{result.wall_time:.1f} s wall (real-time factor {result.real_time_factor:.2f})'
-    except RunFailed as e:
-        result.message, result.culprit = str(e), e.culprit
-    except KeyboardInterrupt:
-        result.message, result.culprit = 'interrupted (Ctrl-C)', 'user'
-    finally:
-        if bar and not result.ok:
-            sys.stderr.write('\n')
-        _teardown(group, executor, watch, barrier, result, exp, cpu_start, cpu0, logs)
-        session.close()
-        lock.release()
-    if not (bag / 'metadata.yaml').exists() and bag.exists():
-        from hexapod_recording.bag import recover
-        recover(bag)
-        result.message += ' (bag recovered)'
-    return result
+        claim -> start -> wait_ready -> supervise -> stop -> close
 
+    claim: the bag's name and the ROS domain (+ namespace) are this run's, or it is refused
+    before anything starts; start: the recorder, the emulator (an emulated robot), the graph
+    (in processes of their own or composed in one) and the orchestrator's own listeners;
+    wait_ready: every endpoint matched at both ends, every node announced, the graph alone on
+    its topics, the bridge resumed; supervise: to the configured duration, failing on a
+    node that dies, hangs or a foreign publisher; stop: the graph, then the recorder (after
+    it took the last messages); close: the session, the domain, a bag recovered if the
+    recorder could not close it. `execute()` runs the whole life and returns the RunResult;
+    the caller's Experiment is not changed.
 
-def _start_processes(group: ProcessGroup, exp: Experiment, composed: bool,
-                     recorder: Dict[str, object], cfg: Path, rec_file: Path, monitors: int,
-                     barrier: bool) -> None:
-    """The recorder, the emulator (an emulated robot: once its serial links exist) and the
-    graph, in processes of their own or composed in one."""
-    if not composed:
-        group.start('recorder', recorder_command(recorder, namespace=exp.namespace))
-    if exp.driver != 'sim' and exp.dynamixel.get('emulate'):
-        group.start('emulator', [sys.executable, '-m', 'hexapod_dynamixel.emulator',
-                                 '--servo-link', exp.dynamixel['port'], '--sensor-link',
-                                 exp.dynamixel['sensor_port'], '--scene', exp.scene_spec()])
-        from hexapod_dynamixel.emulator import wait_for_links
-        wait_for_links([exp.dynamixel['port'], exp.dynamixel['sensor_port']],
-                       lambda: group.procs['emulator'].poll() is None)
-    if composed:
-        group.start('composed', [sys.executable, '-m', 'hexapod_bringup.composed', str(cfg),
-                                 '--recorder', str(rec_file)])
-    else:
-        for name, argv in graph_commands(exp, extra_subscribers=1, monitors=monitors,
-                                         recorder_barrier=barrier).items():
-            group.start(name, argv)
+    A failure at any step is a RunFailed naming the culprit; stop and close always run.
+    """
 
+    def __init__(self, exp: Experiment, bag: Path, composed: bool = False,
+                 hang_timeout: float = 10.0, startup_timeout: float = 90.0,
+                 progress: bool = True, foxglove: Optional[int] = None) -> None:
+        self.exp = copy.deepcopy(exp)       # the emulator's links are filled in by claim()
+        self.bag = Path(bag)
+        self.composed = composed
+        self.startup_timeout = startup_timeout
+        self.foxglove = foxglove
+        self.sim = self.exp.driver == 'sim'
+        self.driver = 'sim_bridge' if self.sim else 'driver'
+        self.result = RunResult(self.bag, False, '')
+        self.progress = Progress(self.exp.duration, self.exp.name) if progress else None
+        self.watch: Optional[RunMonitor] = None
+        self.hang_timeout = hang_timeout
+        self.logs: Optional[Path] = None
+        self.lock: Optional[DomainLock] = None
+        self.group: Optional[ProcessGroup] = None
+        self.session: Optional[RosSession] = None
+        self.barrier = False
+        self._own: list = []
+        self._publishers: Dict[str, int] = {}
+        self._cpu_start: Dict[str, float] = {}
+        self._cpu0 = 0.0
 
-def _startup_watch(group: ProcessGroup, logs: Path) -> Callable[[], None]:
-    """A check for the start-up: RunFailed naming the first process that died."""
-    def alive() -> None:
-        dead = group.dead()
+    # -- the whole life ------------------------------------------------------------------
+
+    def execute(self) -> RunResult:
+        self.claim()
+        try:
+            self.start()
+            self.wait_ready()
+            self.supervise()
+        except RunFailed as e:
+            self.result.message, self.result.culprit = str(e), e.culprit
+        except KeyboardInterrupt:
+            self.result.message, self.result.culprit = 'interrupted (Ctrl-C)', 'user'
+        finally:
+            if self.progress and not self.result.ok:
+                sys.stderr.write('\n')
+            self.stop()
+            self.close()
+        return self.result
+
+    # -- claim -------------------------------------------------------------------------
+
+    def claim(self) -> None:
+        """The bag's name (claim_bag: BagTaken if another run has it) and a ROS domain
+        (DomainLock: DomainInUse if the domain set is taken); the configs the nodes read,
+        with the run's logs (nothing left in /tmp)."""
+        self.logs = self.result.logs = claim_bag(self.bag)
+        self.lock = DomainLock(namespace=self.exp.namespace)
+        exp = self.exp
+        if not self.sim and exp.dynamixel.get('emulate'):
+            exp.dynamixel.setdefault('port', str(self.logs / 'dxl'))
+            exp.dynamixel.setdefault('sensor_port', str(self.logs / 'board'))
+        self.config_file = self.logs / 'experiment.yaml'
+        self.config_file.write_text(yaml.safe_dump(exp.to_dict(), sort_keys=False))
+        recorded = exp.record_topics or list(RECORDED_TYPES)
+        self.recorder, self.barrier = recorder_parameters(
+            exp, self.bag, {t: RECORDED_TYPES[t] for t in recorded if t in RECORDED_TYPES},
+            str(self.config_file), code_revision())
+
+    # -- start -------------------------------------------------------------------------
+
+    def start(self) -> None:
+        """The orchestrator's node and listeners, then the processes: the recorder, the
+        emulator (once its serial links exist) and the graph."""
+        env = self.lock.env()
+        env['ROS_LOG_DIR'] = str(self.logs / 'ros')
+        self.group = ProcessGroup(self.logs, env)
+        self.session = RosSession('orchestrator', self.lock.domain, self.exp.namespace)
+        self.watch = RunMonitor(self.driver, ['gait_planner'] + [f'leg_{leg}' for leg in LEGS],
+                                self.hang_timeout, lockstep=self.barrier)
+        self._own = self._listen()
+        self._t_start = time.monotonic()
+        exp, group = self.exp, self.group
+        if not self.composed:
+            group.start('recorder', recorder_command(self.recorder, namespace=exp.namespace))
+        if not self.sim and exp.dynamixel.get('emulate'):
+            group.start('emulator', [sys.executable, '-m', 'hexapod_dynamixel.emulator',
+                                     '--servo-link', exp.dynamixel['port'], '--sensor-link',
+                                     exp.dynamixel['sensor_port'], '--scene', exp.scene_spec()])
+            from hexapod_dynamixel.emulator import wait_for_links
+            if not wait_for_links([exp.dynamixel['port'], exp.dynamixel['sensor_port']],
+                                  lambda: group.procs['emulator'].poll() is None):
+                self._started_alive()
+                raise RunFailed('the emulator made no serial links within its time; see '
+                                f'{self.logs / "emulator.log"}', 'emulator')
+        if self.composed:       # the recorder is one of the composed process's nodes
+            rec_file = self.logs / 'recorder.yaml'
+            rec_file.write_text(yaml.safe_dump(self.recorder))
+            group.start('composed', [sys.executable, '-m', 'hexapod_bringup.composed',
+                                     str(self.config_file), '--recorder', str(rec_file)])
+        else:
+            for name, argv in graph_commands(exp, extra_subscribers=1,
+                                             monitors=0 if self.barrier else 1,
+                                             recorder_barrier=self.barrier).items():
+                group.start(name, argv)
+
+    def _listen(self) -> list:
+        """The orchestrator's listeners, feeding the watch; returned so that they are matched
+        before the first tick. Lockstep: one message a tick (the recorder's acknowledgement)
+        and /diagnostics; real time: also every node's output (graph.monitor_topics)."""
+        from diagnostic_msgs.msg import DiagnosticArray
+        from hexapod_interface.ros_interface import import_message, INTERFACE_QOS
+        from hexapod_interface.ros_interface import RECORDED_TICK_TOPIC
+        from std_msgs.msg import Header
+        node, watch = self.session.node, self.watch
+
+        def on_diagnostics(msg) -> None:
+            for status in msg.status:
+                watch.diagnostics(status.name, {kv.key: kv.value for kv in status.values},
+                                  time.monotonic())
+        node.create_subscription(DiagnosticArray, relative(DIAGNOSTICS), on_diagnostics, 10)
+        if self.barrier:
+            return [node.create_subscription(
+                Header, RECORDED_TICK_TOPIC,
+                lambda m: watch.tick(stamp_s(m.stamp), time.monotonic()), INTERFACE_QOS)]
+        own = []
+        for topic in monitor_topics():
+            owner = topic_owner(topic, self.driver)
+
+            def on_message(m, owner=owner) -> None:
+                if owner == self.driver:
+                    watch.tick(stamp_s(m.header.stamp), time.monotonic())
+                else:
+                    watch.output(owner, time.monotonic())
+            own.append(node.create_subscription(import_message(topics.types()[topic]),
+                                                topics.relative(topic), on_message,
+                                                INTERFACE_QOS))
+        return own
+
+    def _started_alive(self) -> None:
+        """RunFailed naming the first process that died during the start-up."""
+        dead = self.group.dead()
         if dead:
             name = dead[0]
             raise RunFailed(f'node {name} died during start-up (exit code '
-                            f'{group.procs[name].returncode}); see {logs / (name + ".log")}',
-                            name)
-    return alive
+                            f'{self.group.procs[name].returncode}); see '
+                            f'{self.logs / (name + ".log")}', name)
 
+    # -- wait ready ------------------------------------------------------------------------
 
-def _supervise(group: ProcessGroup, executor, watch: RunMonitor, bar, result: RunResult,
-               alone: Callable[[], None], bridge: str, composed: bool, logs: Path) -> None:
-    """Spin until the driver ends on its own (the run is done); RunFailed when a node dies,
-    hangs (RunMonitor's verdict) or a foreign publisher appears (checked every second)."""
-    next_sample = 0.0
-    while True:
-        executor.spin_once(timeout_sec=0.05)
-        if time.monotonic() >= next_sample:
-            next_sample = time.monotonic() + 1.0
-            result.peak_memory.update(group.peak_memory())
-            alone()
-        if bar:
-            bar.update(watch.sim_time)
-        # the dead first, then the driver's code: a driver that ends on its own between the
-        # two calls is then never reported as dead (it was, once in 400 runs)
-        dead = group.dead()
-        rc = group.poll(bridge)
-        dead = [n for n in dead if n != bridge or rc != 0]
-        if dead:
-            name = dead[0]
-            raise RunFailed(f'node {name} died at sim time {watch.sim_time:.2f} s (exit code '
-                            f'{group.procs[name].returncode}); see {logs / (name + ".log")}',
-                            name)
-        if rc == 0:
-            return
-        hung = watch.verdict(time.monotonic())
-        if hung:
-            raise RunFailed(hung[1], bridge if composed else hung[0])
+    def wait_ready(self) -> None:
+        """Every endpoint matched at both ends and every node announced (graph.wait_for_graph),
+        the graph alone on its topics, the live view serving, the bridge resumed: then the
+        clock starts."""
+        exp, node, executor = self.exp, self.session.node, self.session.executor
+        missing = wait_for_graph(node, executor, expected_endpoints(1, self.sim),
+                                 self.startup_timeout, self._started_alive,
+                                 ready=ready_nodes(exp) + [qualified(exp.namespace, 'recorder')],
+                                 own=[(sub, 1) for sub in self._own])
+        if missing:
+            raise RunFailed('the graph did not connect within '
+                            f'{self.startup_timeout:g} s: missing ' + '; '.join(missing[:5]),
+                            'startup')
+        self._publishers = expected_publishers(exp, self.barrier)
+        self._check_alone()
+        if self.foxglove is not None:
+            self._start_foxglove()
+        if self.sim:
+            resume_bridge(node, executor)
+        self.result.startup_time = time.monotonic() - self._t_start
 
+    def _check_alone(self) -> None:
+        """RunFailed if a topic the graph listens to or records has a foreign publisher."""
+        foreign = foreign_publishers(publisher_names(self.session.node, list(self._publishers)),
+                                     self._publishers)
+        if foreign:
+            raise RunFailed(f'not alone on ROS_DOMAIN_ID {self.lock.domain}: '
+                            + '; '.join(foreign), 'foreign publisher')
 
-def _teardown(group: ProcessGroup, executor, watch: RunMonitor, barrier: bool,
-              result: RunResult, exp: Experiment, cpu_start: Dict[str, float], cpu0: float,
-              logs: Path) -> None:
-    """Stop the graph, then the recorder (after it took the last messages), and complete the
-    result: ticks, peak memory, CPU per process; a recorder that failed fails the run."""
-    result.peak_memory.update(group.peak_memory())
-    # a completed run had every tick; else from the stamps the watch saw (its keep-last
-    # reader may skip some under load)
-    result.ticks = int(round((exp.duration if result.ok else watch.sim_time)
-                             * exp.control_rate)) + 1 if watch.ticks else 0
-    others = [n for n in group.procs if n not in ('recorder', 'emulator')]
-    group.stop(others)
-    group.stop(['emulator'])
-    if not barrier:
-        # let the recorder take the last messages (in the tick barrier it has them all)
-        end = time.monotonic() + 0.5
-        while time.monotonic() < end:
+    def _start_foxglove(self, timeout: float = 30.0) -> None:
+        """The live Foxglove view (hexapod_viewing.foxglove_view.live), once it serves: it
+        writes its address to a file of the run's logs when it listens."""
+        exp = self.exp
+        ready = self.logs / 'foxglove.url'
+        argv = [sys.executable, '-m', 'hexapod_viewing.foxglove_view', '--scene',
+                exp.scene_spec(), '--port', str(self.foxglove), '--ready-file', str(ready)]
+        if exp.bridge.get('robot_file'):
+            argv += ['--robot-file', exp.bridge['robot_file']]
+        if exp.namespace:
+            argv += ['--ros-args', *namespace_args(exp.namespace)]
+        self.group.start('foxglove', argv)
+        if not self.session.spin_until(lambda: ready.exists() or self._started_alive(),
+                                       timeout):
+            raise RunFailed(f'the Foxglove server did not start within {timeout:g} s; see '
+                            f'{self.logs / "foxglove.log"}', 'foxglove')
+        print(f'foxglove: serving {ready.read_text().strip()}', file=sys.stderr, flush=True)
+
+    # -- supervise -----------------------------------------------------------------------
+
+    def supervise(self) -> None:
+        """Spin until the driver ends on its own (the run is done); RunFailed when a node
+        dies, hangs (RunMonitor's verdict) or a foreign publisher appears (checked every
+        second)."""
+        group, watch, executor = self.group, self.watch, self.session.executor
+        self._cpu_start = group.cpu_seconds()
+        self._cpu0 = sum(resource.getrusage(resource.RUSAGE_SELF)[:2])
+        t_run = time.monotonic()
+        watch.start(t_run)      # the hang watch counts from the first tick, not the launch
+        if self.progress:
+            self.progress.start = t_run   # and so does the bar's real-time factor
+        bridge = 'composed' if self.composed else self.driver
+        next_sample = 0.0
+        while True:
             executor.spin_once(timeout_sec=0.05)
-    group.stop(['recorder'], timeout=10.0)
-    if 'recorder' in group.procs and group.procs['recorder'].returncode not in (0, None) \
-            and result.ok:
-        result.ok = False
-        result.message = f'recorder failed; see {logs / "recorder.log"}'
-        result.culprit = 'recorder'
-    result.cpu_time = {n: t - cpu_start.get(n, 0.0) for n, t in group.cpu_seconds().items()}
-    result.cpu_time['orchestrator'] = sum(resource.getrusage(resource.RUSAGE_SELF)[:2]) - cpu0
+            if time.monotonic() >= next_sample:
+                next_sample = time.monotonic() + 1.0
+                self.result.peak_memory.update(group.peak_memory())
+                self._check_alone()
+            if self.progress:
+                self.progress.update(watch.sim_time)
+            # the dead first, then the driver's code: a driver that ends on its own between
+            # the two calls is then never reported as dead (it was, once in 400 runs)
+            dead = group.dead()
+            rc = group.poll(bridge)
+            dead = [n for n in dead if n != bridge or rc != 0]
+            if dead:
+                name = dead[0]
+                raise RunFailed(f'node {name} died at sim time {watch.sim_time:.2f} s (exit '
+                                f'code {group.procs[name].returncode}); see '
+                                f'{self.logs / (name + ".log")}', name)
+            if rc == 0:
+                break
+            hung = watch.verdict(time.monotonic())
+            if hung:
+                raise RunFailed(hung[1], bridge if self.composed else hung[0])
+        result, exp = self.result, self.exp
+        result.wall_time = time.monotonic() - t_run
+        result.real_time_factor = exp.duration / result.wall_time if result.wall_time else 0.0
+        if self.progress:
+            self.progress.update(watch.sim_time, force=True)
+        result.ok = True
+        result.message = (f'{exp.name}: {exp.duration:g} s sim in {result.wall_time:.1f} s '
+                          f'wall (real-time factor {result.real_time_factor:.2f})')
+
+    # -- stop --------------------------------------------------------------------------
+
+    def stop(self) -> None:
+        """Stop the graph, then the recorder (it drains what the stopped graph sent before it
+        closes the bag), and complete the result: ticks, peak memory, CPU per process; a
+        recorder that failed fails the run."""
+        group, result, watch, exp = self.group, self.result, self.watch, self.exp
+        if group is None:
+            return
+        result.peak_memory.update(group.peak_memory())
+        # a completed run had every tick; else from the stamps the watch saw (its keep-last
+        # reader may skip some under load)
+        if watch is not None and watch.ticks:
+            result.ticks = int(round((exp.duration if result.ok else watch.sim_time)
+                                     * exp.control_rate)) + 1
+        group.stop([n for n in group.procs if n not in ('recorder', 'emulator')])
+        group.stop(['emulator'])
+        group.stop(['recorder'], timeout=10.0)
+        if 'recorder' in group.procs and group.procs['recorder'].returncode not in (0, None) \
+                and result.ok:
+            result.ok = False
+            result.message = f'recorder failed; see {self.logs / "recorder.log"}'
+            result.culprit = 'recorder'
+        result.cpu_time = {n: t - self._cpu_start.get(n, 0.0)
+                           for n, t in group.cpu_seconds().items()}
+        result.cpu_time['orchestrator'] = \
+            sum(resource.getrusage(resource.RUSAGE_SELF)[:2]) - self._cpu0
+
+    # -- close -------------------------------------------------------------------------
+
+    def close(self) -> None:
+        """The orchestrator's node, the domain, and the bag: one the recorder could not close
+        (it was killed) is recovered from its intact part."""
+        if self.session is not None:
+            self.session.close()
+        if self.lock is not None:
+            self.lock.release()
+        if not (self.bag / 'metadata.yaml').exists() and self.bag.exists():
+            from hexapod_recording.bag import recover
+            recover(self.bag)
+            self.result.message += ' (bag recovered)'
+
+
+def run_experiment(exp: Experiment, bag: Path, **kwargs: Any) -> RunResult:
+    """Run one experiment into the bag directory `bag` (Run(exp, bag, **kwargs).execute())."""
+    return Run(exp, bag, **kwargs).execute()
 
 
 def default_bag_path(root: Path, name: str, attempt: int = 1) -> Path:
@@ -365,27 +446,6 @@ def default_bag_path(root: Path, name: str, attempt: int = 1) -> Path:
         if not p.exists() and not p.with_name(p.name + '.logs').exists():
             return p
         k += 1
-
-
-def _start_foxglove(group: ProcessGroup, exp: Experiment, port: int,
-                    alive: Callable[[], None], timeout: float = 30.0) -> None:
-    """The live Foxglove view (foxglove_view.live), once it serves."""
-    argv = [sys.executable, '-m', 'hexapod_viewing.foxglove_view', '--scene', exp.scene_spec(),
-            '--port', str(port)]
-    if exp.bridge.get('robot_file'):
-        argv += ['--robot-file', exp.bridge['robot_file']]
-    if exp.namespace:
-        argv += ['--ros-args', *namespace_args(exp.namespace)]
-    group.start('foxglove', argv)
-    deadline = time.monotonic() + timeout
-    while 'serving ws://' not in group.log_text('foxglove'):
-        alive()
-        if time.monotonic() > deadline:
-            raise RunFailed(f'the Foxglove server did not start within {timeout:g} s',
-                            'foxglove')
-        time.sleep(0.05)
-    line = next(x for x in group.log_text('foxglove').splitlines() if 'serving ws://' in x)
-    print(line, file=sys.stderr, flush=True)
 
 
 def run_to_new_bag(exp: Experiment, root: Path, **kwargs) -> RunResult:

@@ -24,73 +24,125 @@ from hexapod_interface import topics
 from hexapod_recording.bag import bag_info, read_messages, require_topics, typestore
 from hexapod_experiment.experiment import recorded_experiment
 from hexapod_interface.ros_interface import import_message
+from hexapod_interface.topics import JOINT_COMMANDS, relative
 
 # what redrive feeds fresh controllers: the clock and what a driver publishes but diagnostics
 SENSOR_TOPICS = ('/clock',) + tuple(t for t in topics.types('driver') if t != '/diagnostics')
 
 
-def replay(node, executor, bag: Path, rate: float = 1.0, topics: Optional[Sequence[str]] = None,
-           loop: bool = False, wait_subscribers: int = 0, wait_timeout: float = 30.0,
-           max_loops: int = 0, wait_ready: Sequence[str] = ()) -> Dict[str, int]:
-    """Publish the bag's messages; returns the count published per topic.
+@dataclass
+class ReplayOptions:
+    """How a bag is played. rate: speed (1: as recorded); topics: the ones to publish (None:
+    all); loop: again from the start until interrupted (max_loops > 0: that many times);
+    wait_subscribers: start once every topic has that many matched subscriptions; wait_ready:
+    and once these nodes (fully qualified names) announced on /graph/ready; wait_timeout: s
+    for either."""
 
-    wait_subscribers: start once every topic has that many matched subscriptions. That is this
-    side of the pairs only, so the clock of the replay starts once the first instant's
-    messages are acknowledged by every matched subscription (which a subscription does once
-    its side is matched too). wait_ready: and once these nodes (fully qualified names)
-    announced on /graph/ready, which a node does when its own ends are matched
-    (ros_interface.ReadinessGate): then nothing is lost to discovery.
-    """
-    from hexapod_interface.ros_interface import topic_qos, wait_for_acks
+    rate: float = 1.0
+    topics: Optional[Sequence[str]] = None
+    loop: bool = False
+    wait_subscribers: int = 0
+    wait_ready: Sequence[str] = ()
+    wait_timeout: float = 30.0
+    max_loops: int = 0
 
-    from .graph import wait_for_graph
-    if not rate > 0:
-        raise ValueError('rate must be > 0')
-    info = bag_info(bag)
-    selected = [t for t in info['topics'] if topics is None or t in topics]
-    unknown = set(topics or ()) - set(info['topics'])
-    if unknown:
-        raise ValueError(f'topics not in the bag: {", ".join(sorted(unknown))}')
-    # latched topics (the robot model, the static transforms) latched again: a viewer that
-    # starts later still gets them
-    pubs = {t: node.create_publisher(import_message(info['topics'][t]['type']), t,
-                                     topic_qos(t)) for t in selected}
-    deadline = time.monotonic() + wait_timeout
-    while wait_subscribers and time.monotonic() < deadline and not all(
-            p.get_subscription_count() >= wait_subscribers for p in pubs.values()):
-        executor.spin_once(timeout_sec=0.05)
-    # matched here does not mean matched there yet: the first instant waits for its acks
-    await_acks = bool(wait_subscribers) and not wait_ready
-    if wait_ready:
-        missing = wait_for_graph(node, executor, {}, wait_timeout, ready=wait_ready)
-        if missing:
-            raise ValueError(f'not ready within {wait_timeout:g} s: ' + '; '.join(missing))
-    counts: Dict[str, int] = defaultdict(int)
-    loops = 0
-    while True:
+
+class Replay:
+    """One bag published on `node`, read top-down as its life:
+
+        open -> wait_ready -> play (again while it loops) -> finish
+
+    Readiness: wait_subscribers counts this side of the pairs only, so the replay's clock
+    starts once the first instant's messages are acknowledged by every matched subscription
+    (which a subscription does once its side is matched too); wait_ready waits for nodes that
+    announce when their own ends are matched (ros_interface.ReadinessGate): then nothing is
+    lost to discovery. ValueError for a bad option or a timeout, naming it."""
+
+    def __init__(self, node: Any, executor: Any, bag: Path,
+                 options: ReplayOptions = ReplayOptions()) -> None:
+        self.node, self.executor, self.bag, self.options = node, executor, Path(bag), options
+        self.counts: Dict[str, int] = defaultdict(int)
+        self.pubs: Dict[str, Any] = {}
+        self._await_acks = False
+
+    def run(self) -> Dict[str, int]:
+        """The whole life; returns the count published per topic."""
+        self.open()
+        self.wait_ready()
+        loops = 0
+        while True:
+            self.play()
+            loops += 1
+            o = self.options
+            if not o.loop or (o.max_loops and loops >= o.max_loops):
+                break
+        self.finish()
+        return dict(self.counts)
+
+    def open(self) -> None:
+        """The bag's topics, the selection, a publisher for each (latched ones latched again:
+        a viewer that starts later still gets the robot model and the static transforms)."""
+        from hexapod_interface.ros_interface import topic_qos
+        o = self.options
+        if not o.rate > 0:
+            raise ValueError('rate must be > 0')
+        info = bag_info(self.bag)
+        unknown = set(o.topics or ()) - set(info['topics'])
+        if unknown:
+            raise ValueError(f'topics not in the bag: {", ".join(sorted(unknown))}')
+        self.selected = [t for t in info['topics'] if o.topics is None or t in o.topics]
+        self.pubs = {t: self.node.create_publisher(import_message(info['topics'][t]['type']),
+                                                   t, topic_qos(t)) for t in self.selected}
+
+    def wait_ready(self) -> None:
+        from .graph import wait_for_graph
+        o = self.options
+        deadline = time.monotonic() + o.wait_timeout
+        while o.wait_subscribers and time.monotonic() < deadline and not all(
+                p.get_subscription_count() >= o.wait_subscribers for p in self.pubs.values()):
+            self.executor.spin_once(timeout_sec=0.05)
+        # matched here does not mean matched there yet: the first instant waits for its acks
+        self._await_acks = bool(o.wait_subscribers) and not o.wait_ready
+        if o.wait_ready:
+            missing = wait_for_graph(self.node, self.executor, {}, o.wait_timeout,
+                                     ready=o.wait_ready)
+            if missing:
+                raise ValueError(f'not ready within {o.wait_timeout:g} s: ' + '; '.join(missing))
+
+    def play(self) -> None:
+        """One pass over the bag with its recorded timing scaled by 1/rate; the clock starts
+        with the first message, not the file open."""
+        from hexapod_interface.ros_interface import wait_for_acks
+        o = self.options
         t0_bag = t0_wall = None
-        for m in read_messages(bag, selected):
-            if t0_bag is None:   # the clock starts with the first message, not the file open
+        for m in read_messages(self.bag, self.selected):
+            if t0_bag is None:
                 t0_bag, t0_wall = m.log_time, time.monotonic()
-            elif await_acks and m.log_time > t0_bag:
-                if not wait_for_acks(node, wait_timeout):
+            elif self._await_acks and m.log_time > t0_bag:
+                if not wait_for_acks(self.node, o.wait_timeout):
                     raise ValueError(f'the first messages were not acknowledged within '
-                                     f'{wait_timeout:g} s')
+                                     f'{o.wait_timeout:g} s')
                 # the first instant was delivered now: the timing of the rest counts from here
-                await_acks, t0_wall = False, time.monotonic()
-            due = t0_wall + (m.log_time - t0_bag) * 1e-9 / rate
+                self._await_acks, t0_wall = False, time.monotonic()
+            due = t0_wall + (m.log_time - t0_bag) * 1e-9 / o.rate
             while True:
                 wait = due - time.monotonic()
                 if wait <= 0:
                     break
-                executor.spin_once(timeout_sec=min(wait, 0.05))
-            pubs[m.topic].publish(m.data)
-            counts[m.topic] += 1
-        loops += 1
-        if not loop or (max_loops and loops >= max_loops):
-            break
-    wait_for_acks(node)   # the last messages reach every subscriber before we return
-    return dict(counts)
+                self.executor.spin_once(timeout_sec=min(wait, 0.05))
+            self.pubs[m.topic].publish(m.data)
+            self.counts[m.topic] += 1
+
+    def finish(self) -> None:
+        """The last messages reach every subscriber before the replay returns."""
+        from hexapod_interface.ros_interface import wait_for_acks
+        wait_for_acks(self.node)
+
+
+def replay(node: Any, executor: Any, bag: Path, **options: Any) -> Dict[str, int]:
+    """Publish the bag's messages (Replay(...).run() with ReplayOptions(**options)); returns
+    the count published per topic."""
+    return Replay(node, executor, bag, ReplayOptions(**options)).run()
 
 
 @dataclass
@@ -187,7 +239,8 @@ def redrive(bag: Path, logs: Path, timeout: float = 5.0, legs_config: Optional[d
         for name, pos in zip(msg.name, msg.position):
             got[stamp][name] = float(pos)
 
-    sub_cmd = node.create_subscription(JointState, 'joint_commands', on_cmd, INTERFACE_QOS)
+    sub_cmd = node.create_subscription(JointState, relative(JOINT_COMMANDS), on_cmd,
+                                       INTERFACE_QOS)
     pubs = {t: node.create_publisher(import_message(data.types[t]), topics.relative(t),
                                      INTERFACE_QOS) for t in SENSOR_TOPICS}
     res = RedriveResult()
@@ -234,8 +287,7 @@ def _start_controllers(group, exp, node, executor, pubs, sub_cmd, modules) -> No
                            + '; '.join(missing[:5]))
 
 
-def main_replay(bag: str, rate: float, topics: Optional[List[str]], loop: bool,
-                wait_subscribers: int = 0, wait_ready: Sequence[str] = ()) -> int:
+def main_replay(bag: str, options: ReplayOptions) -> int:
     import rclpy
     from hexapod_interface.ros_interface import make_executor
     rclpy.init()
@@ -243,8 +295,7 @@ def main_replay(bag: str, rate: float, topics: Optional[List[str]], loop: bool,
     executor = make_executor()
     executor.add_node(node)
     try:
-        counts = replay(node, executor, Path(bag), rate, topics, loop, wait_subscribers,
-                        wait_ready=wait_ready or ())
+        counts = Replay(node, executor, Path(bag), options).run()
         print(f'replayed {sum(counts.values())} messages on {len(counts)} topics')
         return 0
     except KeyboardInterrupt:

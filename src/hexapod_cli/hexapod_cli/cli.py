@@ -4,6 +4,8 @@
                                                         one experiment -> one bag
     hexapod sweep [--duration S] [--jobs N] [--processes]
                                                         Table 1's five cases + the report
+    hexapod campaign SPEC [--jobs N] [--out DIR] [--yes]
+                                                        terrains x seeds x cases x rates
     hexapod replay BAG [--rate R] [--topics T ...] [--loop] [--wait-ready NODE ...]
     hexapod redrive BAG                                 recorded sensors -> fresh controllers,
                                                         commands compared with the recorded
@@ -12,11 +14,12 @@
     hexapod view BAG [--port P] [--rate R] [--loop]     serve a bag to Foxglove (WebSocket)
     hexapod info BAG                                    topics, types, counts, duration, config
     hexapod recover BAG                                 complete a bag whose recorder was killed
+    hexapod params CONFIG [-o FILE]                     a --params-file for every node
     hexapod conformance [--driver sim|dynamixel | -- ARGV]  driver vs the robot interface
 
-Experiment configs: see hexapod_bringup/experiment.py; the shipped ones are in
-share/hexapod_bringup/config/experiments (case1..case5, flat_demo). Runs use their own
-ROS_DOMAIN_ID (a free one, or the one you set) and localhost discovery.
+Experiment configs: their keys are in hexapod_experiment/experiment.py; the shipped ones in
+share/hexapod_experiment/config/experiments (case1..case5, flat_demo, dynamixel_emulated).
+Runs use their own ROS_DOMAIN_ID (a free one, or the one you set) and localhost discovery.
 """
 from __future__ import annotations
 
@@ -163,10 +166,11 @@ def cmd_sweep(args) -> int:
 
 
 def cmd_replay(args) -> int:
-    from hexapod_bringup.replay import main_replay
+    from hexapod_bringup.replay import main_replay, ReplayOptions
     check_bag(args.bag)
-    return main_replay(args.bag, args.rate, args.topics, args.loop, args.wait_subscribers,
-                       args.wait_ready)
+    return main_replay(args.bag, ReplayOptions(
+        rate=args.rate, topics=args.topics, loop=args.loop,
+        wait_subscribers=args.wait_subscribers, wait_ready=args.wait_ready or ()))
 
 
 def cmd_view(args) -> int:

@@ -19,7 +19,7 @@ import signal
 import subprocess
 import sys
 import time
-from typing import Callable, Dict, List, Optional, Sequence
+from typing import Callable, Dict, List, Optional, Sequence, Tuple
 
 from hexapod_description.robot import JOINT_NAMES, LEGS, load_robot
 from hexapod_interface import topics
@@ -28,6 +28,15 @@ from hexapod_bringup.process_group import ProcessGroup
 from hexapod_bringup.session import DomainLock, RosSession
 
 EXPECTED_TYPES = topics.types('driver')     # what every driver publishes
+
+
+@dataclass(frozen=True)
+class Setup:
+    """A process the driver needs before it starts (the emulator of a robot), ready once
+    every path of `ready` exists (the emulator's serial links)."""
+
+    argv: Sequence[str]
+    ready: Sequence[str] = ()
 
 
 @dataclass
@@ -99,12 +108,12 @@ class Probe:
         return list(self.states[-1][1].position) if self.states else []
 
 
-def run_suite(driver: Sequence[str], setup: Sequence[Sequence[str]] = (), rate: float = 20.0,
+def run_suite(driver: Sequence[str], setup: Sequence[Setup] = (), rate: float = 20.0,
               tolerance: float = 0.05, command_timeout: float = 0.5,
               log_dir: str = '/tmp/hexapod-conformance', start_timeout: float = 30.0
               ) -> List[Check]:
-    """Start setup processes (each ready once it printed its first line, as the emulator does
-    once its serial links exist) and the driver on a fresh domain, run the checks, stop them."""
+    """Start the setup processes (each once the one before is ready) and the driver on a
+    fresh domain, run the checks, stop them."""
     lock = DomainLock(use_env=False)
     group = ProcessGroup(log_dir, lock.env())
     session = RosSession('conformance', lock.domain)
@@ -139,16 +148,17 @@ class _Suite:
         self.checks.append(Check(name, bool(ok), detail))
         return bool(ok)
 
-    def start(self, driver: Sequence[str], setup: Sequence[Sequence[str]],
+    def start(self, driver: Sequence[str], setup: Sequence[Setup],
               start_timeout: float) -> bool:
+        from hexapod_dynamixel.emulator import wait_for_links
         group = self.group
-        for k, argv in enumerate(setup):
-            group.start(f'setup{k}', argv)
-            # a setup process (e.g. the emulator) is ready once it printed its first line
-            deadline = time.monotonic() + start_timeout
-            while not group.log_text(f'setup{k}').strip() and time.monotonic() < deadline \
-                    and group.procs[f'setup{k}'].poll() is None:
-                time.sleep(0.05)
+        for k, s in enumerate(setup):
+            name = f'setup{k}'
+            proc = group.start(name, s.argv)
+            if not wait_for_links(s.ready, lambda: proc.poll() is None, start_timeout):
+                return self.check(f'setup process {" ".join(s.argv[1:3])} ready', False,
+                                  f'no {", ".join(s.ready)} within {start_timeout:g} s (exit '
+                                  f'code {proc.poll()}); log: {group.log_text(name)[-800:]}')
         drv = self.drv = group.start('driver', driver)
         probe = self.probe = Probe(self.session)
         probe.spin(0.1)
@@ -285,16 +295,17 @@ class _Suite:
         self.check('clean shutdown on SIGINT', code == 0, f'exit code {code}')
 
 
-def driver_commands(kind: str, links_dir: str, scene: str = 'flat') -> tuple:
-    """(setup argv list, driver argv) for the shipped drivers in real-time mode."""
+def driver_commands(kind: str, links_dir: str, scene: str = 'flat'
+                    ) -> Tuple[List[Setup], List[str]]:
+    """(setup processes, driver argv) for the shipped drivers in real-time mode."""
     py = sys.executable
     if kind == 'sim':
         return [], [py, '-m', 'hexapod_sim_bridge.bridge_node', '--ros-args',
                     '-p', 'mode:=realtime', '-p', f'scene:={scene}']
     if kind == 'dynamixel':
         servo, board = f'{links_dir}/dxl', f'{links_dir}/board'
-        return ([[py, '-m', 'hexapod_dynamixel.emulator', '--servo-link', servo,
-                  '--sensor-link', board, '--scene', scene]],
+        return ([Setup([py, '-m', 'hexapod_dynamixel.emulator', '--servo-link', servo,
+                        '--sensor-link', board, '--scene', scene], (servo, board))],
                 [py, '-m', 'hexapod_dynamixel.driver_node', '--ros-args', '-p',
                  f'port:={servo}', '-p', f'sensor_port:={board}'])
     raise ValueError(f'unknown driver {kind!r}; use sim, dynamixel or -- <argv>')

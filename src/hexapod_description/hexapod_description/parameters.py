@@ -66,6 +66,17 @@ def defaults(params: Sequence[Param]) -> Dict[str, Any]:
 # shared by every node that ticks (the bridge, the legs) and by the experiment config
 CONTROL_RATE = Param('control_rate', 20.0, 'control ticks per second (Hz); 1/rate must be a '
                      'multiple of physics_dt', (1.0, 2000.0), read_only=True)
+# the touchdown threshold (Sect. 3: 1.0 N): the legs' contact detection, and the load whose
+# crossings the sim bridge reports on /sim/foot_loads
+FORCE_THRESHOLD = Param('force_threshold', 1.0, 'normal load that ends a swing (N)',
+                        (1e-3, 1000.0))
+# a run's length: the experiment's (sim seconds) and its driver's, at most a day; a driver stops
+# by itself at the end of its run (the bridge in sim time, a robot driver from its first accepted
+# command). Read-only: nothing on the domain may cut a run short
+MAX_DURATION = 86400.0
+RUN_DURATION = Param('duration', 0.0, 'exit cleanly after this many seconds of the run (the '
+                     'bridge: sim time; a robot driver: from its first accepted command); 0 '
+                     'runs until shut down', (0.0, MAX_DURATION), read_only=True)
 # the robot interface's watchdog (docs/robot_interface.md), in the bridge and in a real driver:
 # a safety limit, so read-only (nothing on the domain can disable it) and bounded
 COMMAND_TIMEOUT = Param('command_timeout', 0.5, 'watchdog: wall seconds without a command '

@@ -21,11 +21,12 @@ from typing import Dict, List, Optional
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from hexapod_interface.command_filter import CommandFilter
-from hexapod_description.parameters import COMMAND_TIMEOUT
+from hexapod_description.parameters import COMMAND_TIMEOUT, CONTROL_RATE, RUN_DURATION
 from hexapod_description.robot import JOINT_NAMES, JOINT_SUFFIXES, LEGS, load_robot
 from hexapod_interface.ros_interface import COMMAND_READER_QOS, declare, declare_param
 from hexapod_interface.ros_interface import InterfacePublishers
 from hexapod_interface.ros_interface import run_node, wait_for_acks
+from hexapod_interface.topics import JOINT_COMMANDS, relative
 import numpy as np
 import rclpy
 from rclpy.executors import Executor
@@ -51,14 +52,11 @@ class DynamixelDriver(Node):
         self.sensor_port = declare(self, 'sensor_port', '/dev/ttyACM0', 'sensor board port',
                                    **ro)
         servo_config = declare(self, 'servo_config', '', 'servos.yaml; empty: packaged', **ro)
-        rate = declare(self, 'control_rate', 20.0, 'ticks per second (Hz)', (1.0, 200.0),
-                       **ro)
+        rate = declare_param(self, CONTROL_RATE)
         self.command_timeout = declare_param(self, COMMAND_TIMEOUT)
         self.max_failed_ticks = declare(self, 'max_failed_ticks', 5, 'consecutive failed bus '
                                         'ticks before going safe (torque off)', **ro)
-        self.max_time = declare(self, 'max_time', 0.0, 'exit cleanly this many seconds after '
-                                'the first accepted command (0: run until shut down)',
-                                (0.0, 1e9))
+        self.duration = declare_param(self, RUN_DURATION)
         robot_file = declare(self, 'robot_file', '', 'robot parameter YAML; empty: packaged',
                              **ro)
         self.period = 1.0 / rate
@@ -78,12 +76,12 @@ class DynamixelDriver(Node):
         self.torque_on = False
         self.targets: Optional[List[float]] = None
         self._last_cmd: Optional[float] = None
-        self._first_cmd: Optional[float] = None   # max_time counts from it
+        self._first_cmd: Optional[float] = None   # the run's duration counts from it
         self._failed_in_row = 0
         self._seq = 0
         self._open_ports()
         self.out = InterfacePublishers(self, LEGS, JOINT_NAMES)
-        self.create_subscription(JointState, 'joint_commands', self._on_command,
+        self.create_subscription(JointState, relative(JOINT_COMMANDS), self._on_command,
                                  COMMAND_READER_QOS)
         self._torque(True)
         self.get_logger().info(f'{len(self.ids)} servos on {self.port_name}, sensor board on '
@@ -267,8 +265,8 @@ class DynamixelDriver(Node):
         next_stats = next_tick + 1.0
         while rclpy.ok(context=self.context):
             now = time.monotonic()
-            if self.max_time and self._first_cmd is not None and \
-                    now - self._first_cmd >= self.max_time:
+            if self.duration and self._first_cmd is not None and \
+                    now - self._first_cmd >= self.duration:
                 break
             if now >= next_stats:
                 next_stats = now + 1.0

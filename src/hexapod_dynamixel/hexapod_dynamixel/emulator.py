@@ -252,7 +252,7 @@ def main(argv: List[str] = None) -> int:
         if link.is_symlink() and os.readlink(link) == name:
             link.unlink()       # ours, still: removed (a link made since is someone else's)
     print(f'emulator: stopped at sim time {sim.time:.2f} s (CRC errors seen '
-          f'{bus.parser.crc_errors}, sensor frames dropped {frames.dropped}, lag resets '
+          f'{bus.parser.dropped}, sensor frames dropped {frames.dropped}, lag resets '
           f'{lag_resets})', flush=True)
     return 0
 

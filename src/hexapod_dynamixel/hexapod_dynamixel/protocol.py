@@ -10,6 +10,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import List, Optional, Tuple
 
+from .framing import FramedParser
+
 HEADER = bytes([0xFF, 0xFF, 0xFD, 0x00])
 BROADCAST_ID = 0xFE
 
@@ -77,35 +79,22 @@ class Packet:
     params: bytes
 
 
-class Parser:
-    """Incremental parser: feed() bytes, get whole packets; counts CRC errors (a packet with
-    a bad CRC is dropped, as a servo does)."""
+class Parser(FramedParser[Packet]):
+    """Incremental parser: feed() bytes, get whole packets; `dropped` counts CRC errors (a
+    packet with a bad CRC is dropped, as a servo does)."""
 
-    def __init__(self) -> None:
-        self.buf = bytearray()
-        self.crc_errors = 0
+    sync = HEADER
+    header = 7          # header, id, length
 
-    def feed(self, data: bytes) -> List[Packet]:
-        self.buf += data
-        out = []
-        while True:
-            i = self.buf.find(HEADER)
-            if i < 0:
-                del self.buf[:max(0, len(self.buf) - 3)]
-                return out
-            del self.buf[:i]
-            if len(self.buf) < 7:
-                return out
-            n = self.buf[5] | (self.buf[6] << 8)
-            if len(self.buf) < 7 + n:
-                return out
-            pkt = bytes(self.buf[:7 + n])
-            del self.buf[:7 + n]
-            if crc16(pkt[:-2]) != (pkt[-2] | (pkt[-1] << 8)):
-                self.crc_errors += 1
-                continue
-            body = _unstuff(pkt[7:-2])
-            out.append(Packet(pkt[4], body[0], body[1:]))
+    def length(self, buf: bytearray) -> Optional[int]:
+        return 7 + (buf[5] | (buf[6] << 8))
+
+    def valid(self, raw: bytes) -> bool:
+        return crc16(raw[:-2]) == (raw[-2] | (raw[-1] << 8))
+
+    def decode(self, raw: bytes) -> Packet:
+        body = _unstuff(raw[7:-2])
+        return Packet(raw[4], body[0], body[1:])
 
 
 def u16(b: bytes, i: int = 0) -> int:
@@ -121,8 +110,3 @@ def parse_sync(params: bytes, write: bool) -> Tuple[int, int, List[Tuple[int, by
     for k in range(0, len(rest) - step + 1, step):
         items.append((rest[k], bytes(rest[k + 1:k + step]) if write else b''))
     return addr, length, items
-
-
-def first_status(data: bytes) -> Optional[Packet]:
-    pkts = Parser().feed(data)
-    return pkts[0] if pkts else None

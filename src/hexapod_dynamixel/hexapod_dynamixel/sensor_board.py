@@ -17,9 +17,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 import struct
-from typing import List, Optional
+from typing import Optional
 
 import numpy as np
+
+from .framing import FramedParser
 
 SYNC = b'\xa5\x5a'
 REQUEST, SAMPLE = 0x01, 0x81
@@ -75,43 +77,23 @@ class Frame:
     payload: bytes
 
 
-class FrameParser:
+class FrameParser(FramedParser[Frame]):
     """Incremental parser of frames; counts dropped (bad CRC / length) frames."""
 
+    sync = SYNC
+    header = 6          # sync, type, seq, len
+
     def __init__(self, max_len: int = 1024) -> None:
-        self.buf = bytearray()
-        self.dropped = 0
+        super().__init__()
         self.max_len = max_len
 
-    def feed(self, data: bytes) -> List[Frame]:
-        self.buf += data
-        out = []
-        while True:
-            i = self.buf.find(SYNC)
-            if i < 0:
-                del self.buf[:max(0, len(self.buf) - 1)]
-                return out
-            del self.buf[:i]
-            if len(self.buf) < 6:
-                return out
-            ftype, seq, n = struct.unpack_from('<BBH', self.buf, 2)
-            if n > self.max_len:
-                self.dropped += 1
-                del self.buf[:2]
-                continue
-            if len(self.buf) < 8 + n:
-                return out
-            body = bytes(self.buf[2:6 + n])
-            crc = struct.unpack_from('<H', self.buf, 6 + n)[0]
-            del self.buf[:8 + n]
-            if crc16_ccitt(body) != crc:
-                self.dropped += 1
-                continue
-            out.append(Frame(ftype, seq, body[4:]))
+    def length(self, buf: bytearray) -> Optional[int]:
+        n = struct.unpack_from('<H', buf, 4)[0]
+        return None if n > self.max_len else 8 + n
 
+    def valid(self, raw: bytes) -> bool:
+        return crc16_ccitt(raw[2:-2]) == struct.unpack_from('<H', raw, len(raw) - 2)[0]
 
-def first_sample(frames: List[Frame]) -> Optional[Sample]:
-    for f in frames:
-        if f.ftype == SAMPLE:
-            return Sample.decode(f.payload)
-    return None
+    def decode(self, raw: bytes) -> Frame:
+        ftype, seq = raw[2], raw[3]
+        return Frame(ftype, seq, raw[6:-2])

@@ -32,7 +32,7 @@ def test_parser_drops_a_bad_crc_and_keeps_going():
     bad[-1] ^= 0xFF
     parser = P.Parser()
     pkts = parser.feed(bytes(bad) + good)
-    assert [p.dxl_id for p in pkts] == [3] and parser.crc_errors == 1
+    assert [p.dxl_id for p in pkts] == [3] and parser.dropped == 1
 
 
 def test_sync_write_as_the_sdk_builds_it():

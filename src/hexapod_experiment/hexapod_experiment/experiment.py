@@ -25,7 +25,7 @@ import math
 from pathlib import Path
 from typing import Any, Callable, Dict, List, Mapping, Optional, Tuple, TypeVar, Union
 
-from hexapod_description.parameters import check_values, CONTROL_RATE, Param
+from hexapod_description.parameters import check_values, CONTROL_RATE, MAX_DURATION, Param
 from hexapod_description.robot import physics_substeps
 from hexapod_description.scenes import parse_scene_spec
 from hexapod_gait_planner.parameters import GAIT_PARAMETERS, gait_params
@@ -38,7 +38,7 @@ import yaml
 SECTIONS: Dict[str, Tuple[Param, ...]] = {'gait': GAIT_PARAMETERS, 'legs': LEG_PARAMETERS,
                                           'bridge': BRIDGE_PARAMETERS}
 # top-level numbers: the nodes' own bounds, and a run of at most a day
-DURATION = Param('duration', 30.0, 'sim seconds', (1e-3, 86400.0))
+DURATION = Param('duration', 30.0, 'sim seconds', (1e-3, MAX_DURATION))
 TOP_NUMBERS = (DURATION, CONTROL_RATE, PHYSICS_DT)
 DYNAMIXEL_KEYS = {'port': str, 'sensor_port': str, 'emulate': bool, 'servo_config': str}
 TOP_KEYS = {'name', 'scene', 'duration', 'seed', 'driver', 'mode', 'control_rate',

@@ -2,7 +2,6 @@
 import re
 
 from hexapod_experiment.experiment import ConfigError, load_experiment, parse_experiment
-from hexapod_bringup.graph import graph_commands, graph_parameters
 import pytest
 
 from hexapod_experiment.experiment import experiments_dir
@@ -18,18 +17,6 @@ def test_shipped_table1_configs():
     assert cases[1][0] is False
     assert [cases[i][1:] for i in range(2, 6)] == [(300, 0.85), (240, 0.85), (300, 0.7),
                                                    (240, 0.7)]
-
-
-def test_graph_parameters_carry_the_config():
-    exp = parse_experiment(dict(name='x', scene='rough:max_height=0.02', seed=7,
-                                legs=dict(omega_n=240.0),
-                                gait=dict(gait='wave', stance_period=5.0)))
-    params = graph_parameters(exp)
-    assert params['sim_bridge'][1]['scene'] == 'rough:max_height=0.02,seed=7'
-    assert params['leg_rm'][1]['omega_n'] == 240.0 and params['leg_rm'][1]['leg'] == 'rm'
-    assert params['gait_planner'][1]['gait'] == 'wave'
-    argv = graph_commands(exp)['leg_lf']
-    assert '__node:=leg_lf' in argv and 'omega_n:=240.0' in argv and "leg:='lf'" in argv
 
 
 @pytest.mark.parametrize('data,key', [
@@ -89,30 +76,36 @@ def test_every_config_key_refuses_its_bad_values_by_name(section, param):
     parse_experiment(good)      # the default itself is accepted
 
 
-def test_a_duration_override_is_checked_on_the_command_line():
-    import subprocess
-    import sys
-    for bad in ('-5', 'nan', '1e12'):
-        out = subprocess.run([sys.executable, '-m', 'hexapod_cli.cli', 'run', 'case4',
-                              '--duration', bad], capture_output=True, text=True, timeout=60)
-        assert out.returncode == 2 and 'duration' in out.stderr, out.stderr
+# Values that make no physical sense for each numeric key, chosen here from what the key means
+# (not from its declared bounds): a bound that let one of them through would be a bug the
+# test above cannot see. A new numeric key needs its line.
+NONSENSE = {
+    'gait.swing_period': [0.0, -1.0], 'gait.stance_period': [-1.0],
+    'gait.step_height': [-0.01, 1.0],           # a metre-high step from a 0.12 m tall robot
+    'gait.stroke': [-0.015, 1.0], 'gait.start_time': [-1.0],
+    'legs.omega_n': [0.0, -300.0], 'legs.zeta': [-0.1],
+    'legs.virtual_mass': [0.0, -0.4491], 'legs.force_threshold': [0.0, -1.0],
+    'legs.hysteresis': [-0.5], 'legs.min_swing_progress': [1.0, -0.1],
+    'legs.ground_search_depth': [-0.01, 1.0], 'legs.ground_search_speed': [0.0, -0.05],
+    'legs.input_timeout': [0.0, -1.0],
+    'bridge.lockstep_timeout': [0.0, -1.0],
+    'bridge.command_timeout': [0.0, 60.0],      # a watchdog of a minute is no watchdog
+    'bridge.stats_period': [0.0, -1.0],
+    'duration': [0.0, -30.0, 1e7],              # over a day of sim time
+    'control_rate': [0.0, -20.0, 1e5], 'physics_dt': [0.0, -0.001, 0.1],
+}
 
 
-def test_params_file_gives_every_node_the_parameters_of_its_config(tmp_path):
-    import subprocess
-    import sys
-    import yaml
-    from hexapod_leg_controller.parameters import LEG_PARAMETERS
-    out = tmp_path / 'case4.yaml'
-    res = subprocess.run([sys.executable, '-m', 'hexapod_cli.cli', 'params', 'case4', '-o',
-                          str(out)], capture_output=True, text=True, timeout=60)
-    assert res.returncode == 0, res.stderr
-    params = yaml.safe_load(out.read_text())
-    exp = load_experiment(experiments_dir() / 'case4.yaml')
-    assert set(params) == {'/sim_bridge', '/gait_planner', '/state_publisher'} | {
-        f'/leg_{leg}' for leg in ('lf', 'lm', 'lr', 'rf', 'rm', 'rr')}
-    leg = params['/leg_rm']['ros__parameters']
-    assert leg['leg'] == 'rm' and {k: leg[k] for k in exp.legs} == exp.legs
-    assert set(exp.legs) <= {p.name for p in LEG_PARAMETERS}
-    assert params['/sim_bridge']['ros__parameters']['scene'] == 'paper_blocks'
-    assert params['/sim_bridge']['ros__parameters']['start_paused'] is False
+def test_every_numeric_key_has_its_nonsense_values():
+    numeric = {f'{s}.{p.name}' if s else p.name for s, p in _every_key()
+               if isinstance(p.default, (int, float)) and not isinstance(p.default, bool)}
+    assert numeric == set(NONSENSE)
+
+
+@pytest.mark.parametrize('key', sorted(NONSENSE))
+def test_a_nonsense_value_is_refused_naming_its_key(key):
+    section, _, name = key.rpartition('.')
+    for value in NONSENSE[key]:
+        data = dict(name='x', **({section: {name: value}} if section else {name: value}))
+        with pytest.raises(ConfigError, match=f'^{re.escape(key)}: '):
+            parse_experiment(data)

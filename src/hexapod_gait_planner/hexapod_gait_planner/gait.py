@@ -106,12 +106,6 @@ def bezier(points: np.ndarray, s: float) -> np.ndarray:
     return w @ points
 
 
-def bezier_derivative(points: np.ndarray, s: float) -> np.ndarray:
-    """d/ds of the Bezier curve."""
-    n = len(points) - 1
-    return n * bezier(np.diff(points, axis=0), s)
-
-
 def swing_control_points(lift_off: np.ndarray, touchdown: np.ndarray, step_height: float,
                          stance_velocity: np.ndarray, swing_period: float) -> np.ndarray:
     """Degree-5 Bezier control points of a swing.
@@ -185,11 +179,6 @@ class GaitPlanner:
         vx, vy, wz = self.velocity
         h = self.home[leg]
         return np.array([vx - wz * h[1], vy + wz * h[0], 0.0]) * self.params.stance
-
-    def nominal_body_distance(self, t: float) -> float:
-        """Distance the body travels from 0 to t at the default command (m): the stance feet
-        move at stroke / T_stance from start_time on."""
-        return self.params.stroke / self.params.stance * max(0.0, t - self.params.start_time)
 
     def target(self, leg: str, t: float) -> FootTarget:
         """Nominal target of one leg at time t (t must not decrease between calls)."""

@@ -18,6 +18,7 @@ from hexapod_interface.ros_interface import INTERFACE_QOS as QOS, log_parameter_
 from hexapod_interface.ros_interface import ReadinessGate, reject_non_finite, run_node
 from hexapod_description.robot import LEGS, load_robot
 from hexapod_description.stamps import stamp_s
+from hexapod_interface.topics import CMD_VEL, JOINT_STATES, leg_target_topic, relative
 from hexapod_msgs.msg import LegTarget
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
@@ -52,9 +53,9 @@ class GaitPlannerNode(Node):
         self._last_cmd_vel = None
         self.rejected_cmd_vel = 0
         self._last_t = None
-        self.pubs = {leg: self.create_publisher(LegTarget, f'legs/{leg}/target', QOS)
+        self.pubs = {leg: self.create_publisher(LegTarget, relative(leg_target_topic(leg)), QOS)
                      for leg in LEGS}
-        self.create_subscription(Twist, 'cmd_vel', self._on_cmd_vel, 10)
+        self.create_subscription(Twist, relative(CMD_VEL), self._on_cmd_vel, 10)
         self._tick_sub = None
         first = tuple((pub, self.target_subscribers) for pub in self.pubs.values())
         self.gate = ReadinessGate(self, lambda: first if wait_for_legs else (),
@@ -65,8 +66,8 @@ class GaitPlannerNode(Node):
             f'{params.stroke:g} m, start at {params.start_time:g} s')
 
     def _subscribe_ticks(self) -> Endpoints:
-        self._tick_sub = self.create_subscription(JointState, 'joint_states', self._on_tick,
-                                                  QOS)
+        self._tick_sub = self.create_subscription(JointState, relative(JOINT_STATES),
+                                                  self._on_tick, QOS)
         return ((self._tick_sub, 1),)
 
     def _on_set_parameters(self, params):

@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from hexapod_description.robot import LEGS, load_robot, TRIPODS
-from hexapod_gait_planner.gait import (bezier, bezier_derivative, GaitParams, GaitPlanner,
+from hexapod_gait_planner.gait import (bezier, GaitParams, GaitPlanner,
                                        GAITS, phase_of, STANCE, SWING, swing_control_points)
 
 ROBOT = load_robot()
@@ -11,10 +11,34 @@ HOME = {leg: ROBOT.standing_foot(leg) for leg in LEGS}
 PAPER = GaitParams()   # tripod, swing = stance = 1 s, step height 0.06, stroke 0.015
 
 
-def test_paper_defaults():
-    assert (PAPER.gait, PAPER.swing_period, PAPER.stance_period, PAPER.step_height,
-            PAPER.stroke) == ('tripod', 1.0, 1.0, 0.06, 0.015)
-    assert GAITS['tripod'] == TRIPODS
+def bezier_derivative(points: np.ndarray, s: float) -> np.ndarray:
+    """d/ds of the Bezier curve."""
+    n = len(points) - 1
+    return n * bezier(np.diff(points, axis=0), s)
+
+
+def test_the_default_planner_walks_the_papers_tripod():
+    """Measured from its targets, not read from its parameters: each leg swings 1 s and
+    stands 1 s (Sect. 4), the swing's apex 0.06 m above its lift-off, each foothold one
+    15 mm stroke ahead of the last (eq. 5), the legs swinging in the paper's two tripods."""
+    planner = GaitPlanner(GaitParams(start_time=0.0), HOME)
+    dt = 0.01
+    track = {leg: [planner.target(leg, k * dt) for k in range(601)] for leg in LEGS}
+    for leg in LEGS:
+        phases = [t.phase for t in track[leg]]
+        changes = [k for k in range(1, len(phases)) if phases[k] != phases[k - 1]]
+        assert np.diff(changes) * dt == pytest.approx([1.0] * (len(changes) - 1))
+        swings = [[t for t in track[leg] if t.phase == SWING and t.index == i]
+                  for i in {t.index for t in track[leg] if t.phase == SWING}]
+        full = [s for s in swings if len(s) == 100 and s[0].index >= 2]  # after a stance
+        assert len(full) >= 2, leg
+        for s in full:
+            lift = s[0].position
+            assert max(t.position[2] for t in s) - lift[2] == pytest.approx(0.06, abs=1e-4)
+            assert s[-1].phase_end[0] - lift[0] == pytest.approx(0.015, abs=1e-9)
+    swinging = {k: frozenset(leg for leg in LEGS if track[leg][k].phase == SWING)
+                for k in range(0, 601, 10)}
+    assert set(swinging.values()) == {frozenset(t) for t in TRIPODS}
 
 
 def test_tripod_phase_offsets():
@@ -122,9 +146,34 @@ def test_invalid_params(kw, match):
         GaitParams(**kw).validate()
 
 
-def test_nominal_distance():
-    planner = GaitPlanner(PAPER, HOME)
-    assert planner.nominal_body_distance(10.0) == pytest.approx(0.15)
+def body_travel(params: GaitParams, duration: float, dt: float = 0.05) -> float:
+    """How far the planner's stance feet carry the body (m): at every tick, minus the mean x
+    motion of the feet in stance at both ends of it (eq. 5, in base_link)."""
+    planner = GaitPlanner(params, HOME)
+    prev = {leg: planner.target(leg, 0.0) for leg in LEGS}
+    travelled = 0.0
+    for k in range(1, int(round(duration / dt)) + 1):
+        cur = {leg: planner.target(leg, k * dt) for leg in LEGS}
+        # in stance at the tick's start (a foot that lifts off at its end is where its
+        # stance ended: a swing starts at its lift-off point)
+        stance = [leg for leg in LEGS if prev[leg].phase == STANCE]
+        assert stance, f'no foot in stance over the tick at {k * dt:.2f} s'
+        travelled -= np.mean([cur[leg].position[0] - prev[leg].position[0] for leg in stance])
+        prev = cur
+    return travelled
+
+
+@pytest.mark.parametrize('gait', GAITS)
+def test_the_stance_feet_carry_the_body_one_stroke_per_stance_in_every_gait(gait):
+    # three cycles of targets: the body walks stroke / T_stance from start_time on (the paper's
+    # 15 mm a second), whatever the gait; a stance foot that lagged, a stance that moved
+    # the wrong way, or a gait with a moment without stance feet would not
+    params = GaitParams(gait=gait, start_time=0.5, stance_period=0.0)    # 0: the gait's own
+    duration = 3 * params.cycle
+    expected = params.stroke / params.stance * (duration - params.start_time)
+    assert body_travel(params, duration) == pytest.approx(expected, rel=1e-6)
+    doubled = GaitParams(gait=gait, start_time=0.5, stance_period=0.0, stroke=2 * params.stroke)
+    assert body_travel(doubled, duration) == pytest.approx(2 * expected, rel=1e-6)
 
 
 def test_a_body_velocity_the_gait_cannot_step_is_refused_and_the_walk_goes_on():

@@ -16,6 +16,7 @@ from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParam
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from hexapod_description.parameters import Param
+from .topics import BODY_POSE, DIAGNOSTICS, IMU, JOINT_STATES, relative, wrench_topic
 
 # Sensor, command, target and state topics: reliable, keep last 10 (lockstep loses nothing).
 INTERFACE_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
@@ -310,12 +311,12 @@ class InterfacePublishers:
                            pose=PoseStamped)
         self.legs, self.joint_names = tuple(legs), list(joint_names)
         q = INTERFACE_QOS
-        self.joint_states = node.create_publisher(JointState, 'joint_states', q)
-        self.wrench = {leg: node.create_publisher(WrenchStamped, f'feet/{leg}/wrench', q)
+        self.joint_states = node.create_publisher(JointState, relative(JOINT_STATES), q)
+        self.wrench = {leg: node.create_publisher(WrenchStamped, relative(wrench_topic(leg)), q)
                        for leg in self.legs}
-        self.imu = node.create_publisher(Imu, 'imu', q)
-        self.pose = node.create_publisher(PoseStamped, 'body/pose', q)
-        self.diagnostics = node.create_publisher(DiagnosticArray, 'diagnostics', 10)
+        self.imu = node.create_publisher(Imu, relative(IMU), q)
+        self.pose = node.create_publisher(PoseStamped, relative(BODY_POSE), q)
+        self.diagnostics = node.create_publisher(DiagnosticArray, relative(DIAGNOSTICS), 10)
 
     def publish_joints(self, stamp: Any, position, velocity, effort) -> None:
         js = self._types['joint_state'](

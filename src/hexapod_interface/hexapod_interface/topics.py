@@ -26,24 +26,57 @@ class Topic:
     latched: bool = False   # transient local, depth 1 (ros_interface.LATCHED_QOS)
 
 
+# the names: the robot's own, absolute in its namespace (as a bag stores them); a node creates
+# them relative (relative()), so that they resolve in its namespace
+JOINT_STATES = '/joint_states'
+BODY_POSE = '/body/pose'
+IMU = '/imu'
+DIAGNOSTICS = '/diagnostics'
+CLOCK = '/clock'
+SIM_FEET = '/sim/feet'
+SIM_FOOT_LOADS = '/sim/foot_loads'
+JOINT_COMMANDS = '/joint_commands'
+ROBOT_DESCRIPTION = '/robot_description'
+TF = '/tf'
+TF_STATIC = '/tf_static'
+CMD_VEL = '/cmd_vel'            # the walk's velocity command (a user's, not the graph's: no role)
+SIM_RESET = '/sim/reset'        # services of the simulator (std_srvs Trigger, SetBool)
+SIM_PAUSE = '/sim/pause'
+
+
+def wrench_topic(leg: str) -> str:
+    """A foot's force sensor."""
+    return f'/feet/{leg}/wrench'
+
+
+def leg_target_topic(leg: str) -> str:
+    """The planner's target for a leg."""
+    return f'/legs/{leg}/target'
+
+
+def leg_state_topic(leg: str) -> str:
+    """A leg controller's state."""
+    return f'/legs/{leg}/state'
+
+
 TOPICS: Tuple[Topic, ...] = (
-    Topic('/joint_states', 'sensor_msgs/msg/JointState', 'driver'),
-    Topic('/body/pose', 'geometry_msgs/msg/PoseStamped', 'driver', 'world'),
-    Topic('/imu', 'sensor_msgs/msg/Imu', 'driver', 'base_link'),
-    *(Topic(f'/feet/{leg}/wrench', 'geometry_msgs/msg/WrenchStamped', 'driver', f'{leg}_foot')
+    Topic(JOINT_STATES, 'sensor_msgs/msg/JointState', 'driver'),
+    Topic(BODY_POSE, 'geometry_msgs/msg/PoseStamped', 'driver', 'world'),
+    Topic(IMU, 'sensor_msgs/msg/Imu', 'driver', 'base_link'),
+    *(Topic(wrench_topic(leg), 'geometry_msgs/msg/WrenchStamped', 'driver', f'{leg}_foot')
       for leg in LEGS),
-    Topic('/diagnostics', 'diagnostic_msgs/msg/DiagnosticArray', 'driver'),
-    Topic('/clock', 'rosgraph_msgs/msg/Clock', 'sim'),
-    Topic('/sim/feet', 'hexapod_msgs/msg/FeetGroundTruth', 'sim'),
-    Topic('/sim/foot_loads', 'hexapod_msgs/msg/FootLoads', 'sim'),
-    Topic('/joint_commands', 'sensor_msgs/msg/JointState', 'command'),
-    *(Topic(f'/legs/{leg}/target', 'hexapod_msgs/msg/LegTarget', 'graph', 'base_link')
+    Topic(DIAGNOSTICS, 'diagnostic_msgs/msg/DiagnosticArray', 'driver'),
+    Topic(CLOCK, 'rosgraph_msgs/msg/Clock', 'sim'),
+    Topic(SIM_FEET, 'hexapod_msgs/msg/FeetGroundTruth', 'sim'),
+    Topic(SIM_FOOT_LOADS, 'hexapod_msgs/msg/FootLoads', 'sim'),
+    Topic(JOINT_COMMANDS, 'sensor_msgs/msg/JointState', 'command'),
+    *(Topic(leg_target_topic(leg), 'hexapod_msgs/msg/LegTarget', 'graph', 'base_link')
       for leg in LEGS),
-    *(Topic(f'/legs/{leg}/state', 'hexapod_msgs/msg/LegState', 'graph', 'base_link')
+    *(Topic(leg_state_topic(leg), 'hexapod_msgs/msg/LegState', 'graph', 'base_link')
       for leg in LEGS),
-    Topic('/robot_description', 'std_msgs/msg/String', 'state', latched=True),
-    Topic('/tf', 'tf2_msgs/msg/TFMessage', 'state'),
-    Topic('/tf_static', 'tf2_msgs/msg/TFMessage', 'state', latched=True),
+    Topic(ROBOT_DESCRIPTION, 'std_msgs/msg/String', 'state', latched=True),
+    Topic(TF, 'tf2_msgs/msg/TFMessage', 'state'),
+    Topic(TF_STATIC, 'tf2_msgs/msg/TFMessage', 'state', latched=True),
 )
 
 

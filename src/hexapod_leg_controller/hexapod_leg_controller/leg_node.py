@@ -27,6 +27,8 @@ from hexapod_interface.ros_interface import declare, declare_param, Endpoints, I
 from hexapod_interface.ros_interface import log_parameter_changes, ReadinessGate
 from hexapod_interface.ros_interface import reject_non_finite, run_node
 from hexapod_description.stamps import stamp_ns
+from hexapod_interface.topics import JOINT_COMMANDS, JOINT_STATES, leg_state_topic
+from hexapod_interface.topics import leg_target_topic, relative, wrench_topic
 from hexapod_msgs.msg import LegState, LegTarget
 import numpy as np
 import rclpy
@@ -76,11 +78,11 @@ class LegControllerNode(Node):
         self.invalid = 0
 
         qos = INTERFACE_QOS
-        self.pub_cmd = self.create_publisher(JointState, 'joint_commands', qos)
-        self.pub_state = self.create_publisher(LegState, f'legs/{self.leg}/state', qos)
-        sub_target = self.create_subscription(LegTarget, f'legs/{self.leg}/target',
+        self.pub_cmd = self.create_publisher(JointState, relative(JOINT_COMMANDS), qos)
+        self.pub_state = self.create_publisher(LegState, relative(leg_state_topic(self.leg)), qos)
+        sub_target = self.create_subscription(LegTarget, relative(leg_target_topic(self.leg)),
                                               self._on_target, qos)
-        sub_wrench = self.create_subscription(WrenchStamped, f'feet/{self.leg}/wrench',
+        sub_wrench = self.create_subscription(WrenchStamped, relative(wrench_topic(self.leg)),
                                               self._on_wrench, qos)
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(0.02, self._check_timeouts, clock=steady)
@@ -93,7 +95,7 @@ class LegControllerNode(Node):
             f'{self.zeta:g}, threshold {self.force_threshold:g} N, {rate:g} Hz')
 
     def _subscribe_joints(self) -> Endpoints:
-        sub = self.create_subscription(JointState, 'joint_states', self._on_joints,
+        sub = self.create_subscription(JointState, relative(JOINT_STATES), self._on_joints,
                                        INTERFACE_QOS)
         return ((sub, 1),)
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Any, Mapping, Tuple
 
-from hexapod_description.parameters import defaults, Param
+from hexapod_description.parameters import defaults, FORCE_THRESHOLD, Param
 
 from .contact import ContactParams
 from .impedance import ImpedanceFilter
@@ -18,8 +18,7 @@ LEG_PARAMETERS: Tuple[Param, ...] = (
     Param('zeta', _D.zeta, 'impedance damping ratio, eq. 8', (0.0, 10.0)),
     Param('virtual_mass', _D.virtual_mass, 'M of eq. 6 (kg); the paper: a third of the robot '
           'mass', (1e-3, 100.0), read_only=True),
-    Param('force_threshold', _D.contact.threshold, 'normal load that ends a swing (N)',
-          (1e-3, 1000.0)),
+    FORCE_THRESHOLD,
     Param('hysteresis', _D.contact.hysteresis, 'touchdown / lift-off hysteresis (N), below '
           'force_threshold; 0 off', (0.0, 1000.0)),
     Param('min_swing_progress', _D.contact.min_swing_progress, 'earliest swing progress at '
@@ -45,7 +44,7 @@ def leg_params(values: Mapping[str, Any], dt: float) -> LegParams:
     params = LegParams(
         adaptive=v['adaptive'], omega_n=v['omega_n'], zeta=v['zeta'],
         virtual_mass=v['virtual_mass'],
-        contact=ContactParams(threshold=v['force_threshold'], hysteresis=v['hysteresis'],
+        contact=ContactParams(force_threshold=v['force_threshold'], hysteresis=v['hysteresis'],
                               min_swing_progress=v['min_swing_progress']),
         normal_axis=v['normal_axis'], ground_search_depth=v['ground_search_depth'],
         ground_search_speed=v['ground_search_speed'])

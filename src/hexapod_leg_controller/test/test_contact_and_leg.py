@@ -16,7 +16,7 @@ def _swing(sm, forces, index=1):
 
 
 def test_early_touchdown_at_the_threshold():
-    sm = ContactStateMachine(ContactParams(threshold=1.0))
+    sm = ContactStateMachine(ContactParams(force_threshold=1.0))
     ev = _swing(sm, [4.0, 0.0, 0.0, 0.9, 1.0, 1.01, 0.0, 3.0])
     assert [e.phase for e in ev] == [SWING] * 5 + [STANCE] * 3
     assert [e.touchdown_event for e in ev] == [False] * 5 + [True, False, False]
@@ -47,13 +47,13 @@ def test_no_reaction_when_adaptive_is_off():
 
 
 def test_hysteresis_and_min_progress():
-    sm = ContactStateMachine(ContactParams(threshold=1.0, hysteresis=0.5,
+    sm = ContactStateMachine(ContactParams(force_threshold=1.0, hysteresis=0.5,
                                            min_swing_progress=0.5))
     # unloaded only below 0.5 N; touchdown only from half the swing
     ev = _swing(sm, [2.0, 0.7, 0.4, 2.0, 0.0, 0.0, 1.5, 0.0])
     assert [e.touchdown_event for e in ev] == [False] * 6 + [True, False]
     with pytest.raises(ValueError):
-        ContactParams(threshold=1.0, hysteresis=1.5).validate()
+        ContactParams(force_threshold=1.0, hysteresis=1.5).validate()
 
 
 def _leg(adaptive=True, **kw):
@@ -153,20 +153,26 @@ def test_inputs_beyond_their_physical_range_are_refused_whole(tick, force, joint
 
 def test_an_early_touchdown_then_a_huge_stance_velocity_never_makes_a_non_finite_foot():
     # the case: after an early touchdown the foot moves on at the target's stance
-    # velocity; 1e308 m/s is refused, so the next good tick's command stays finite and near
-    leg = _leg()
+    # velocity; 1e308 m/s is refused and leaves nothing behind: the next good tick's command
+    # is exactly the one of a twin controller that never saw the refused tick (a refusal
+    # that kept the huge velocity, or the refused tick's time, would move the foot)
     home = ROBOT.standing_foot('lm')
     kin = LegKinematics(ROBOT, 'lm')
     q = kin.ik(home).angles
     v = np.array([-0.015, 0.0, 0.0])
-    for k in range(2):      # unloaded swing ticks (the first one's load predates lift-off)
-        leg.step(LegTick(-0.1 + 0.05 * k, SWING, 0.3 + 0.1 * k, 1, home + [0, 0, 0.02], v),
-                 [0, 0, 0.0], q)
-    out = leg.step(LegTick(0.05, SWING, 0.5, 1, home + [0, 0, 0.01], v), [0, 0, 3.0], q)
-    assert out.early_touchdown
-    with pytest.raises(ValueError):
+    leg, twin = _leg(), _leg()
+    for c in (leg, twin):
+        for k in range(2):      # unloaded swing ticks (the first one's load predates lift-off)
+            c.step(LegTick(-0.1 + 0.05 * k, SWING, 0.3 + 0.1 * k, 1, home + [0, 0, 0.02], v),
+                   [0, 0, 0.0], q)
+        touched = c.step(LegTick(0.05, SWING, 0.5, 1, home + [0, 0, 0.01], v), [0, 0, 3.0], q)
+        assert touched.early_touchdown
+    with pytest.raises(ValueError, match='stance velocity'):
         leg.step(LegTick(0.1, SWING, 0.55, 1, home, np.array([1e308, 0, 0])), [0, 0, 3.0], q)
     out = leg.step(LegTick(0.15, SWING, 0.6, 1, home, v), [0, 0, 3.0], q)
-    assert np.isfinite(out.joint_targets).all()
-    assert np.linalg.norm(out.commanded_position - out.commanded_position.round(9)) < 1e-8
-    assert abs(out.commanded_position[0] - home[0]) < 0.01
+    expected = twin.step(LegTick(0.15, SWING, 0.6, 1, home, v), [0, 0, 3.0], q)
+    np.testing.assert_array_equal(out.commanded_position, expected.commanded_position)
+    np.testing.assert_array_equal(out.joint_targets, expected.joint_targets)
+    # and the foot carried on from where it touched at the stance velocity, 0.1 s later
+    np.testing.assert_allclose(out.commanded_position[0],
+                               touched.commanded_position[0] + v[0] * 0.1, atol=1e-9)

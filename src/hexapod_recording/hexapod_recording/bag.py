@@ -15,6 +15,7 @@ import tempfile
 import time
 from typing import Any, Dict, Iterator, List, Optional, Sequence, Tuple, Union
 
+from hexapod_description.stamps import ns_of
 from mcap.writer import CompressionType, Writer as McapWriter
 from rosbags.interfaces import Nodetype
 import yaml
@@ -68,7 +69,7 @@ def stamp_reader(ts: Any, msgtype: str):
         if offset == 8 and struct.unpack_from('<I' if little else '>I', data, 4)[0] == 0:
             return None
         sec, nsec = struct.unpack_from('<iI' if little else '>iI', data, offset)
-        return sec * 1_000_000_000 + nsec
+        return ns_of(sec, nsec)
     return read
 
 

@@ -30,9 +30,11 @@ from typing import Dict, List
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from hexapod_interface import topics as interface
-from hexapod_interface.ros_interface import declare, die_with_parent, INTERFACE_QOS
-from hexapod_interface.ros_interface import make_executor
+from hexapod_description.stamps import sec_nanosec
+from hexapod_interface.ros_interface import declare, die_with_parent, import_message
+from hexapod_interface.ros_interface import INTERFACE_QOS, make_executor
 from hexapod_interface.ros_interface import ReadinessGate, READY_TOPIC, RECORDED_TICK_TOPIC
+from hexapod_interface.topics import DIAGNOSTICS, relative
 import rclpy
 from rclpy.clock import Clock, ClockType
 from rclpy.executors import ExternalShutdownException
@@ -43,7 +45,6 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from std_msgs.msg import Header
 
 from .bag import BagWriter, stamp_reader, typestore
-from hexapod_interface.ros_interface import import_message
 from .ticks import parse_counts, TickLedger
 
 # deep reader history: DDS acknowledges into it, so a busy Python thread loses nothing
@@ -58,8 +59,8 @@ DEFAULT_EXCLUDE = ['/rosout', '/parameter_events', '/' + READY_TOPIC, '/' + RECO
 
 
 def _duration(d) -> Dict[str, int]:
-    ns = d.nanoseconds
-    return {'sec': ns // 1_000_000_000, 'nsec': ns % 1_000_000_000}
+    sec, nsec = sec_nanosec(d.nanoseconds)
+    return {'sec': sec, 'nsec': nsec}
 
 
 def qos_dict(q) -> Dict[str, object]:
@@ -112,7 +113,7 @@ class Recorder(Node):
             except OSError as e:
                 raise ValueError(f'config_file {config_file}: {e}') from None
         self.ts = typestore()
-        custom = {'revision': revision, 'config': config, 'recorder': 'hexapod_bringup',
+        custom = {'revision': revision, 'config': config, 'recorder': 'hexapod_recording',
                   'namespace': self.get_namespace()}
         self.writer = BagWriter(output, flush_period, custom, self.ts)
         self.subs: Dict[str, object] = {}
@@ -131,7 +132,7 @@ class Recorder(Node):
             raise ValueError(f'parameter wait_for_publishers: {e}') from None
         self.pub_tick = self.create_publisher(Header, RECORDED_TICK_TOPIC, INTERFACE_QOS) \
             if self.ledger else None
-        self.pub_diag = self.create_publisher(DiagnosticArray, 'diagnostics', 10)
+        self.pub_diag = self.create_publisher(DiagnosticArray, relative(DIAGNOSTICS), 10)
         self.create_timer(1.0, self._publish_diagnostics, clock=steady)
         own = [(self.pub_tick, 1)] if self.pub_tick else []
         self.gate = ReadinessGate(self, lambda: [(self.subs.get(t), n)
@@ -201,7 +202,7 @@ class Recorder(Node):
         self.writer.write(topic, log_time, data, time.time_ns())
         if self.ledger is not None and self.ledger.add(topic, log_time) is not None:
             ack = Header()
-            ack.stamp.sec, ack.stamp.nanosec = divmod(log_time, 1_000_000_000)
+            ack.stamp.sec, ack.stamp.nanosec = sec_nanosec(log_time)
             self.pub_tick.publish(ack)
             self._report_incomplete()
         self.writer.flush_if_due()
@@ -238,6 +239,22 @@ class Recorder(Node):
                                + ticks)
 
 
+def drain(node: Recorder, executor, idle: int = 2, timeout: float = 5.0) -> int:
+    """Take what DDS already delivered before the bag is closed: the orchestrator stops the
+    graph first, so nothing new is sent, and what was sent is in the readers' queues. Spin
+    until `idle` spins in a row (a timer's event takes one) took no message, or `timeout` s;
+    returns the messages taken."""
+    import rclpy
+    start = node.writer.message_count
+    deadline = time.monotonic() + timeout
+    quiet = 0
+    while quiet < idle and time.monotonic() < deadline and rclpy.ok():
+        before = node.writer.message_count
+        executor.spin_once(timeout_sec=0.05)
+        quiet = quiet + 1 if node.writer.message_count == before else 0
+    return node.writer.message_count - start
+
+
 def main(args=None) -> int:
     # SIGINT/SIGTERM end the spin loop here (not inside rclpy), so that the node can still
     # take what DDS already delivered before it finishes the bag
@@ -256,9 +273,7 @@ def main(args=None) -> int:
         executor.add_node(node)
         while not stop and rclpy.ok():
             executor.spin_once(timeout_sec=0.1)
-        end = time.monotonic() + 0.3
-        while time.monotonic() < end and rclpy.ok():
-            executor.spin_once(timeout_sec=0.05)
+        drain(node, executor)
     except ExternalShutdownException:
         pass
     except (ValueError, FileExistsError) as e:

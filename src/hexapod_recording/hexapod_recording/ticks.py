@@ -6,7 +6,7 @@ they arrive and acknowledges tick k once it holds all of them; the bridge advanc
 only after that acknowledgement (and the 18 joint commands), so no writer ever has more than
 one tick in flight and nothing can be dropped from a DDS history: the bag is complete by
 construction, at any rate and any load. The same ledger checks a bag afterwards
-(`check_bag`), tick by tick.
+(`incomplete_ticks`), tick by tick.
 """
 from __future__ import annotations
 
@@ -80,8 +80,8 @@ class TickLedger:
         return [Incomplete(s, missing(self._open[s], self.expected)) for s in sorted(self._open)]
 
 
-def check_bag(messages: Iterable[Tuple[str, int]], expected: Mapping[str, int],
-              ticks: Optional[Sequence[int]] = None) -> List[Incomplete]:
+def incomplete_ticks(messages: Iterable[Tuple[str, int]], expected: Mapping[str, int],
+                     ticks: Optional[Sequence[int]] = None) -> List[Incomplete]:
     """Every tick stamp in `ticks` (default: the stamps of /clock) that lacks some of its
     `expected` messages, given a bag's (topic, stamp ns) pairs (bag.message_stamps); []
     when the bag is complete tick by tick."""

@@ -1,7 +1,5 @@
 """Tick bookkeeping of the lossless lockstep barrier (hexapod_recording.ticks), without ROS."""
-from hexapod_bringup.graph import tick_topics
-from hexapod_bringup.orchestrator import RECORDED_TYPES
-from hexapod_recording.ticks import check_bag, parse_counts, TickLedger
+from hexapod_recording.ticks import incomplete_ticks, parse_counts, TickLedger
 import pytest
 
 EXPECTED = {'/clock': 1, '/joint_commands': 6}
@@ -35,24 +33,13 @@ def test_a_superseded_tick_is_closed_as_incomplete_with_what_it_lacks():
 def test_check_bag_names_each_incomplete_tick():
     msgs = [('/clock', 0), *[('/joint_commands', 0)] * 6, ('/clock', 50),
             *[('/joint_commands', 50)] * 4]
-    gaps = check_bag(msgs, EXPECTED, [0, 50, 100])
+    gaps = incomplete_ticks(msgs, EXPECTED, [0, 50, 100])
     assert [(g.stamp, g.missing) for g in gaps] == [
         (50, {'/joint_commands': 2}), (100, {'/clock': 1, '/joint_commands': 6})]
-    assert check_bag(msgs[:7], EXPECTED, [0]) == []
+    assert incomplete_ticks(msgs[:7], EXPECTED, [0]) == []
 
 
 @pytest.mark.parametrize('entry', ['clock:1', '/clock', '/clock:0', '/clock:x', ':3'])
 def test_malformed_counts_are_refused_by_name(entry):
     with pytest.raises(ValueError, match='topic:n'):
         parse_counts([entry])
-
-
-def test_the_tick_of_the_recorded_graph():
-    ticks = tick_topics(list(RECORDED_TYPES))
-    assert ticks['/joint_commands'] == 6          # one per leg
-    assert ticks['/clock'] == ticks['/legs/lf/state'] == ticks['/feet/rr/wrench'] == 1
-    assert '/diagnostics' not in ticks             # published on wall time, not per tick
-    assert ticks['/tf'] == 1                       # the whole tree, one message a tick
-    # the latched ones are published once
-    latched = {'/diagnostics', '/robot_description', '/tf_static'}
-    assert set(ticks) == set(RECORDED_TYPES) - latched

@@ -15,6 +15,6 @@ sim_bridge:
     wait_for_wrench_subscribers: 0    # each /feet/<leg>/wrench
     wait_for_sensor_subscribers: 0    # /clock, /imu, /body/pose, /sim/feet
     wait_for_command_publishers: 0    # /joint_commands (6: the legs)
-    max_sim_time: 0.0
+    duration: 0.0
     publish_ground_truth: true
     stats_period: 1.0

@@ -10,6 +10,7 @@ time (counted, naming what was missing); realtime mode is paced by the wall cloc
 from __future__ import annotations
 
 from collections import deque
+from dataclasses import replace
 import gc
 import time
 from typing import Dict, Optional
@@ -24,9 +25,11 @@ from hexapod_interface.ros_interface import matched
 from hexapod_interface.ros_interface import RECORDED_TICK_TOPIC, reject_non_finite
 from hexapod_interface.ros_interface import run_node, wait_for_acks
 from hexapod_interface.command_filter import CommandFilter
-from hexapod_description.parameters import CONTROL_RATE
+from hexapod_description.parameters import CONTROL_RATE, FORCE_THRESHOLD, RUN_DURATION
 from hexapod_description.robot import JOINT_NAMES, LEGS
-from hexapod_description.stamps import stamp_ns
+from hexapod_description.stamps import sec_nanosec, stamp_ns
+from hexapod_interface.topics import CLOCK, JOINT_COMMANDS, relative
+from hexapod_interface.topics import SIM_FEET, SIM_FOOT_LOADS, SIM_PAUSE, SIM_RESET
 from hexapod_msgs.msg import FeetGroundTruth, FootLoads
 import numpy as np
 import rclpy
@@ -43,7 +46,8 @@ from .sim_core import make_sim
 
 
 def _stamp(ns: int) -> Time:
-    return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
+    sec, nanosec = sec_nanosec(ns)
+    return Time(sec=sec, nanosec=nanosec)
 
 
 class SimBridge(Node):
@@ -68,8 +72,7 @@ class SimBridge(Node):
         self.ground_truth, self.stats_period = v['publish_ground_truth'], v['stats_period']
         self.paused = declare('start_paused', False, 'start paused; resume with /sim/pause '
                               '(data: false)', **ro)
-        self.max_sim_time = declare('max_sim_time', 0.0, 'exit cleanly after this much sim '
-                                    'time (s); 0 runs until shut down', (0.0, 1e9))
+        self.duration = declare_param(self, RUN_DURATION)
         self.wait_for_subscribers = declare(
             'wait_for_subscribers', 1, 'lockstep: publish the first tick only once '
             '/joint_states has this many matched subscriptions (earlier sensors would be '
@@ -89,9 +92,8 @@ class SimBridge(Node):
         self.wait_for_recorder = declare(
             'wait_for_recorder', False, 'lockstep: a tick is done only once the recorder '
             f'acknowledged it on {RECORDED_TICK_TOPIC} (lossless recording at any rate)', **ro)
-        load_threshold = declare('load_threshold', 1.0, '/sim/foot_loads: the load (N) whose '
-                                 'crossings are reported, the legs\' force_threshold',
-                                 (1e-3, 1000.0), **ro)
+        # only what /sim/foot_loads reports crossings against: the legs' force_threshold
+        force_threshold = declare_param(self, replace(FORCE_THRESHOLD, read_only=True))
         self.add_on_set_parameters_callback(self._on_set_parameters)
         log_parameter_changes(self)
 
@@ -99,7 +101,7 @@ class SimBridge(Node):
             raise ValueError(f'parameter mode must be one of {MODES}, got {self.mode!r}')
         self.sim = make_sim(self.scene, 1.0 / rate, interpolation, physics_dt,
                             robot_file or None)
-        self.sim.load_threshold = load_threshold
+        self.sim.force_threshold = force_threshold
         self.period_ns = int(round(1e9 / rate))
         self.filter = CommandFilter(self.sim.limits)
         self.tick = 0
@@ -120,16 +122,16 @@ class SimBridge(Node):
 
         qos = INTERFACE_QOS
         self.out = InterfacePublishers(self, LEGS, JOINT_NAMES)
-        self.pub_clock = self.create_publisher(Clock, 'clock', qos)
-        self.pub_feet = self.create_publisher(FeetGroundTruth, 'sim/feet', qos)
-        self.pub_loads = self.create_publisher(FootLoads, 'sim/foot_loads', qos)
-        self.sub_cmd = self.create_subscription(JointState, 'joint_commands',
+        self.pub_clock = self.create_publisher(Clock, relative(CLOCK), qos)
+        self.pub_feet = self.create_publisher(FeetGroundTruth, relative(SIM_FEET), qos)
+        self.pub_loads = self.create_publisher(FootLoads, relative(SIM_FOOT_LOADS), qos)
+        self.sub_cmd = self.create_subscription(JointState, relative(JOINT_COMMANDS),
                                                 self._on_command, COMMAND_READER_QOS)
         self.sub_recorded = self.create_subscription(
             Header, RECORDED_TICK_TOPIC, self._on_recorded, qos) \
             if self.wait_for_recorder and self.mode == 'lockstep' else None
-        self.create_service(Trigger, 'sim/reset', self._on_reset)
-        self.create_service(SetBool, 'sim/pause', self._on_pause)
+        self.create_service(Trigger, relative(SIM_RESET), self._on_reset)
+        self.create_service(SetBool, relative(SIM_PAUSE), self._on_pause)
         self._next_stats = time.monotonic() + self.stats_period
         self.get_logger().info(
             f'scene {self.scene}, {self.mode}, control {rate:g} Hz, physics dt {physics_dt:g} s '
@@ -141,7 +143,7 @@ class SimBridge(Node):
         result = reject_non_finite(params)
         if result.successful:
             for p in params:
-                if p.name in ('lockstep_timeout', 'max_sim_time'):
+                if p.name == 'lockstep_timeout':
                     setattr(self, p.name, p.value)
         return result
 
@@ -232,7 +234,7 @@ class SimBridge(Node):
             f.contact = s.foot_contact.tolist()
             f.normal_force = s.foot_contact_force.tolist()
             self.pub_feet.publish(f)
-            loads = FootLoads(legs=list(LEGS), threshold=self.sim.load_threshold,
+            loads = FootLoads(legs=list(LEGS), threshold=self.sim.force_threshold,
                               peak_load=self.sim.peak_load.tolist(),
                               crossing_time=self.sim.crossing_time.tolist())
             loads.header.stamp = stamp
@@ -275,7 +277,7 @@ class SimBridge(Node):
         self.out.diagnostics.publish(arr)
 
     def _done(self) -> bool:
-        return self.max_sim_time > 0 and self.tick * self.period_ns >= self.max_sim_time * 1e9
+        return self.duration > 0 and self.tick * self.period_ns >= self.duration * 1e9
 
     def _ready(self) -> bool:
         if self.mode != 'lockstep':
@@ -305,7 +307,7 @@ class SimBridge(Node):
         return '; '.join(what)
 
     def run(self, executor: Executor) -> None:
-        """Main loop (lockstep or realtime) until shutdown or max_sim_time."""
+        """Main loop (lockstep or realtime) until shutdown or the end of the run (duration)."""
         period = self.period_ns * 1e-9
         published = False
         deadline = 0.0

@@ -2,6 +2,7 @@
 posture (the first joint state it received, or the `positions` parameter), stamped with the
 state's time. Used by benchmarks and tests as the cheapest possible graph."""
 from hexapod_interface.ros_interface import INTERFACE_QOS, run_node
+from hexapod_interface.topics import JOINT_COMMANDS, JOINT_STATES, relative
 from rclpy.node import Node
 from rcl_interfaces.msg import ParameterDescriptor
 from sensor_msgs.msg import JointState
@@ -15,8 +16,8 @@ class PostureHold(Node):
             'positions', [0.0], ParameterDescriptor(
                 description='18 joint targets (JOINT_NAMES order); [0.0]: hold the first '
                             'received joint state', read_only=True)).value)
-        self.pub = self.create_publisher(JointState, 'joint_commands', INTERFACE_QOS)
-        self.create_subscription(JointState, 'joint_states', self._on_state, INTERFACE_QOS)
+        self.pub = self.create_publisher(JointState, relative(JOINT_COMMANDS), INTERFACE_QOS)
+        self.create_subscription(JointState, relative(JOINT_STATES), self._on_state, INTERFACE_QOS)
         self.names = None
 
     def _on_state(self, msg: JointState) -> None:

@@ -105,7 +105,7 @@ class SimCore:
         self._load_index = np.array([self._sensor[(leg, 'force')][0] + 2 for leg in LEGS])
         self._loads = np.zeros((self.substeps, len(LEGS)))
         self._load_time = np.zeros(self.substeps)
-        self.load_threshold = 1.0     # N: the legs' contact threshold (the bridge sets it)
+        self.force_threshold = 1.0    # N: the legs' force_threshold (the bridge sets it)
         self.peak_load = np.zeros(len(LEGS))
         self.crossing_time = np.full(len(LEGS), np.nan)
         self._base = m.body('base_link').id
@@ -178,8 +178,8 @@ class SimCore:
         """peak_load and crossing_time of the period just stepped (see FootLoads.msg)."""
         load = -self._loads
         self.peak_load = load.max(axis=0)
-        above = load > self.load_threshold
-        before = np.vstack([self._last_load[None, :] > self.load_threshold, above[:-1]])
+        above = load > self.force_threshold
+        before = np.vstack([self._last_load[None, :] > self.force_threshold, above[:-1]])
         rose = above & ~before
         first = rose.argmax(axis=0)
         self.crossing_time = np.where(rose.any(axis=0), self._load_time[first], np.nan)

@@ -108,7 +108,7 @@ def test_lockstep_reaches_commands_and_feet_carry_the_weight(procs, ros_probe):
     lifted[JOINT_NAMES.index('lm_ctr')] += 0.4          # lift the left middle leg
     lifted[JOINT_NAMES.index('lm_tc')] += 0.2
     drv = Driver(ros_probe, hold(STAND))
-    _bridge(procs, mode='lockstep', max_sim_time=6.0)
+    _bridge(procs, mode='lockstep', duration=6.0)
     assert ros_probe.spin_until(lambda: len(drv.states) >= 41, 60), procs.log_text('bridge')
     # standing on six feet: the normal loads (force z, foot frame) add up to the weight
     # (the latest of each: other subscriptions may have matched a few ticks after /joint_states)
@@ -133,7 +133,7 @@ def test_lockstep_reaches_commands_and_feet_carry_the_weight(procs, ros_probe):
 
 def _run_lockstep(procs, ros_probe, name, command, ticks=60):
     drv = Driver(ros_probe, command)
-    _bridge(procs, name, mode='lockstep', max_sim_time=ticks * 0.05)
+    _bridge(procs, name, mode='lockstep', duration=ticks * 0.05)
     assert ros_probe.spin_until(lambda: procs.procs[name].poll() is not None, 60), \
         procs.log_text(name)
     return drv
@@ -183,7 +183,7 @@ def test_bad_commands_are_rejected_and_counted(procs, ros_probe):
         return msgs
 
     drv = Driver(ros_probe, bad)
-    _bridge(procs, mode='lockstep', max_sim_time=1.0, stats_period=0.1)
+    _bridge(procs, mode='lockstep', duration=1.0, stats_period=0.1)
     assert ros_probe.spin_until(lambda: procs.procs['bridge'].poll() is not None, 60), \
         procs.log_text('bridge')
     ros_probe.spin_until(lambda: False, 0.3)

@@ -54,8 +54,7 @@ def test_bad_interpolation_and_scene_file():
 def test_foot_loads_report_the_first_crossing_within_the_period_and_the_peak():
     from hexapod_sim_bridge.sim_core import make_sim
     sim = make_sim('flat', 0.05)
-    sim.load_threshold = 1.0
-    standing = sim.peak_load.copy()
+    sim.force_threshold = 1.0
     sim.advance()                 # placed at the keyframe: the load builds in this period
     assert np.isfinite(sim.crossing_time).all()
     for _ in range(5):
@@ -67,7 +66,11 @@ def test_foot_loads_report_the_first_crossing_within_the_period_and_the_peak():
     sim.advance()
     assert np.isfinite(sim.crossing_time).all()
     assert (t0 <= sim.crossing_time).all() and (sim.crossing_time < sim.time).all()
-    assert standing.shape == (6,)
+    # the standing feet carry the robot's weight between them (a peak over the period is a
+    # little above the mean load)
+    weight = sim.model.body_subtreemass[1] * -sim.model.opt.gravity[2]
+    assert weight == pytest.approx(1.347 * 9.81, rel=0.01)
+    assert sim.peak_load.sum() == pytest.approx(weight, rel=0.1), sim.peak_load
 
 
 def test_crossing_is_taken_from_below_to_above_only():

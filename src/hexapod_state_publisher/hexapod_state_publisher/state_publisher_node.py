@@ -19,6 +19,8 @@ from hexapod_description.robot_state import RobotStateModel
 from hexapod_description.stamps import stamp_ns
 from hexapod_interface.ros_interface import declare, Endpoints, INTERFACE_QOS, LATCHED_QOS
 from hexapod_interface.ros_interface import ReadinessGate, run_node
+from hexapod_interface.topics import BODY_POSE, JOINT_STATES, relative
+from hexapod_interface.topics import ROBOT_DESCRIPTION, TF, TF_STATIC
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
@@ -44,9 +46,10 @@ class StatePublisherNode(Node):
         self.model = RobotStateModel(self.urdf)
         self.pairing = StatePairing(self.model, body_pose)
         self.refused = 0
-        self.pub_description = self.create_publisher(String, 'robot_description', LATCHED_QOS)
-        self.pub_static = self.create_publisher(TFMessage, 'tf_static', LATCHED_QOS)
-        self.pub_tf = self.create_publisher(TFMessage, 'tf', INTERFACE_QOS)
+        self.pub_description = self.create_publisher(String, relative(ROBOT_DESCRIPTION),
+                                                     LATCHED_QOS)
+        self.pub_static = self.create_publisher(TFMessage, relative(TF_STATIC), LATCHED_QOS)
+        self.pub_tf = self.create_publisher(TFMessage, relative(TF), INTERFACE_QOS)
         self.pub_description.publish(String(data=self.urdf))
         self.pub_static.publish(tf_message(self.model.static_transforms(),
                                            self.get_clock().now().to_msg()))
@@ -57,11 +60,11 @@ class StatePublisherNode(Node):
                                f'frames, root {self.model.root}')
 
     def _subscribe(self, body_pose: bool) -> Endpoints:
-        self._subs = [self.create_subscription(JointState, 'joint_states', self._on_joints,
-                                               INTERFACE_QOS)]
+        self._subs = [self.create_subscription(JointState, relative(JOINT_STATES),
+                                               self._on_joints, INTERFACE_QOS)]
         if body_pose:
-            self._subs.append(self.create_subscription(PoseStamped, 'body/pose', self._on_pose,
-                                                       INTERFACE_QOS))
+            self._subs.append(self.create_subscription(PoseStamped, relative(BODY_POSE),
+                                                       self._on_pose, INTERFACE_QOS))
         return tuple((s, 1) for s in self._subs)
 
     def _refuse(self, what: str, e: ValueError) -> None:

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 import math
-from typing import Dict, Mapping, Optional, Sequence, Tuple
+from typing import Dict, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -249,19 +249,3 @@ def run_metrics(t: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray,
 
 def _median(x: Sequence[float]) -> float:
     return float(np.median(x)) if len(x) else float('nan')
-
-
-def tripod_alternation(contact: Mapping[str, Sequence[bool]],
-                       mid_swing: Mapping[str, Sequence[bool]],
-                       tripods: Sequence[Sequence[str]]) -> float:
-    """Fraction of the ticks with a tripod in mid-swing at which none of its feet touches
-    while every foot of the other tripod does (per-leg bool sequences, one per tick)."""
-    n = len(next(iter(contact.values())))
-    good = total = 0
-    for k in range(n):
-        for a, b in ((tripods[0], tripods[1]), (tripods[1], tripods[0])):
-            if all(mid_swing[leg][k] for leg in a):
-                total += 1
-                good += (not any(contact[leg][k] for leg in a)) and all(
-                    contact[leg][k] for leg in b)
-    return good / total if total else 0.0

@@ -2,7 +2,7 @@
 import math
 
 from hexapod_studies.metrics import (quat_to_rpy, run_metrics, stance_slippage,
-                                     support_polygon_margin, tripod_alternation)
+                                     support_polygon_margin)
 import numpy as np
 import pytest
 
@@ -46,13 +46,6 @@ def test_run_metrics_on_a_synthetic_run():
     assert m.roll_p2p_deg == pytest.approx(2 * math.degrees(0.02), rel=0.01)
     assert m.height_p2p_mm == pytest.approx(4.0, rel=0.01)
     assert not m.fell
-
-
-def test_tripod_alternation():
-    tri = (('a',), ('b',))
-    contact = {'a': [False, True], 'b': [True, True]}
-    mid = {'a': [True, True], 'b': [False, False]}
-    assert tripod_alternation(contact, mid, tri) == pytest.approx(0.5)
 
 
 def _run(t, roll, pitch=None, x=None, height=0.12, yaw=0.0):

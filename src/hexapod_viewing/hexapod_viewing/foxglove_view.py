@@ -20,6 +20,7 @@ from typing import Any, Dict, Iterable, Optional, Tuple
 import numpy as np
 
 from hexapod_description.robot import LEGS
+from hexapod_description.stamps import sec_nanosec
 from hexapod_interface import topics as interface
 
 from hexapod_recording.bag import stamp_reader, typestore
@@ -126,7 +127,7 @@ class FoxgloveView:
         from foxglove.messages import (ArrowPrimitive, Pose, Quaternion, SceneEntity,
                                        SceneUpdate, SpherePrimitive, Timestamp, Vector3)
         foot = self._feet[leg]
-        sec, nsec = divmod(stamp, 1_000_000_000)
+        sec, nsec = sec_nanosec(stamp)
         force = foot['force']
         length = float(np.linalg.norm(force)) * FORCE_SCALE
         origin = Vector3(x=0.0, y=0.0, z=0.0)
@@ -220,14 +221,14 @@ def view_bag(bag, host: str = '127.0.0.1', port: int = DEFAULT_PORT, rate: float
 
 
 def live(scene_spec: str, robot_file: Optional[str], host: str, port: int,
-         args: Optional[list] = None) -> int:
+         args: Optional[list] = None, ready_file: Optional[str] = None) -> int:
     """The live view: a node (`foxglove`) that takes every topic of the interface as raw CDR
-    (latched ones with transient local durability) and serves it; runs until shut down."""
+    (latched ones with transient local durability) and serves it; runs until shut down.
+    Once it serves, `ready_file` (if given) holds its ws:// address, written atomically: the
+    condition an orchestrator waits for."""
     import rclpy
     from hexapod_interface.ros_interface import die_with_parent, INTERFACE_QOS, LATCHED_QOS
-    from hexapod_interface.ros_interface import make_executor, spin
-
-    from hexapod_interface.ros_interface import import_message
+    from hexapod_interface.ros_interface import import_message, make_executor, spin
     rclpy.init(args=args)
     die_with_parent()
     view = FoxgloveView(scene_spec, robot_file, host, port)
@@ -247,7 +248,14 @@ def live(scene_spec: str, robot_file: Optional[str], host: str, port: int,
                                  lambda data, topic=topic: forward(topic, data),
                                  LATCHED_QOS if topic in interface.latched() else INTERFACE_QOS,
                                  raw=True)
-    print(f'foxglove: serving ws://{host}:{view.port}', flush=True)
+    url = f'ws://{host}:{view.port}'
+    print(f'foxglove: serving {url}', flush=True)
+    if ready_file:
+        import os
+        tmp = f'{ready_file}.tmp'
+        with open(tmp, 'w') as f:
+            f.write(url + '\n')
+        os.replace(tmp, ready_file)
     executor = make_executor()
     executor.add_node(node)
     try:
@@ -270,8 +278,10 @@ def main(argv: Optional[list] = None) -> int:
     p.add_argument('--robot-file', default=None, help='robot YAML (default: packaged)')
     p.add_argument('--host', default='127.0.0.1', help='address to listen on')
     p.add_argument('--port', type=int, default=DEFAULT_PORT, help='port (0: any free one)')
+    p.add_argument('--ready-file', default=None,
+                   help='once serving, write the ws:// address to this file')
     a, ros_args = p.parse_known_args(sys.argv[1:] if argv is None else argv)
-    return live(a.scene, a.robot_file, a.host, a.port, ros_args)
+    return live(a.scene, a.robot_file, a.host, a.port, ros_args, a.ready_file)
 
 
 if __name__ == '__main__':

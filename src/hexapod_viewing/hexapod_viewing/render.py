@@ -29,6 +29,7 @@ from typing import Callable, List, Optional, Sequence
 import numpy as np
 
 from hexapod_description.robot import JOINT_NAMES, LEGS
+from hexapod_description.stamps import stamp_ns
 
 from hexapod_recording.bag import bag_info, read_messages, require_topics, typestore
 from hexapod_experiment.experiment import recorded_experiment
@@ -109,7 +110,7 @@ def load_recording(bag: Path) -> Recording:
     ticks = {}
 
     def tick(stamp) -> Tick:
-        ns = stamp.sec * 1_000_000_000 + stamp.nanosec
+        ns = stamp_ns(stamp)
         if ns not in ticks:
             ticks[ns] = Tick(ns, np.full(7 + len(JOINT_NAMES), np.nan), np.zeros((len(LEGS), 3)),
                              np.zeros(len(LEGS), bool), np.zeros(len(LEGS), bool))

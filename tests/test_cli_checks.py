@@ -1,0 +1,70 @@
+"""The hexapod command's input checks, its params file and what every tool says of a damaged
+bag (processes, no ROS graph)."""
+from hexapod_experiment.experiment import experiments_dir, load_experiment
+import pytest
+from synthetic_bag import write_bag
+
+
+def test_a_duration_override_is_checked_on_the_command_line():
+    import subprocess
+    import sys
+    for bad in ('-5', 'nan', '1e12'):
+        out = subprocess.run([sys.executable, '-m', 'hexapod_cli.cli', 'run', 'case4',
+                              '--duration', bad], capture_output=True, text=True, timeout=60)
+        assert out.returncode == 2 and 'duration' in out.stderr, out.stderr
+
+
+def test_params_file_gives_every_node_the_parameters_of_its_config(tmp_path):
+    import subprocess
+    import sys
+    import yaml
+    from hexapod_leg_controller.parameters import LEG_PARAMETERS
+    out = tmp_path / 'case4.yaml'
+    res = subprocess.run([sys.executable, '-m', 'hexapod_cli.cli', 'params', 'case4', '-o',
+                          str(out)], capture_output=True, text=True, timeout=60)
+    assert res.returncode == 0, res.stderr
+    params = yaml.safe_load(out.read_text())
+    exp = load_experiment(experiments_dir() / 'case4.yaml')
+    assert set(params) == {'/sim_bridge', '/gait_planner', '/state_publisher'} | {
+        f'/leg_{leg}' for leg in ('lf', 'lm', 'lr', 'rf', 'rm', 'rr')}
+    leg = params['/leg_rm']['ros__parameters']
+    assert leg['leg'] == 'rm' and {k: leg[k] for k in exp.legs} == exp.legs
+    assert set(exp.legs) <= {p.name for p in LEG_PARAMETERS}
+    assert params['/sim_bridge']['ros__parameters']['scene'] == 'paper_blocks'
+    assert params['/sim_bridge']['ros__parameters']['start_paused'] is False
+
+
+@pytest.mark.parametrize('damage', ['truncated', 'random', 'flipped', 'no metadata',
+                                    'bad metadata', 'not a directory'])
+@pytest.mark.parametrize('command', ['info', 'report', 'replay', 'redrive'])
+def test_reading_a_damaged_bag_says_what_is_wrong_in_one_line(tmp_path, damage, command):
+    import os
+    import subprocess
+    import sys
+    bag = write_bag(tmp_path / 'b')
+    f = next(bag.glob('*.mcap'))
+    if damage == 'truncated':
+        f.write_bytes(f.read_bytes()[:len(f.read_bytes()) // 2])
+    elif damage == 'random':
+        f.write_bytes(os.urandom(4000))
+    elif damage == 'flipped':
+        data = bytearray(f.read_bytes())
+        data[len(data) // 2] ^= 0xFF
+        f.write_bytes(bytes(data))
+    elif damage == 'no metadata':
+        (bag / 'metadata.yaml').unlink()
+    elif damage == 'bad metadata':
+        (bag / 'metadata.yaml').write_text('rosbag2_bagfile_information: [1, 2\n')
+    else:
+        bag = f
+    argv = [sys.executable, '-m', 'hexapod_cli.cli', '-q', command, str(bag)]
+    if command == 'report':
+        argv += ['--out', str(tmp_path / 'out')]
+    out = subprocess.run(argv, capture_output=True, text=True, timeout=60)
+    assert out.returncode == 2, out.stdout + out.stderr
+    lines = out.stderr.strip().splitlines()
+    assert len(lines) == 1 and 'Traceback' not in out.stderr, out.stderr
+    assert str(bag) in lines[0]
+    if damage != 'not a directory':
+        assert 'hexapod recover' in lines[0], lines[0]
+    assert not (tmp_path / 'out').exists()
