@@ -64,3 +64,46 @@ def test_suite_passes_on_a_passing_test(tmp_path):
     out = _run_suite(str(tmp_path / 'test_passes.py'))
     assert out.returncode == 0, out.stdout + out.stderr
     assert sys.version_info[:2] == (3, 12)
+
+
+def _clean_env(tmp_path, venv):
+    """What a new user's shell has: a new home, the system's PATH, nothing else."""
+    (tmp_path / 'home').mkdir(exist_ok=True)
+    return {'HOME': str(tmp_path / 'home'), 'PATH': '/usr/local/bin:/usr/bin:/bin',
+            'HEXAPOD_VENV': str(venv)}
+
+
+def _find_python(tmp_path, venv) -> subprocess.CompletedProcess:
+    """The bootstrap's find_python alone (its functions, read out of the script), in a clean
+    environment."""
+    script = ('set -euo pipefail; eval "$(sed -n \'/^is_py312()/,/^  >\\/dev\\/null/p;'
+              '/^PY312_HINT=/,/^$/p;/^candidates()/,/^}/p;/^find_python()/,/^}/p;/^die()/p;'
+              f'/^log()/p\' {ROOT}/scripts/bootstrap)"; VENV={venv}; find_python')
+    return subprocess.run(['bash', '-c', script], env=_clean_env(tmp_path, venv),
+                          capture_output=True, text=True, timeout=120)
+
+
+def test_once_the_venv_exists_no_python_needs_to_be_found(tmp_path):
+    """A clean environment (env -i, another home, no pyenv on PATH) after the bootstrap made
+    the venv: it is used, nothing is looked for."""
+    venv = ROOT / '.venv'
+    if not (venv / 'bin' / 'python').exists():
+        pytest.skip('the workspace venv is not there')
+    out = _find_python(tmp_path, venv)
+    assert out.returncode == 0 and out.stdout.strip() == str(venv / 'bin' / 'python'), \
+        out.stdout + out.stderr
+
+
+def test_python_312_is_found_where_it_is_commonly_installed(tmp_path):
+    """No venv yet, no 3.12 on PATH: a pyenv root of another home (root's, here) is found;
+    without any, the hint names what to do on Debian 12 as well as Ubuntu 24.04."""
+    out = _find_python(tmp_path, tmp_path / 'venv')
+    found = glob.glob('/root/.pyenv/versions/3.12*/bin/python3.12') + glob.glob(
+        '/home/*/.pyenv/versions/3.12*/bin/python3.12') + glob.glob('/usr/local/bin/python3.12')
+    if found:
+        assert out.returncode == 0 and out.stdout.strip(), out.stderr
+        check = subprocess.run([out.stdout.strip(), '-c', 'import sys; print(sys.version_info'
+                                '[:2])'], capture_output=True, text=True)
+        assert check.stdout.strip() == '(3, 12)'
+    else:
+        assert out.returncode != 0 and 'Debian 12' in out.stderr and 'uv' in out.stderr

@@ -142,6 +142,34 @@ def test_the_report_gives_falls_against_difficulty(tmp_path):
 
 def test_plot_labels_are_short():
     from hexapod_studies.campaign import short_label
-    assert short_label('slope:direction=0,difficulty=0.5') == 'slope direction 0, d 0.5'
+    assert short_label('slope:direction=0,difficulty=0.5') == 'slope up, d 0.5'
+    assert short_label('stairs:direction=1,rise=0.02') == 'stairs down rise 0.02'
     assert short_label('rough:difficulty=1') == 'rough, d 1'
     assert short_label('paper_blocks') == 'paper_blocks'
+
+
+@pytest.mark.parametrize('change,words', [
+    (dict(rates=[20.0, 20.0000001]), 'alike'),
+    (dict(families=['blocks:count=10', 'blocks:count=10,']), 'same terrain'),
+    (dict(name='../escaped'), 'name: '),
+    (dict(description=['a', 'list']), 'description: '),
+])
+def test_runs_that_would_collide_and_bad_names_are_refused(change, words):
+    with pytest.raises(ConfigError, match=words):
+        parse_campaign({**SPEC, **change}, resolve_experiment)
+    twin = parse_campaign({**SPEC, 'cases': ['case4', str(resolve_experiment('case4'))]},
+                          resolve_experiment)
+    names = [r.name for r in twin.plan('rev1')]
+    assert len(set(names)) == len(names) and all(len(n) <= 100 for n in names)
+
+
+def test_a_million_run_spec_is_refused_at_once_from_its_counts(tmp_path):
+    spec = tmp_path / 'huge.yaml'
+    per_seed = len(SPEC['families']) * len(SPEC['cases']) * len(SPEC.get('rates', [20.0]))
+    spec.write_text(yaml.safe_dump({**SPEC, 'seeds': 10**6 // per_seed}))     # 10^6 runs
+    t0 = time.monotonic()
+    out = subprocess.run([*CLI, str(spec), '--out', str(tmp_path / 'huge')],
+                         capture_output=True, text=True, timeout=120)
+    assert out.returncode == 2 and '1000000 runs' in out.stderr and '--yes' in out.stderr
+    assert time.monotonic() - t0 < 60          # no run was planned (it took minutes)
+    assert not (tmp_path / 'huge').exists()

@@ -68,3 +68,41 @@ def test_reading_a_damaged_bag_says_what_is_wrong_in_one_line(tmp_path, damage, 
     if damage != 'not a directory':
         assert 'hexapod recover' in lines[0], lines[0]
     assert not (tmp_path / 'out').exists()
+
+
+def _cli(*args, timeout=60):
+    import subprocess
+    import sys
+    return subprocess.run([sys.executable, '-m', 'hexapod_cli.cli', '-q', *args],
+                          capture_output=True, text=True, timeout=timeout)
+
+
+def test_params_never_overwrites_a_file_nor_writes_into_a_directory(tmp_path):
+    mine = tmp_path / 'mine.yaml'
+    mine.write_text('mine\n')
+    out = _cli('params', 'case4', '-o', str(mine))
+    assert out.returncode == 2 and 'not overwritten' in out.stderr and mine.read_text() == \
+        'mine\n'
+    out = _cli('params', 'case4', '-o', str(tmp_path))
+    assert out.returncode == 2 and 'a directory' in out.stderr and 'Traceback' not in out.stderr
+
+
+@pytest.mark.parametrize('args,words', [
+    (['conformance', '--rate', '0'], '--rate'),
+    (['conformance', '--tolerance', '-1'], '--tolerance'),
+    (['conformance', '--command-timeout', '0'], '--command-timeout'),
+    (['replay', 'x', '--wait-subscribers', '-1'], '--wait-subscribers'),
+])
+def test_nonsense_options_are_refused_by_name(args, words):
+    out = _cli(*args)
+    assert out.returncode == 2 and words in out.stderr, out.stderr
+
+
+def test_render_and_sweep_check_their_output_before_any_work(tmp_path):
+    bag = write_bag(tmp_path / 'b')
+    out = _cli('render', str(bag), '-o', '/nonexistent/dir/x.png')
+    assert out.returncode == 2 and 'no directory /nonexistent/dir' in out.stderr, out.stderr
+    afile = tmp_path / 'report.txt'
+    afile.write_text('mine')
+    out = _cli('sweep', '--out', str(afile), '--bags-dir', str(tmp_path / 'bags'))
+    assert out.returncode == 2 and 'a file' in out.stderr and not (tmp_path / 'bags').exists()

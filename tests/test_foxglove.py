@@ -9,6 +9,7 @@ import struct
 import subprocess
 import sys
 import threading
+import time
 
 from hexapod_recording.bag import read_messages, typestore
 from hexapod_viewing.foxglove_view import arrow_quat, FEET_TOPIC, TERRAIN_TOPIC, view_bag
@@ -18,6 +19,7 @@ from synthetic_bag import write_bag
 import yaml
 
 SUBPROTOCOL = 'foxglove.sdk.v1'
+SERVER = {}         # what the last client heard of the server: capabilities, time
 WANTED = ('/tf', '/joint_states', '/robot_description', TERRAIN_TOPIC)
 
 
@@ -25,6 +27,7 @@ async def _client(port: int, wanted=WANTED, timeout: float = 30.0):
     """Connect, subscribe to `wanted`, return (advertised channels, first payload per topic)."""
     import websockets
     channels, subs, first = {}, {}, {}
+    SERVER['times'], SERVER['capabilities'] = [], []
     async with websockets.connect(f'ws://127.0.0.1:{port}', subprotocols=[SUBPROTOCOL],
                                   open_timeout=timeout) as ws:
         def done() -> bool:
@@ -34,6 +37,8 @@ async def _client(port: int, wanted=WANTED, timeout: float = 30.0):
             m = await asyncio.wait_for(ws.recv(), timeout)
             if isinstance(m, str):
                 d = json.loads(m)
+                if d['op'] == 'serverInfo':
+                    SERVER['capabilities'] = d.get('capabilities', [])
                 if d['op'] == 'advertise':
                     new = {c['id']: c for c in d['channels']}
                     channels.update(new)
@@ -43,6 +48,8 @@ async def _client(port: int, wanted=WANTED, timeout: float = 30.0):
                     await ws.send(json.dumps({'op': 'subscribe', 'subscriptions': [
                         {'id': i, 'channelId': c['id']} for i, c in subs.items()
                         if c in ask]}))
+            elif m[0] == 2:                  # the server's time (its Time capability)
+                SERVER['times'].append(struct.unpack_from('<Q', m, 1)[0])
             elif m[0] == 1:                  # message data: op, subscription, log time
                 _, sub, _ = struct.unpack_from('<BIQ', m, 0)
                 c = subs[sub]
@@ -80,6 +87,9 @@ def test_a_bag_is_served_to_a_websocket_client(tmp_path):
     assert ready.wait(30)
     channels, first = asyncio.run(_client(box['port']))
     _check(channels, first)
+    # the timeline is the bag's: sim time from 0, not the wall clock's 1970 or today
+    assert 'time' in SERVER['capabilities'] and SERVER['times']
+    assert all(0 <= t <= 3.0e9 for t in SERVER['times']), SERVER['times'][:5]
     t.join(60)
     assert box['sent'] == 3 * sum(1 for _ in read_messages(bag))
 
@@ -127,3 +137,21 @@ def test_a_live_run_is_served_to_a_websocket_client(tmp_path):
             run.kill()
             run.wait()
     assert Path(tmp_path / 'bag' / 'metadata.yaml').exists()
+
+
+def test_view_waits_for_its_first_client_who_sees_the_run_from_its_start(tmp_path):
+    bag = write_bag(tmp_path / 'b', duration=2.0)
+    ready, box = threading.Event(), {}
+
+    def serve():
+        box['sent'] = view_bag(bag, port=0, rate=1.0, wait=60.0,
+                               ready=lambda v: (box.update(port=v.port), ready.set()))
+    t = threading.Thread(target=serve, daemon=True)
+    t.start()
+    assert ready.wait(30)
+    time.sleep(2.0)             # a client that comes when a bag of 2 s would be over
+    channels, first = asyncio.run(_client(box['port'], wanted=('/joint_states',)))
+    js = typestore().deserialize_cdr(first['/joint_states'][1], 'sensor_msgs/msg/JointState')
+    assert (js.header.stamp.sec, js.header.stamp.nanosec) == (0, 0)
+    t.join(60)
+    assert box['sent'] == sum(1 for _ in read_messages(bag))

@@ -8,6 +8,7 @@
   <license>Apache-2.0</license>
 
   <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>hexapod_description</exec_depend>
   <exec_depend>hexapod_dynamixel</exec_depend>
   <exec_depend>hexapod_experiment</exec_depend>
@@ -18,6 +19,7 @@
   <exec_depend>hexapod_sim_bridge</exec_depend>
   <exec_depend>hexapod_state_publisher</exec_depend>
   <exec_depend>hexapod_viewing</exec_depend>
+  <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>

@@ -42,8 +42,9 @@ def main(argv: Optional[List[str]] = None) -> int:
         print(f'composed: error: {e}', file=sys.stderr, flush=True)
         return 2
     barrier = any(recorder.get('tick_topics', []))
-    nodes_params = graph_parameters(exp, extra_subscribers=1, monitors=0 if barrier else 1,
-                                    recorder_barrier=barrier)
+    recorded = [t.partition(':')[0] for t in recorder.get('topic_types', []) if t]
+    nodes_params = graph_parameters(exp, monitors=0 if barrier else 1,
+                                    recorder_barrier=barrier, recorded=recorded)
     if recorder:
         nodes_params['recorder'] = (NODE_MODULES['recorder'], recorder)
     # the experiment's namespace for every node of the process (global remappings)
@@ -63,6 +64,9 @@ def main(argv: Optional[List[str]] = None) -> int:
             if kind.driver:
                 driver = node
         driver.run(executor)            # the driver's loop paces the graph
+        if recorder:                    # the driver's closing statistics into the bag
+            from hexapod_recording.recorder_node import drain
+            drain(next(n for n in nodes if n.get_name() == 'recorder'), executor)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except rclpy_implementation.RCLError:

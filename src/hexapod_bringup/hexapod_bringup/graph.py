@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import importlib
 import sys
 import time
-from typing import Any, Collection, Dict, List, Mapping, Sequence, Tuple
+from typing import Any, Collection, Dict, Iterable, List, Mapping, Sequence, Tuple
 
 from hexapod_description.parameters import defaults, FORCE_THRESHOLD
 from hexapod_description.robot import LEGS
@@ -100,8 +100,26 @@ def monitor_topics() -> List[str]:
             *(interface.leg_target_topic(leg) for leg in LEGS)]
 
 
+class Listeners:
+    """Who listens to the graph's topics besides the graph: `every` subscriptions on every
+    topic (a test's probe), one more on each topic of `recorded` (the recorder); a function
+    of the topic."""
+
+    def __init__(self, every: int = 0, recorded: Collection[str] = ()) -> None:
+        self.every, self.recorded = every, frozenset(recorded)
+
+    def __call__(self, topic: str) -> int:
+        return self.every + (topic in self.recorded)
+
+    def least(self, topics: Iterable[str]) -> int:
+        """The fewest listeners among `topics` (a node that waits for a count on a group
+        of topics waits for at least that many on each)."""
+        return min(self(t) for t in topics)
+
+
 def graph_parameters(exp: Experiment, start_paused: bool = True, extra_subscribers: int = 0,
-                     monitors: int = 0, recorder_barrier: bool = False
+                     monitors: int = 0, recorder_barrier: bool = False,
+                     recorded: Collection[str] = ()
                      ) -> Dict[str, Tuple[str, Dict[str, Any]]]:
     """Node name -> (module, parameters) for the bridge, the planner, the six legs and the
     state publisher.
@@ -114,11 +132,13 @@ def graph_parameters(exp: Experiment, start_paused: bool = True, extra_subscribe
     listen to /joint_states and the sensors, and it hears the six legs' commands.
 
     Every count is exact, so that no other listener can stand in for a missing one:
-    extra_subscribers listen to every topic (a recorder), monitors to monitor_topics().
+    extra_subscribers listen to every topic (a probe), a recorder to the `recorded` topics,
+    monitors to monitor_topics().
     recorder_barrier: a lockstep tick is done only once the recorder acknowledged it
     (recorder_command's tick_topics).
     """
     nodes: Dict[str, Tuple[str, Dict[str, Any]]] = {}
+    x = Listeners(extra_subscribers, recorded)
     sim_time = exp.driver == 'sim'
     if exp.driver == 'dynamixel':
         d = exp.dynamixel
@@ -129,10 +149,12 @@ def graph_parameters(exp: Experiment, start_paused: bool = True, extra_subscribe
     bridge = dict(scene=exp.scene_spec(), mode=exp.mode, control_rate=exp.control_rate,
                   physics_dt=exp.physics_dt, duration=exp.duration,
                   start_paused=start_paused, use_sim_time=False,
-                  wait_for_subscribers=len(LEGS) + 2 + extra_subscribers + monitors,
-                  wait_for_wrench_subscribers=1 + extra_subscribers,
-                  wait_for_sensor_subscribers=extra_subscribers,
-                  wait_for_pose_subscribers=1 + extra_subscribers,
+                  wait_for_subscribers=len(LEGS) + 2 + x(interface.JOINT_STATES) + monitors,
+                  wait_for_wrench_subscribers=1 + x.least(map(interface.wrench_topic, LEGS)),
+                  wait_for_sensor_subscribers=x.least((interface.CLOCK, interface.IMU,
+                                                       interface.SIM_FEET,
+                                                       interface.SIM_FOOT_LOADS)),
+                  wait_for_pose_subscribers=1 + x(interface.BODY_POSE),
                   wait_for_command_publishers=len(LEGS),
                   wait_for_recorder=recorder_barrier,
                   force_threshold=exp.legs.get('force_threshold', FORCE_THRESHOLD.default))
@@ -140,15 +162,15 @@ def graph_parameters(exp: Experiment, start_paused: bool = True, extra_subscribe
     bridge.setdefault('lockstep_timeout', defaults(BRIDGE_PARAMETERS)['lockstep_timeout'])
     if sim_time:
         nodes['sim_bridge'] = (NODE_MODULES['sim_bridge'], bridge)
-    planner = dict(use_sim_time=sim_time,
-                   target_subscribers=1 + extra_subscribers + monitors)
+    planner = dict(use_sim_time=sim_time, target_subscribers=1 + monitors + x.least(
+        map(interface.leg_target_topic, LEGS)), cmd_vel_publishers=0)
     planner.update(exp.gait)
     nodes['gait_planner'] = (NODE_MODULES['gait_planner'], planner)
     lockstep = sim_time and exp.mode == 'lockstep'
     for leg in LEGS:
         params = dict(leg=leg, control_rate=exp.control_rate, use_sim_time=sim_time,
-                      command_subscribers=1 + extra_subscribers,
-                      state_subscribers=extra_subscribers + monitors)
+                      command_subscribers=1 + x(interface.JOINT_COMMANDS),
+                      state_subscribers=x(interface.leg_state_topic(leg)) + monitors)
         if lockstep:
             # a leg waits for a late input as long as the bridge waits for its command: on a
             # loaded machine a run is then still the same run, tick for tick
@@ -156,7 +178,9 @@ def graph_parameters(exp: Experiment, start_paused: bool = True, extra_subscribe
         params.update(exp.legs)
         nodes[f'leg_{leg}'] = (NODE_MODULES['leg'], params)
     nodes['state_publisher'] = (NODE_MODULES['state_publisher'], dict(
-        use_sim_time=sim_time, tf_subscribers=extra_subscribers))
+        use_sim_time=sim_time, tf_subscribers=x(interface.TF)))
+    for _, params in nodes.values():
+        params['lock_parameters'] = not exp.live_parameters
     return nodes
 
 
@@ -192,11 +216,13 @@ def params_file(exp: Experiment) -> Dict[str, Any]:
 
 def graph_commands(exp: Experiment, python: str = sys.executable, start_paused: bool = True,
                    extra_subscribers: int = 0, monitors: int = 0,
-                   recorder_barrier: bool = False) -> Dict[str, List[str]]:
+                   recorder_barrier: bool = False, recorded: Collection[str] = ()
+                   ) -> Dict[str, List[str]]:
     """Process name -> argv, one process per node (see graph_parameters)."""
     return {name: [python, '-m', module, *_ros_args(name, params, exp.namespace)]
             for name, (module, params) in graph_parameters(
-                exp, start_paused, extra_subscribers, monitors, recorder_barrier).items()}
+                exp, start_paused, extra_subscribers, monitors, recorder_barrier,
+                recorded).items()}
 
 
 def tick_topics(topics: Sequence[str], sim: bool = True) -> Dict[str, int]:
@@ -224,6 +250,7 @@ def recorder_parameters(exp: Experiment, bag: Any, topic_types: Mapping[str, str
                   tick_topics=format_counts(ticks) or [''])
     if exp.record_topics:
         params['topics'] = list(exp.record_topics)
+    params['lock_parameters'] = True        # what it records is what the run records
     return params, bool(ticks)
 
 
@@ -233,31 +260,33 @@ def recorder_command(params: Mapping[str, Any], python: str = sys.executable,
     return [python, '-m', NODE_MODULES['recorder'], *_ros_args('recorder', params, namespace)]
 
 
-def expected_endpoints(extra_subscribers: int = 0, sim: bool = True
-                       ) -> Dict[str, Tuple[int, int]]:
+def expected_endpoints(extra_subscribers: int = 0, sim: bool = True,
+                       recorded: Collection[str] = ()) -> Dict[str, Tuple[int, int]]:
     """topic -> (publishers, subscriptions) the graph needs before the first tick.
 
-    extra_subscribers: subscriptions every topic has on top (e.g. a recorder); sim: the
-    driver is the simulator (it also publishes /clock).
+    extra_subscribers: subscriptions every topic has on top (e.g. a probe); recorded: the
+    topics a recorder subscribes too; sim: the driver is the simulator (it also publishes
+    /clock and the ground truth).
     """
+    x = Listeners(extra_subscribers, recorded)
     n = len(LEGS)
     e = {
         # the planner, the legs and the state publisher
-        interface.JOINT_STATES: (1, n + 2 + extra_subscribers),
-        interface.JOINT_COMMANDS: (n, 1 + extra_subscribers),
+        interface.JOINT_STATES: (1, n + 2),
+        interface.JOINT_COMMANDS: (n, 1),
     }
     if sim:
         e[interface.CLOCK] = (1, 0)
-        e[interface.SIM_FEET] = (1, extra_subscribers)
-        e[interface.SIM_FOOT_LOADS] = (1, extra_subscribers)
-    e[interface.IMU] = (1, extra_subscribers)
-    e[interface.BODY_POSE] = (1, 1 + extra_subscribers)
-    e[interface.TF] = (1, extra_subscribers)
+        e[interface.SIM_FEET] = (1, 0)
+        e[interface.SIM_FOOT_LOADS] = (1, 0)
+    e[interface.IMU] = (1, 0)
+    e[interface.BODY_POSE] = (1, 1)
+    e[interface.TF] = (1, 0)
     for leg in LEGS:
-        e[interface.wrench_topic(leg)] = (1, 1 + extra_subscribers)
-        e[interface.leg_target_topic(leg)] = (1, 1 + extra_subscribers)
-        e[interface.leg_state_topic(leg)] = (1, extra_subscribers)
-    return e
+        e[interface.wrench_topic(leg)] = (1, 1)
+        e[interface.leg_target_topic(leg)] = (1, 1)
+        e[interface.leg_state_topic(leg)] = (1, 0)
+    return {t: (pubs, subs + x(t)) for t, (pubs, subs) in e.items()}
 
 
 def expected_publishers(exp: Experiment, recorder_barrier: bool) -> Dict[str, int]:

@@ -29,6 +29,8 @@ def topic_owner(topic: str, driver: str) -> str:
         return 'gait_planner' if parts[2] == 'target' else f'leg_{parts[1]}'
     if topic == '/joint_commands':
         return 'legs'
+    if topic in ('/tf', '/tf_static', '/robot_description'):
+        return 'state_publisher'
     return driver
 
 

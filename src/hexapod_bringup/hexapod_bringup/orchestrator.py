@@ -14,24 +14,27 @@ import resource
 import subprocess
 import sys
 import time
-from typing import Any, Dict, Optional
+from typing import Any, Dict, List, Optional
 
 from hexapod_description.robot import LEGS
 from hexapod_description.stamps import stamp_s
 from hexapod_interface import topics
-from hexapod_interface.topics import DIAGNOSTICS, qualified, relative
+from hexapod_interface.topics import CLOCK, CMD_VEL, DIAGNOSTICS, graph_types, JOINT_STATES
+from hexapod_interface.topics import qualified, relative
 import yaml
 
 from hexapod_experiment.experiment import Experiment
 from .graph import expected_endpoints, graph_commands, monitor_topics, ready_nodes
 from .graph import expected_publishers, foreign_publishers, publisher_names
 from .graph import namespace_args, recorder_command, recorder_parameters, resume_bridge
-from .graph import wait_for_graph
+from .graph import graph_parameters, tick_topics, wait_for_graph
 from .monitor import RunMonitor, topic_owner
+from .outcome import Evidence, problems
 from .process_group import ProcessGroup
 from .session import DomainLock, RosSession
 
-RECORDED_TYPES = topics.types()         # every topic of the interface is recorded
+RECORDED_TYPES = topics.types()         # by default every topic of the graph is recorded
+DRIVER_STATUS = ('sim_bridge', 'dynamixel_driver')    # a driver's /diagnostics status name
 
 
 class RunFailed(RuntimeError):
@@ -89,6 +92,8 @@ class RunResult:
     peak_memory: Dict[str, int] = field(default_factory=dict)   # bytes per process
     cpu_time: Dict[str, float] = field(default_factory=dict)    # CPU s per process, from tick 0
     ticks: int = 0
+    problems: List[str] = field(default_factory=list)     # why it is not the configured run
+    parameter_changes: List[str] = field(default_factory=list)   # accepted during the run
 
 
 def code_revision() -> str:
@@ -136,7 +141,7 @@ class Progress:
 class Run:
     """One experiment run, read top-down as its life:
 
-        claim -> start -> wait_ready -> supervise -> stop -> close
+        claim -> start -> wait_ready -> supervise -> stop -> check -> close
 
     claim: the bag's name and the ROS domain (+ namespace) are this run's, or it is refused
     before anything starts; start: the recorder, the emulator (an emulated robot), the graph
@@ -144,11 +149,14 @@ class Run:
     wait_ready: every endpoint matched at both ends, every node announced, the graph alone on
     its topics, the bridge resumed; supervise: to the configured duration, failing on a
     node that dies, hangs or a foreign publisher; stop: the graph, then the recorder (after
-    it took the last messages); close: the session, the domain, a bag recovered if the
-    recorder could not close it. `execute()` runs the whole life and returns the RunResult;
-    the caller's Experiment is not changed.
+    it took the last messages); check: the run was the configured one, whole (outcome.py:
+    every tick in the bag, no timeout, stale or foreign command, reset, pause or parameter
+    change), else it failed with what happened; close: the session, the domain, a bag
+    recovered if the recorder could not close it. `execute()` runs the whole life and
+    returns the RunResult; the caller's Experiment is not changed.
 
-    A failure at any step is a RunFailed naming the culprit; stop and close always run.
+    A failure at any step is a RunFailed naming the culprit; stop, check and close always
+    run.
     """
 
     def __init__(self, exp: Experiment, bag: Path, composed: bool = False,
@@ -174,6 +182,9 @@ class Run:
         self._publishers: Dict[str, int] = {}
         self._cpu_start: Dict[str, float] = {}
         self._cpu0 = 0.0
+        self.driver_stats: Optional[Dict[str, str]] = None   # its last /diagnostics
+        self._cmd_vel: Any = None
+        self._running = False
 
     # -- the whole life ------------------------------------------------------------------
 
@@ -191,6 +202,7 @@ class Run:
             if self.progress and not self.result.ok:
                 sys.stderr.write('\n')
             self.stop()
+            self.check()
             self.close()
         return self.result
 
@@ -201,17 +213,30 @@ class Run:
         (DomainLock: DomainInUse if the domain set is taken); the configs the nodes read,
         with the run's logs (nothing left in /tmp)."""
         self.logs = self.result.logs = claim_bag(self.bag)
-        self.lock = DomainLock(namespace=self.exp.namespace)
+        try:
+            self.lock = DomainLock(namespace=self.exp.namespace)
+        except BaseException:
+            self.logs.rmdir()       # nothing was written: the name is free again
+            raise
         exp = self.exp
+        # where the run is, for a tool of one's own to attach to (README: attach to a run)
+        where = dict(ros_domain_id=self.lock.domain, namespace=exp.namespace or '/',
+                     discovery='localhost', orchestrator_pid=os.getpid(), bag=str(self.bag))
+        (self.logs / 'run.yaml').write_text(yaml.safe_dump(where, sort_keys=False))
+        if self.progress:
+            print(f'{exp.name}: ROS_DOMAIN_ID={self.lock.domain}, namespace '
+                  f'{exp.namespace or "/"} (attach: ROS_DOMAIN_ID={self.lock.domain} '
+                  'ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST)', file=sys.stderr, flush=True)
         if not self.sim and exp.dynamixel.get('emulate'):
             exp.dynamixel.setdefault('port', str(self.logs / 'dxl'))
             exp.dynamixel.setdefault('sensor_port', str(self.logs / 'board'))
         self.config_file = self.logs / 'experiment.yaml'
         self.config_file.write_text(yaml.safe_dump(exp.to_dict(), sort_keys=False))
-        recorded = exp.record_topics or list(RECORDED_TYPES)
+        types = graph_types(self.sim)
+        self.recorded = exp.record_topics or list(types)
         self.recorder, self.barrier = recorder_parameters(
-            exp, self.bag, {t: RECORDED_TYPES[t] for t in recorded if t in RECORDED_TYPES},
-            str(self.config_file), code_revision())
+            exp, self.bag, {t: types[t] for t in self.recorded}, str(self.config_file),
+            code_revision())
 
     # -- start -------------------------------------------------------------------------
 
@@ -245,9 +270,9 @@ class Run:
             group.start('composed', [sys.executable, '-m', 'hexapod_bringup.composed',
                                      str(self.config_file), '--recorder', str(rec_file)])
         else:
-            for name, argv in graph_commands(exp, extra_subscribers=1,
-                                             monitors=0 if self.barrier else 1,
-                                             recorder_barrier=self.barrier).items():
+            for name, argv in graph_commands(exp, monitors=0 if self.barrier else 1,
+                                             recorder_barrier=self.barrier,
+                                             recorded=self.recorded).items():
                 group.start(name, argv)
 
     def _listen(self) -> list:
@@ -262,9 +287,12 @@ class Run:
 
         def on_diagnostics(msg) -> None:
             for status in msg.status:
-                watch.diagnostics(status.name, {kv.key: kv.value for kv in status.values},
-                                  time.monotonic())
+                values = {kv.key: kv.value for kv in status.values}
+                if status.name in DRIVER_STATUS:
+                    self.driver_stats = values
+                watch.diagnostics(status.name, values, time.monotonic())
         node.create_subscription(DiagnosticArray, relative(DIAGNOSTICS), on_diagnostics, 10)
+        self._watch_changes()
         if self.barrier:
             return [node.create_subscription(
                 Header, RECORDED_TICK_TOPIC,
@@ -283,6 +311,32 @@ class Run:
                                                 INTERFACE_QOS))
         return own
 
+    def _watch_changes(self) -> None:
+        """What could change the run from outside its graph and is not a message it takes:
+        a /cmd_vel publisher however brief (an experiment has none: DDS matches a reader
+        with every writer before any message, best effort matches any), and every parameter
+        change a node of the graph accepts once the clock runs (/parameter_events)."""
+        from geometry_msgs.msg import Twist
+        from hexapod_interface.ros_interface import PublisherWatch
+        from rcl_interfaces.msg import ParameterEvent
+        from rclpy.parameter import parameter_value_to_python
+        from rclpy.qos import qos_profile_sensor_data
+        node = self.session.node
+        self._cmd_vel = PublisherWatch(0)
+        node.create_subscription(Twist, relative(CMD_VEL), lambda m: None,
+                                 qos_profile_sensor_data,
+                                 event_callbacks=self._cmd_vel.callbacks())
+        ours = {qualified(self.exp.namespace, n) for n in graph_parameters(self.exp)}
+
+        def on_event(msg) -> None:
+            if not self._running or msg.node not in ours:
+                return
+            for p in (*msg.changed_parameters, *msg.deleted_parameters):
+                self.result.parameter_changes.append(
+                    f'{msg.node} {p.name} = {parameter_value_to_python(p.value)!r} at '
+                    f'{self.watch.sim_time:.2f} s')
+        node.create_subscription(ParameterEvent, '/parameter_events', on_event, 100)
+
     def _started_alive(self) -> None:
         """RunFailed naming the first process that died during the start-up."""
         dead = self.group.dead()
@@ -299,7 +353,8 @@ class Run:
         the graph alone on its topics, the live view serving, the bridge resumed: then the
         clock starts."""
         exp, node, executor = self.exp, self.session.node, self.session.executor
-        missing = wait_for_graph(node, executor, expected_endpoints(1, self.sim),
+        missing = wait_for_graph(node, executor,
+                                 expected_endpoints(0, self.sim, self.recorded),
                                  self.startup_timeout, self._started_alive,
                                  ready=ready_nodes(exp) + [qualified(exp.namespace, 'recorder')],
                                  own=[(sub, 1) for sub in self._own])
@@ -355,6 +410,7 @@ class Run:
         if self.progress:
             self.progress.start = t_run   # and so does the bar's real-time factor
         bridge = 'composed' if self.composed else self.driver
+        self._running = True
         next_sample = 0.0
         while True:
             executor.spin_once(timeout_sec=0.05)
@@ -375,6 +431,7 @@ class Run:
                                 f'code {group.procs[name].returncode}); see '
                                 f'{self.logs / (name + ".log")}', name)
             if rc == 0:
+                self._await_closing_stats()
                 break
             hung = watch.verdict(time.monotonic())
             if hung:
@@ -387,6 +444,17 @@ class Run:
         result.ok = True
         result.message = (f'{exp.name}: {exp.duration:g} s sim in {result.wall_time:.1f} s '
                           f'wall (real-time factor {result.real_time_factor:.2f})')
+
+    def _await_closing_stats(self, timeout: float = 2.0) -> None:
+        """The driver ended its run: its closing /diagnostics (it waited until they were
+        acknowledged) are in our reader's queue; take them (a driver whose statistics keep
+        no sim time closes with the last ones)."""
+        end = self.exp.duration - 0.5 / self.exp.control_rate
+
+        def closing() -> bool:
+            s = self.driver_stats
+            return s is not None and ('sim_time' not in s or float(s['sim_time']) >= end)
+        self.session.spin_until(closing, timeout)
 
     # -- stop --------------------------------------------------------------------------
 
@@ -415,6 +483,44 @@ class Run:
                            for n, t in group.cpu_seconds().items()}
         result.cpu_time['orchestrator'] = \
             sum(resource.getrusage(resource.RUSAGE_SELF)[:2]) - self._cpu0
+
+    # -- check -------------------------------------------------------------------------
+
+    def check(self) -> None:
+        """A run that went to its end is ok only if it was the configured run, whole
+        (outcome.problems); accepted parameter changes are reported either way."""
+        result, exp = self.result, self.exp
+        if result.parameter_changes and exp.live_parameters:
+            result.message += (f'; {len(result.parameter_changes)} parameter changes: '
+                               + '; '.join(result.parameter_changes))
+        if not result.ok:
+            return
+        lockstep = self.sim and exp.mode == 'lockstep'
+        ev = Evidence(exp.duration, exp.control_rate, self.driver_stats,
+                      parameter_changes=result.parameter_changes,
+                      live_parameters=exp.live_parameters)
+        if self._cmd_vel is not None and self._cmd_vel.foreign:
+            ev.foreign = [f'{CMD_VEL}: {self._cmd_vel.total} publishers matched during the '
+                          'run, the experiment has none']
+        try:
+            if lockstep:
+                from hexapod_recording.bag import bag_info, message_stamps
+                from hexapod_recording.ticks import incomplete_ticks
+                counts = {t: v['count'] for t, v in bag_info(self.bag)['topics'].items()}
+                clocked = next((t for t in (CLOCK, JOINT_STATES) if t in self.recorded), None)
+                if clocked:
+                    ev.bag_ticks = counts.get(clocked, 0)
+                if self.barrier:
+                    ev.incomplete_ticks = len(incomplete_ticks(
+                        message_stamps(self.bag), tick_topics(self.recorded, self.sim)))
+        except (OSError, ValueError, KeyError) as e:
+            result.problems.append(f'the bag cannot be read back: {e}')
+        result.problems += problems(ev)
+        if result.problems:
+            result.ok = False
+            result.culprit = 'outcome'
+            result.message = (f'{exp.name}: not the configured run: '
+                              + '; '.join(result.problems))
 
     # -- close -------------------------------------------------------------------------
 

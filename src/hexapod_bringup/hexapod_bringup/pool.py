@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
+import time
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 
@@ -17,11 +18,17 @@ def run_many(runs: Sequence[Tuple[Any, Path]], jobs: int, composed: bool = False
     if fn is None:
         from hexapod_bringup.orchestrator import run_experiment as fn
 
+    started = time.monotonic()
+
     def done(k: int, result: Any) -> None:
         if on_done is not None:
             on_done(k, result)
-        else:
-            print(f'[{k + 1}/{len(runs)}] {result.message}', flush=True)
+            return
+        # as each ends (several run at once): how many are done, and when the rest will be
+        n = len(results)
+        left = (time.monotonic() - started) / n * (len(runs) - n)
+        eta = f'; ETA {left:.0f} s' if n < len(runs) else ''
+        print(f'[{n}/{len(runs)} done] {result.message}{eta}', flush=True)
     results: Dict[int, Any] = {}
     if jobs <= 1 or len(runs) <= 1:
         for k, (run, bag) in enumerate(runs):

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 import sys
 import time
-from typing import Any, Dict, List, Optional, Sequence, Tuple
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 from hexapod_description.stamps import stamp_ns
 from hexapod_interface import topics
@@ -65,10 +65,13 @@ class Replay:
         self.pubs: Dict[str, Any] = {}
         self._await_acks = False
 
-    def run(self) -> Dict[str, int]:
-        """The whole life; returns the count published per topic."""
+    def run(self, started: Optional[Callable[['Replay'], None]] = None) -> Dict[str, int]:
+        """The whole life; returns the count published per topic. started(self), if given,
+        once the replay is ready and its clock about to start."""
         self.open()
         self.wait_ready()
+        if started is not None:
+            started(self)
         loops = 0
         while True:
             self.play()
@@ -91,6 +94,7 @@ class Replay:
         if unknown:
             raise ValueError(f'topics not in the bag: {", ".join(sorted(unknown))}')
         self.selected = [t for t in info['topics'] if o.topics is None or t in o.topics]
+        self.duration = info['duration']
         self.pubs = {t: self.node.create_publisher(import_message(info['topics'][t]['type']),
                                                    t, topic_qos(t)) for t in self.selected}
 
@@ -98,9 +102,17 @@ class Replay:
         from .graph import wait_for_graph
         o = self.options
         deadline = time.monotonic() + o.wait_timeout
-        while o.wait_subscribers and time.monotonic() < deadline and not all(
-                p.get_subscription_count() >= o.wait_subscribers for p in self.pubs.values()):
+
+        def lacking():
+            return [t for t, p in self.pubs.items()
+                    if p.get_subscription_count() < o.wait_subscribers]
+        while o.wait_subscribers and time.monotonic() < deadline and lacking():
             self.executor.spin_once(timeout_sec=0.05)
+        if o.wait_subscribers and lacking():
+            left = lacking()
+            raise ValueError(f'not {o.wait_subscribers} subscribers within {o.wait_timeout:g} '
+                             f's on {", ".join(left[:3])}' + (f' and {len(left) - 3} more topics'
+                                                              if len(left) > 3 else ''))
         # matched here does not mean matched there yet: the first instant waits for its acks
         self._await_acks = bool(o.wait_subscribers) and not o.wait_ready
         if o.wait_ready:
@@ -202,6 +214,9 @@ class RedriveInput:
 def redrive_input(bag: Path, legs_config: Optional[dict] = None) -> RedriveInput:
     info = bag_info(bag)
     exp = recorded_experiment(info, bag)
+    # the bag holds the robot's own names; the controllers are driven at the root here,
+    # whatever namespace the run had
+    exp.namespace = ''
     if legs_config:
         exp.legs.update(legs_config)
     require_topics(info, bag, SENSOR_TOPICS + ('/joint_commands',))
@@ -295,7 +310,11 @@ def main_replay(bag: str, options: ReplayOptions) -> int:
     executor = make_executor()
     executor.add_node(node)
     try:
-        counts = Replay(node, executor, Path(bag), options).run()
+        def started(r: Replay) -> None:
+            print(f'replay: playing {bag}: {len(r.selected)} topics, {r.duration:.1f} s at rate '
+                  f'{options.rate:g}' + (', looping (Ctrl-C to stop)' if options.loop else ''),
+                  flush=True)
+        counts = Replay(node, executor, Path(bag), options).run(started)
         print(f'replayed {sum(counts.values())} messages on {len(counts)} topics')
         return 0
     except KeyboardInterrupt:

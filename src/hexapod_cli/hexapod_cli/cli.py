@@ -37,7 +37,7 @@ from typing import Any, Dict, List, Optional, Tuple
 import yaml
 
 from hexapod_bringup.session import DomainInUse
-from hexapod_experiment.experiment import ConfigError, DURATION
+from hexapod_experiment.experiment import ConfigError, DURATION, experiments_dir
 from hexapod_experiment.experiment import load_experiment, resolve_experiment, shipped_names
 from hexapod_experiment.experiment import TABLE1
 from hexapod_recording.bag import check_bag
@@ -84,24 +84,51 @@ def cmd_run(args) -> int:
     return 0 if res.ok else 1
 
 
+def _new_file(path: str, option: str) -> Path:
+    """A file this command is to create: its directory exists and nothing is there (a file
+    the user has is never overwritten)."""
+    p = Path(path)
+    if p.is_dir():
+        raise FileExistsError(f'{option} {p}: a directory; give a file name')
+    if p.exists():
+        raise FileExistsError(f'{option} {p}: exists; not overwritten (give a new name)')
+    if not p.parent.is_dir():
+        raise FileNotFoundError(f'{option} {p}: no directory {p.parent}')
+    return p
+
+
+def _minutes(seconds: float) -> str:
+    """A duration as a person reads it: '40 s', '12 min', '3.5 h'."""
+    if seconds < 90:
+        return f'{seconds:.0f} s'
+    if seconds < 5400:
+        return f'{seconds / 60:.0f} min'
+    return f'{seconds / 3600:.1f} h'
+
+
 def cmd_campaign(args) -> int:
-    from hexapod_studies.campaign import append_result, estimate_seconds, execute, load_campaign
+    from hexapod_studies.campaign import append_result, campaign_seconds, estimate_seconds
+    from hexapod_studies.campaign import execute, load_campaign
     from hexapod_studies.campaign import pending, read_results, resolve_campaign
     from hexapod_studies.campaign import write_campaign_report, write_table
     from hexapod_bringup.orchestrator import code_revision
     from hexapod_bringup.pool import run_many
     camp = load_campaign(resolve_campaign(args.spec))
+    runs = len(camp.families) * len(camp.seeds) * len(camp.rates) * len(camp.cases)
+    whole = campaign_seconds(camp, args.jobs)       # from the counts: no run planned yet
+    if whole > 3600 and not args.yes:
+        print(f'campaign {camp.name}: {runs} runs, about {_minutes(whole)} {args.jobs} at a '
+              'time (before any already done): over an hour; run again with --yes to start '
+              'it', file=sys.stderr)
+        return 2
     plan = camp.plan(code_revision())
     root = Path(args.out) if args.out else _bags_root(args) / f'campaign_{camp.name}'
     todo = pending(plan, read_results(root))
     estimate = estimate_seconds(todo, args.jobs)
     print(f'campaign {camp.name}: {len(plan)} runs ({len(camp.families)} terrains x '
           f'{len(camp.seeds)} seeds x {len(camp.rates)} rates x {len(camp.cases)} cases), '
-          f'{len(plan) - len(todo)} done, {len(todo)} to run: about {estimate / 60:.0f} min '
+          f'{len(plan) - len(todo)} done, {len(todo)} to run: about {_minutes(estimate)} '
           f'{args.jobs} at a time; results in {root}', flush=True)
-    if estimate > 3600 and not args.yes:
-        print('campaign: over an hour; run again with --yes to start it', file=sys.stderr)
-        return 2
     root.mkdir(parents=True, exist_ok=True)
     lock = open(root / 'campaign.lock', 'a')     # held while this campaign runs; the kernel
     try:                                         # drops it when the process dies
@@ -143,6 +170,8 @@ def cmd_sweep(args) -> int:
     from hexapod_bringup.orchestrator import new_directory
     from hexapod_bringup.pool import run_many
     exps = [load_experiment(resolve_experiment(case)) for case in TABLE1]
+    if args.out and Path(args.out).exists() and not Path(args.out).is_dir():
+        raise FileExistsError(f'--out {args.out}: a file; the report goes into a directory')
     for exp in exps:
         if args.duration is not None:
             exp.duration = args.duration
@@ -178,10 +207,12 @@ def cmd_view(args) -> int:
     check_bag(args.bag)
 
     def ready(view) -> None:
-        print(f'view: serving {args.bag} on ws://{args.host}:{view.port} (Ctrl-C to stop)',
+        print(f'view: serving {args.bag} on ws://{args.host}:{view.port} (Ctrl-C to stop)'
+              + ('' if args.now else '; it plays once a Foxglove client subscribes'),
               flush=True)
     try:
-        n = view_bag(Path(args.bag), args.host, args.port, args.rate, args.loop, ready)
+        n = view_bag(Path(args.bag), args.host, args.port, args.rate, args.loop, ready,
+                     wait=None if args.now else 24 * 3600.0)
     except KeyboardInterrupt:
         return 0
     print(f'view: {n} messages sent')
@@ -237,11 +268,13 @@ def cmd_render(args) -> int:
     from hexapod_viewing.render import render_in_child, RenderUnavailable
     for bag in args.bags:
         check_bag(bag)
+    if not Path(args.out).parent.is_dir():
+        raise FileNotFoundError(f'-o {args.out}: no directory {Path(args.out).parent}')
     try:
         return render_in_child(dict(
             bags=list(args.bags), out=args.out, width=args.size[0], height=args.size[1],
             fps=args.fps, speed=args.speed, start=args.start, end=args.end),
-            progress=sys.stderr.isatty() and not args.quiet)
+            progress=not args.quiet)
     except RenderUnavailable as e:
         print(f'hexapod: error: {e}', file=sys.stderr)
         return 3
@@ -262,8 +295,9 @@ def cmd_params(args) -> int:
             f'{exp.source} (hexapod params); pass it to each node with --params-file\n'
             + yaml.safe_dump(params_file(exp), sort_keys=False))
     if args.out:
-        Path(args.out).write_text(text)
-        print(f'params: {args.out}')
+        out = _new_file(args.out, '-o')
+        out.write_text(text)
+        print(f'params: {out}')
     else:
         print(text, end='')
     return 0
@@ -310,14 +344,54 @@ def cmd_conformance(args) -> int:
     return report(checks)
 
 
-def _positive_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f'{text!r} is not an integer') from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f'must be >= 1, got {value}')
-    return value
+def _int_at_least(least: int):
+    """An argparse type: an integer >= least."""
+    def check(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f'{text!r} is not an integer') from None
+        if value < least:
+            raise argparse.ArgumentTypeError(f'must be >= {least}, got {value}')
+        return value
+    return check
+
+
+_count, _positive_int = _int_at_least(0), _int_at_least(1)
+
+
+def _indented(text: str) -> str:
+    return '\n'.join('  ' + line for line in (text or '').strip('\n').splitlines())
+
+
+def _terrain_help() -> str:
+    """The scene spec syntax and every terrain family with its parameters (scenes.py)."""
+    from hexapod_description.scenes import DIFFICULTY, scene_parameters, SCENES
+    import textwrap
+    lines = textwrap.wrap('Scenes: FAMILY or FAMILY:key=value,key=value (e.g. rough:seed=3,'
+                          'max_height=0.03, stairs:direction=1,difficulty=0.6), or an MJCF '
+                          '.xml file. Families and their parameters:', 88)
+    for family in SCENES:
+        params = scene_parameters(family)
+        lines.append(f'  {family:13s} {", ".join(params) or "(none)"}')
+    lines += textwrap.wrap('difficulty in [0, 1] sets ' + '; '.join(
+        f'{f}: {", ".join(f"{k} {lo:g}-{hi:g}" for k, (lo, hi) in d.items())}'
+        for f, d in DIFFICULTY.items()) + ' (an explicit value wins).', 88)
+    return '\n'.join(lines)
+
+
+def _experiment_help() -> str:
+    """Every key of an experiment config (experiment.py's example) and the terrains."""
+    from hexapod_experiment import experiment as experiment_module
+    import textwrap
+    doc = experiment_module.__doc__.split('\n', 2)[2]
+    sections = [textwrap.fill(f'{name}: ' + ', '.join(p.name for p in params), 88,
+                              subsequent_indent='    ')
+                for name, params in experiment_module.SECTIONS.items()]
+    return ('The experiment config (every key; a bad key or value is refused by name):\n'
+            + _indented(doc) + '\nThe node parameters each section may set (ros2 param '
+            'describe, or hexapod params, tells their bounds):\n' + _indented(
+                '\n'.join(sections)) + '\n\n' + _terrain_help())
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -338,10 +412,12 @@ def build_parser() -> argparse.ArgumentParser:
     class Sub:
         def add_parser(self, name: str, **kw) -> argparse.ArgumentParser:
             kw.setdefault('description', kw.get('help'))
+            kw.setdefault('formatter_class', argparse.RawDescriptionHelpFormatter)
             return subparsers.add_parser(name, parents=[common(True)], **kw)
     sub = Sub()
-    p = sub.add_parser('run', help='run one experiment')
-    p.add_argument('config', help='experiment YAML, or a shipped name (case1..5, flat_demo)')
+    experiments = ', '.join(shipped_names(experiments_dir()))
+    p = sub.add_parser('run', help='run one experiment', epilog=_experiment_help())
+    p.add_argument('config', help=f'experiment YAML, or a shipped name: {experiments}')
     p.add_argument('--bag', help='bag directory to create')
     p.add_argument('--duration', type=_duration, help='override the sim duration (s)')
     p.add_argument('--composed', action='store_true', help='all nodes in one process')
@@ -363,10 +439,12 @@ def build_parser() -> argparse.ArgumentParser:
                    help='runs at a time, each on its own ROS domain (default: the cores, '
                    '%(default)s)')
     p.set_defaults(func=cmd_sweep)
+    from hexapod_studies import campaign as campaign_module
     p = sub.add_parser('campaign', help='terrains x seeds x cases x rates, resumable',
-                       description='Run a campaign spec (hexapod_bringup/campaign.py): every '
-                       'run recorded, results keyed by config and code revision so that a '
-                       'killed campaign goes on where it stopped.')
+                       description='Run a campaign spec: every run recorded, results keyed by '
+                       'config and code revision so that a killed campaign goes on where it '
+                       'stopped.', epilog='The spec (every key):\n' + _indented(
+                           campaign_module.__doc__) + '\n\n' + _terrain_help())
     from hexapod_studies.campaign import campaigns_dir
     shipped = shipped_names(campaigns_dir())
     p.add_argument('spec', help=f'campaign YAML, or a shipped one: {", ".join(shipped)}')
@@ -384,7 +462,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument('--topics', nargs='+', metavar='TOPIC',
                    help='publish only these topics (default: every recorded topic)')
     p.add_argument('--loop', action='store_true', help='start again at the end, until Ctrl-C')
-    p.add_argument('--wait-subscribers', type=int, default=0, metavar='N',
+    p.add_argument('--wait-subscribers', type=_count, default=0, metavar='N',
                    help='start once every topic has N subscribers (30 s at most)')
     p.add_argument('--wait-ready', nargs='+', metavar='NODE',
                    help='and once these nodes (e.g. /leg_lf) announced on /graph/ready')
@@ -402,6 +480,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument('--rate', type=_positive_float, default=1.0,
                    help='playback speed, 1 = the recorded timing (default: %(default)s)')
     p.add_argument('--loop', action='store_true', help='start again at the end, until Ctrl-C')
+    p.add_argument('--now', action='store_true',
+                   help='play at once (default: once the first client subscribed, so that it '
+                   'sees the run from its start)')
     p.set_defaults(func=cmd_view)
     p = sub.add_parser('redrive', help='recorded sensors into fresh controllers; compare')
     p.add_argument('bag', help='bag directory recorded by `hexapod run`')
@@ -430,16 +511,19 @@ def build_parser() -> argparse.ArgumentParser:
                    help='sim time of the last frame (s; default: the end of the bags)')
     p.set_defaults(func=cmd_render)
     p = sub.add_parser('params', help="a --params-file for every node of an experiment's graph")
-    p.add_argument('config', help='experiment YAML, or a shipped name (case1..5, flat_demo)')
+    p.add_argument('config', help=f'experiment YAML, or a shipped name: {experiments}')
     p.add_argument('-o', '--out', help='file to write (default: standard output)')
     p.set_defaults(func=cmd_params)
     p = sub.add_parser('conformance', help='check a driver against the robot interface')
     p.add_argument('--driver', default='sim', help='sim or dynamixel (on the emulator)')
     p.add_argument('--scene', default='flat',
                    help='scene of the simulated driver (default: %(default)s)')
-    p.add_argument('--rate', type=float, default=20.0, help='expected tick rate (Hz)')
-    p.add_argument('--tolerance', type=float, default=0.05, help='rad')
-    p.add_argument('--command-timeout', type=float, default=0.5, help="the driver's (s)")
+    p.add_argument('--rate', type=_positive_float, default=20.0,
+                   help='expected tick rate (Hz)')
+    p.add_argument('--tolerance', type=_positive_float, default=0.05,
+                   help='how close a commanded joint must come (rad)')
+    p.add_argument('--command-timeout', type=_positive_float, default=0.5,
+                   help="the driver's watchdog (s)")
     p.add_argument('argv', nargs=argparse.REMAINDER, help='-- then a driver command line')
     p.set_defaults(func=cmd_conformance)
     for name, func, text in (
@@ -459,8 +543,8 @@ def main(argv: Optional[List[str]] = None) -> int:
         args.argv = args.argv[1:]
     try:
         return args.func(args)
-    except (ConfigError, FileNotFoundError, FileExistsError, ValueError,
-            yaml.YAMLError, DomainInUse) as e:
+    except (ConfigError, FileNotFoundError, FileExistsError, ValueError, RuntimeError,
+            TimeoutError, yaml.YAMLError, DomainInUse) as e:
         print(f'hexapod: error: {e}', file=sys.stderr)
         return 2
     except KeyboardInterrupt:

@@ -177,15 +177,17 @@ class _Suite:
                 for t in EXPECTED_TYPES}
         missing = [t for t, ty in EXPECTED_TYPES.items() if pubs[t] != [ty]]
         self.check('every topic present with its type', not missing,
-                   'missing or wrong: ' + ', '.join(
+                   ('missing or wrong: ' + ', '.join(
                        f'{t} (published as {pubs[t] or "nothing"})' for t in missing))
-        self.check('/joint_commands is subscribed', node.count_subscribers(
-            '/joint_commands') >= 1, 'no subscriber on /joint_commands')
+                   if missing else f'{len(EXPECTED_TYPES)} topics')
+        subscribers = node.count_subscribers(topics.JOINT_COMMANDS)
+        self.check(f'{topics.JOINT_COMMANDS} is subscribed', subscribers >= 1,
+                   f'{subscribers} subscriptions')
         want = topics.frames('driver')
         frames = {t: getattr(getattr(probe.last.get(t), 'header', None), 'frame_id', None)
                   for t in want}
         bad = [f'{t}: {frames[t]!r} != {w!r}' for t, w in want.items() if frames[t] != w]
-        self.check('frames', not bad, '; '.join(bad))
+        self.check('frames', not bad, '; '.join(bad) or 'every header frame as documented')
         n0, t0 = len(probe.states), time.monotonic()
         probe.spin(2.0)
         measured = (len(probe.states) - n0) / (time.monotonic() - t0)

@@ -298,14 +298,19 @@ def parse_scene_spec(spec: str) -> Tuple[str, Dict[str, float]]:
         if key not in known:
             raise ValueError(f'scene {name}: unknown parameter {key!r}; known: '
                              f'{", ".join(known) or "none"}')
+        if key in INTEGER_PARAMETERS:       # exact: a seed above 2^53 is no float
+            try:
+                params[key] = int(value.strip())
+            except ValueError:
+                raise ValueError(f'scene {name}: {key} must be an integer, got '
+                                 f'{value.strip()!r}') from None
+            continue
         try:
             params[key] = float(value)
         except ValueError:
             raise ValueError(f'scene {name}: {key} must be a number') from None
         if not math.isfinite(params[key]):
             raise ValueError(f'scene {name}: {key} must be finite')
-        if key in INTEGER_PARAMETERS and params[key] != int(params[key]):
-            raise ValueError(f'scene {name}: {key} must be an integer')
     d = params.pop('difficulty', None)
     if d is not None:
         if not 0 <= d <= 1:
@@ -330,7 +335,7 @@ def split_difficulty(spec: str) -> Tuple[str, Optional[float]]:
 def make_scene(spec: str, foot_xy: FootXY) -> Scene:
     """Build a scene from its spec; foot_xy: standing foot positions (x, y) per leg."""
     name, params = parse_scene_spec(spec)
-    for key in INTEGER_PARAMETERS:
+    for key in INTEGER_PARAMETERS:          # a difficulty's mapping gives a count as a float
         if key in params:
             params[key] = int(round(params[key]))
     return SCENES[name](foot_xy, **params)

@@ -24,7 +24,7 @@ from hexapod_interface.command_filter import CommandFilter
 from hexapod_description.parameters import COMMAND_TIMEOUT, CONTROL_RATE, RUN_DURATION
 from hexapod_description.robot import JOINT_NAMES, JOINT_SUFFIXES, LEGS, load_robot
 from hexapod_interface.ros_interface import COMMAND_READER_QOS, declare, declare_param
-from hexapod_interface.ros_interface import InterfacePublishers
+from hexapod_interface.ros_interface import guard_parameters, InterfacePublishers
 from hexapod_interface.ros_interface import run_node, wait_for_acks
 from hexapod_interface.topics import JOINT_COMMANDS, relative
 import numpy as np
@@ -59,6 +59,7 @@ class DynamixelDriver(Node):
         self.duration = declare_param(self, RUN_DURATION)
         robot_file = declare(self, 'robot_file', '', 'robot parameter YAML; empty: packaged',
                              **ro)
+        guard_parameters(self)
         self.period = 1.0 / rate
         self.config = load_servo_config(servo_config or default_servo_config())
         missing = [j for j in JOINT_NAMES if j not in self.config.servos]

@@ -17,19 +17,22 @@ key; no ROS.
     record: {topics: all}                      # or a list of topic names
     namespace: /robot1           # the graph's ROS namespace (default: the root); bags keep
                                  # the robot's names (/joint_states), custom_data the namespace
+    live_parameters: false       # true: the nodes' parameters may be changed during the run
+                                 # (each change recorded and reported); false: refused
 """
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 import math
 from pathlib import Path
+import re
 from typing import Any, Callable, Dict, List, Mapping, Optional, Tuple, TypeVar, Union
 
 from hexapod_description.parameters import check_values, CONTROL_RATE, MAX_DURATION, Param
-from hexapod_description.robot import physics_substeps
-from hexapod_description.scenes import parse_scene_spec
+from hexapod_description.robot import LEGS, load_robot, physics_substeps
+from hexapod_description.scenes import make_scene
 from hexapod_gait_planner.parameters import GAIT_PARAMETERS, gait_params
-from hexapod_interface.topics import check_namespace
+from hexapod_interface.topics import check_namespace, graph_types as interface_types
 from hexapod_leg_controller.parameters import LEG_PARAMETERS, leg_params
 from hexapod_sim_bridge.parameters import BRIDGE_PARAMETERS, MODES, PHYSICS_DT
 import yaml
@@ -43,7 +46,7 @@ TOP_NUMBERS = (DURATION, CONTROL_RATE, PHYSICS_DT)
 DYNAMIXEL_KEYS = {'port': str, 'sensor_port': str, 'emulate': bool, 'servo_config': str}
 TOP_KEYS = {'name', 'scene', 'duration', 'seed', 'driver', 'mode', 'control_rate',
             'physics_dt', 'gait', 'legs', 'bridge', 'dynamixel', 'record', 'description',
-            'namespace'}
+            'namespace', 'live_parameters'}
 DRIVERS = ('sim', 'dynamixel')
 TABLE1 = tuple(f'case{i}' for i in range(1, 6))     # the paper's five configurations
 
@@ -69,6 +72,7 @@ class Experiment:
     record_topics: Optional[List[str]] = None     # None: all
     description: str = ''
     namespace: str = ''       # the graph's ROS namespace ('' : the root), e.g. /robot1
+    live_parameters: bool = False   # true: the nodes' parameters may change during the run
     source: Optional[str] = None
 
     def scene_spec(self) -> str:
@@ -88,7 +92,8 @@ class Experiment:
                     bridge=dict(self.bridge), dynamixel=dict(self.dynamixel),
                     record=dict(topics=self.record_topics or 'all'),
                     description=self.description,
-                    **({'namespace': self.namespace} if self.namespace else {}))
+                    **({'namespace': self.namespace} if self.namespace else {}),
+                    **({'live_parameters': True} if self.live_parameters else {}))
 
 
 def _typed(where: str, key: str, value: Any, kind: type) -> Any:
@@ -133,14 +138,46 @@ def _params_section(data: Mapping[str, Any], name: str) -> Dict[str, Any]:
 
 
 def _check_scene(exp: Experiment) -> None:
+    """The scene as the bridge will build it: an MJCF file that is one (well-formed XML with
+    a <mujoco> root; MuJoCo itself is not imported here), or a spec whose family builds with
+    its parameters on the robot's standing feet (every family checks its own bounds)."""
     if exp.scene.endswith('.xml'):
-        if not Path(exp.scene).is_file():
-            raise ConfigError(f'scene: MJCF file not found: {exp.scene}')
+        _check_mjcf(Path(exp.scene))
         return
     try:
-        parse_scene_spec(exp.scene_spec())
+        robot = load_robot(exp.bridge.get('robot_file') or None)
+        make_scene(exp.scene_spec(), {leg: tuple(robot.standing_foot(leg)[:2])
+                                      for leg in LEGS})
     except ValueError as e:
         raise ConfigError(f'scene: {e}') from None
+
+
+def _check_mjcf(path: Path) -> None:
+    import xml.etree.ElementTree as ET
+    if not path.is_file():
+        raise ConfigError(f'scene: MJCF file not found: {path}')
+    try:
+        root = ET.parse(path).getroot()
+    except (ET.ParseError, UnicodeDecodeError, OSError) as e:
+        raise ConfigError(f'scene: {path} is not an MJCF file (not well-formed XML: {e})') \
+            from None
+    if root.tag != 'mujoco':
+        raise ConfigError(f'scene: {path} is not an MJCF file (its root is <{root.tag}>, not '
+                          '<mujoco>)')
+
+
+# a run's name names its bag directory: one path component of portable characters
+_NAME = re.compile(r'[A-Za-z0-9][A-Za-z0-9._+-]{0,99}')
+SEED_RANGE = (0, 2**63 - 1)        # a ROS int64; exact (never a float) on its way to a scene
+
+
+def check_name(name: str) -> str:
+    """An experiment's name, usable as a directory name (ConfigError naming the key)."""
+    if not _NAME.fullmatch(name):
+        raise ConfigError(f'name: {name[:60]!r}{"..." if len(name) > 60 else ""} is not a '
+                          'run name: 1 to 100 letters, digits and . _ + -, starting with a '
+                          'letter or digit (it names the bag directory)')
+    return name
 
 
 def parse_experiment(data: Any, source: Optional[str] = None) -> Experiment:
@@ -151,10 +188,12 @@ def parse_experiment(data: Any, source: Optional[str] = None) -> Experiment:
             raise ConfigError(f'{k}: unknown key; known keys: {", ".join(sorted(TOP_KEYS))}')
     if 'name' not in data:
         raise ConfigError('name: missing')
-    exp = Experiment(name=_typed('', 'name', data['name'], str), source=source)
+    exp = Experiment(name=check_name(_typed('', 'name', data['name'], str)), source=source)
     for key in ('scene', 'driver', 'mode'):
         if key in data:
             setattr(exp, key, _typed('', key, data[key], str))
+    if 'live_parameters' in data:
+        exp.live_parameters = _typed('', 'live_parameters', data['live_parameters'], bool)
     if data.get('description'):
         exp.description = _typed('', 'description', data['description'], str)
     if 'namespace' in data:
@@ -174,6 +213,8 @@ def parse_experiment(data: Any, source: Optional[str] = None) -> Experiment:
         raise ConfigError(f'control_rate: {e}') from None
     if 'seed' in data:
         exp.seed = _typed('', 'seed', data['seed'], int)
+        if not SEED_RANGE[0] <= exp.seed <= SEED_RANGE[1]:
+            raise ConfigError(f'seed: must be an integer in [0, 2^63 - 1], got {exp.seed}')
     if exp.driver not in DRIVERS:
         raise ConfigError(f'driver: must be one of {", ".join(DRIVERS)}, got {exp.driver!r}')
     if exp.mode not in MODES:
@@ -203,11 +244,36 @@ def parse_experiment(data: Any, source: Optional[str] = None) -> Experiment:
                 isinstance(t, str) and t.startswith('/') for t in topics):
             raise ConfigError('record.topics: must be "all" or a list of topic names '
                               '(starting with /)')
+        known = interface_types(exp.driver == 'sim')
+        unknown = [t for t in topics if t not in known]
+        if unknown:
+            raise ConfigError(f'record.topics: {", ".join(unknown)} not a topic of this graph; '
+                              f'its topics: {", ".join(sorted(known))}')
+        if not topics:
+            raise ConfigError('record.topics: an empty list records nothing; give "all" or '
+                              'the topics to record')
+        if len(set(topics)) != len(topics):
+            raise ConfigError('record.topics: a topic is listed twice')
         exp.record_topics = list(topics)
     return exp
 
 
 T = TypeVar('T')
+
+
+class UniqueKeyLoader(yaml.SafeLoader):
+    """yaml.SafeLoader that refuses a key given twice in one mapping (YAML lets the last one
+    win silently: a config would then run another experiment than the one it reads as)."""
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict:
+        seen = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            if key in seen:
+                raise yaml.constructor.ConstructorError(
+                    None, None, f'key {key!r} given twice', key_node.start_mark)
+            seen.add(key)
+        return super().construct_mapping(node, deep)
 
 
 def load_config(path: Union[str, Path], parse: Callable[[Any], T],
@@ -217,7 +283,9 @@ def load_config(path: Union[str, Path], parse: Callable[[Any], T],
     if not p.is_file():
         raise ConfigError(f'{what} not found: {p}')
     try:
-        data = yaml.safe_load(p.read_text())
+        data = yaml.load(p.read_text(encoding='utf-8'), UniqueKeyLoader)
+    except UnicodeDecodeError:
+        raise ConfigError(f'{p}: not a text file (UTF-8 YAML expected)') from None
     except yaml.YAMLError as e:
         raise ConfigError(f'{p}: not valid YAML: {e}') from None
     try:

@@ -109,3 +109,68 @@ def test_a_nonsense_value_is_refused_naming_its_key(key):
         data = dict(name='x', **({section: {name: value}} if section else {name: value}))
         with pytest.raises(ConfigError, match=f'^{re.escape(key)}: '):
             parse_experiment(data)
+
+
+@pytest.mark.parametrize('scene,words', [
+    ('stairs:rise=-1', 'rise'), ('blocks:count=100000', 'count'),
+    ('rough:cell=0.0001', 'cells'), ('slope:angle_deg=90', 'angle_deg'),
+    ('stairs:steps=2.5', 'steps must be an integer'),
+])
+def test_a_scene_the_bridge_could_not_build_is_refused_at_load(scene, words):
+    with pytest.raises(ConfigError, match=f'^scene: .*{re.escape(words)}'):
+        parse_experiment(dict(name='x', scene=scene))
+
+
+def test_an_mjcf_scene_that_is_not_one_is_refused_at_load(tmp_path):
+    garbage = tmp_path / 'garbage.xml'
+    garbage.write_bytes(b'\x00\x01 not xml')
+    other = tmp_path / 'other.xml'
+    other.write_text('<robot name="r"/>')
+    good = tmp_path / 'good.xml'
+    good.write_text('<mujoco model="m"><worldbody/></mujoco>')
+    with pytest.raises(ConfigError, match='^scene: .*not an MJCF file'):
+        parse_experiment(dict(name='x', scene=str(garbage)))
+    with pytest.raises(ConfigError, match='^scene: .*<robot>'):
+        parse_experiment(dict(name='x', scene=str(other)))
+    assert parse_experiment(dict(name='x', scene=str(good))).scene == str(good)
+
+
+@pytest.mark.parametrize('name', ['../../../escaped', 'a' * 300, 'bad\x00name', '', '.hidden',
+                                  'a/b', 'sp ace'])
+def test_a_name_that_is_not_a_directory_name_is_refused(name):
+    with pytest.raises(ConfigError, match='^name: '):
+        parse_experiment(dict(name=name))
+
+
+def test_seeds_are_exact_and_bounded():
+    big = 2**53 + 1
+    exp = parse_experiment(dict(name='x', scene='rough', seed=big))
+    assert exp.scene_spec().endswith(f'seed={big}')
+    from hexapod_description.scenes import parse_scene_spec
+    assert parse_scene_spec(exp.scene_spec())[1]['seed'] == big        # not rounded
+    for bad in (-1, 2**64):
+        with pytest.raises(ConfigError, match='^seed: '):
+            parse_experiment(dict(name='x', seed=bad))
+
+
+def test_a_key_given_twice_and_a_binary_file_are_refused_naming_the_file(tmp_path):
+    twice = tmp_path / 'twice.yaml'
+    twice.write_text('name: x\nlegs: {omega_n: 300.0}\nlegs: {omega_n: 800.0}\n')
+    with pytest.raises(ConfigError, match=f'{re.escape(str(twice))}.*given twice'):
+        load_experiment(twice)
+    binary = tmp_path / 'binary.yaml'
+    binary.write_bytes(bytes(range(256)))
+    with pytest.raises(ConfigError, match=f'{re.escape(str(binary))}: not a text file'):
+        load_experiment(binary)
+
+
+@pytest.mark.parametrize('topics,words', [
+    (['/bogus_topic'], '/bogus_topic not a topic'), ([], 'empty'),
+    (['/clock', '/clock'], 'twice'),
+])
+def test_record_topics_are_the_graphs(topics, words):
+    with pytest.raises(ConfigError, match=f'^record.topics: .*{re.escape(words)}'):
+        parse_experiment(dict(name='x', record=dict(topics=topics)))
+    exp = parse_experiment(dict(name='x', record=dict(topics=['/joint_states', '/clock',
+                                                              '/body/pose'])))
+    assert exp.record_topics == ['/joint_states', '/clock', '/body/pose']

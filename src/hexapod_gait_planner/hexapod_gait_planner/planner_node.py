@@ -14,8 +14,9 @@ from __future__ import annotations
 
 from geometry_msgs.msg import Twist
 from hexapod_interface.ros_interface import declare, declare_param, Endpoints
-from hexapod_interface.ros_interface import INTERFACE_QOS as QOS, log_parameter_changes
-from hexapod_interface.ros_interface import ReadinessGate, reject_non_finite, run_node
+from hexapod_interface.ros_interface import INTERFACE_QOS as QOS, guard_parameters
+from hexapod_interface.ros_interface import PublisherWatch, ReadinessGate, reject_non_finite
+from hexapod_interface.ros_interface import run_node
 from hexapod_description.robot import LEGS, load_robot
 from hexapod_description.stamps import stamp_s
 from hexapod_interface.topics import CMD_VEL, JOINT_STATES, leg_target_topic, relative
@@ -45,8 +46,12 @@ class GaitPlannerNode(Node):
         self.target_subscribers = declare(self, 'target_subscribers', 1, 'with wait_for_legs: '
                                           'matched subscriptions each target topic needs (the '
                                           'leg, plus e.g. a recorder)', **ro)
+        cmd_vel_publishers = declare(self, 'cmd_vel_publishers', -1, 'publishers /cmd_vel may '
+                                     'have (-1: any; 0: none, an experiment that walks its '
+                                     'configured stroke: every /cmd_vel is refused)',
+                                     (-1, 1000), **ro)
         self.add_on_set_parameters_callback(self._on_set_parameters)
-        log_parameter_changes(self)
+        guard_parameters(self)
         robot = load_robot(robot_file or None)
         self.planner = GaitPlanner(params, {leg: robot.standing_foot(leg) for leg in LEGS})
         self.default_velocity = self.planner.velocity
@@ -55,7 +60,10 @@ class GaitPlannerNode(Node):
         self._last_t = None
         self.pubs = {leg: self.create_publisher(LegTarget, relative(leg_target_topic(leg)), QOS)
                      for leg in LEGS}
-        self.create_subscription(Twist, relative(CMD_VEL), self._on_cmd_vel, 10)
+        self.cmd_vel_publishers = PublisherWatch(None if cmd_vel_publishers < 0
+                                                 else cmd_vel_publishers)
+        self.create_subscription(Twist, relative(CMD_VEL), self._on_cmd_vel, 10,
+                                 event_callbacks=self.cmd_vel_publishers.callbacks())
         self._tick_sub = None
         first = tuple((pub, self.target_subscribers) for pub in self.pubs.values())
         self.gate = ReadinessGate(self, lambda: first if wait_for_legs else (),
@@ -79,6 +87,13 @@ class GaitPlannerNode(Node):
         return result
 
     def _on_cmd_vel(self, msg: Twist) -> None:
+        if self.cmd_vel_publishers.intruded:
+            self.rejected_cmd_vel += 1
+            self.get_logger().error(
+                f'/cmd_vel refused: {self.cmd_vel_publishers.current} publishers, this graph '
+                f'has {self.cmd_vel_publishers.expected} (count {self.rejected_cmd_vel})',
+                throttle_duration_sec=2.0)
+            return
         try:
             self.planner.set_body_velocity(msg.linear.x, msg.linear.y, msg.angular.z)
         except ValueError as e:

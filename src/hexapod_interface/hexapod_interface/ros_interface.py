@@ -83,11 +83,59 @@ def declare_param(node: Any, param: Param) -> Any:
         raise ValueError(f'parameter {e}') from None
 
 
-def log_parameter_changes(node: Any) -> None:
-    """Log every accepted parameter change of `node` (who changed what is not known to a
-    node; that a safety-relevant value changed must at least be on record, in /rosout)."""
+LOCK_PARAMETERS = Param('lock_parameters', False, 'refuse every change of a parameter once '
+                        'it is declared: an experiment\'s run, whose result depends on them '
+                        '(hexapod run sets it unless the experiment has live_parameters: '
+                        'true)', read_only=True)
+
+
+def guard_parameters(node: Any) -> None:
+    """Every node's parameter guard: with lock_parameters, a change of a declared parameter
+    is refused with the reason (declaring one is not a change); every accepted change is
+    logged (who changed what is not known to a node; that a value changed must at least be
+    on record, in /rosout, and on /parameter_events as ROS publishes it)."""
+    if declare_param(node, LOCK_PARAMETERS):
+        def refuse(params: Iterable[Any]) -> SetParametersResult:
+            changed = [p.name for p in params if node.has_parameter(p.name)]
+            if changed:
+                return SetParametersResult(successful=False, reason=(
+                    f'{", ".join(changed)}: parameters are locked for this run '
+                    '(lock_parameters: the experiment\'s result depends on them)'))
+            return SetParametersResult(successful=True)
+        node.add_on_set_parameters_callback(refuse)
     node.add_post_set_parameters_callback(lambda params: node.get_logger().warning(
         'parameters changed: ' + ', '.join(f'{p.name}={p.value!r}' for p in params)))
+
+
+class PublisherWatch:
+    """The publishers a subscription matched over its life, against the number the graph has
+    on that topic (`expected`; None: any number is fine).
+
+    DDS matches a reader with a writer before it delivers the writer's first message, so a
+    publisher however brief is seen here first: `intruded` is true while more publishers are
+    matched than the graph has (a message taken then may be foreign: the node refuses it),
+    `foreign` counts the publishers beyond the graph's over the whole life. Pass
+    `callbacks()` as the subscription's event_callbacks. (rclpy's message info carries no
+    publisher GID, so a message cannot be told apart by its sender.)"""
+
+    def __init__(self, expected: Optional[int]) -> None:
+        self.expected = expected
+        self.total = self.current = 0
+
+    def callbacks(self) -> Any:
+        from rclpy.event_handler import SubscriptionEventCallbacks
+        return SubscriptionEventCallbacks(matched=self._on_matched)
+
+    def _on_matched(self, info: Any) -> None:
+        self.total, self.current = info.total_count, info.current_count
+
+    @property
+    def intruded(self) -> bool:
+        return self.expected is not None and self.current > self.expected
+
+    @property
+    def foreign(self) -> int:
+        return 0 if self.expected is None else max(0, self.total - self.expected)
 
 
 def reject_non_finite(params: Iterable[Any]) -> SetParametersResult:

@@ -85,6 +85,12 @@ def types(*roles: str) -> Dict[str, str]:
     return {t.name: t.type for t in TOPICS if not roles or t.role in roles}
 
 
+def graph_types(sim: bool = True) -> Dict[str, str]:
+    """topic -> type of every topic a graph has: with its simulator (`sim`), or with a robot
+    driver (then without the simulator's clock and ground truth)."""
+    return types() if sim else {t.name: t.type for t in TOPICS if t.role != 'sim'}
+
+
 def frames(*roles: str) -> Dict[str, str]:
     """topic -> header frame of the topics with these roles that have one."""
     return {t.name: t.frame for t in TOPICS if t.frame and (not roles or t.role in roles)}

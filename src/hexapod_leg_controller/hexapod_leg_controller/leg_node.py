@@ -24,7 +24,7 @@ from hexapod_description.kinematics import LegKinematics
 from hexapod_description.parameters import CONTROL_RATE
 from hexapod_description.robot import check_leg, leg_joint_names, load_robot
 from hexapod_interface.ros_interface import declare, declare_param, Endpoints, INTERFACE_QOS
-from hexapod_interface.ros_interface import log_parameter_changes, ReadinessGate
+from hexapod_interface.ros_interface import guard_parameters, ReadinessGate
 from hexapod_interface.ros_interface import reject_non_finite, run_node
 from hexapod_description.stamps import stamp_ns
 from hexapod_interface.topics import JOINT_COMMANDS, JOINT_STATES, leg_state_topic
@@ -68,7 +68,7 @@ class LegControllerNode(Node):
         self.joints = leg_joint_names(self.leg)
         self.controller = LegController(self.kin, self._leg_params(), self.dt)
         self.add_on_set_parameters_callback(self._on_set_parameters)
-        log_parameter_changes(self)
+        guard_parameters(self)
 
         self.ticks = TickInputs()
         self._last_command: Optional[np.ndarray] = None

@@ -13,7 +13,7 @@ from pathlib import Path
 import struct
 import tempfile
 import time
-from typing import Any, Dict, Iterator, List, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, Iterator, List, Mapping, Optional, Sequence, Tuple, Union
 
 from hexapod_description.stamps import ns_of
 from mcap.writer import CompressionType, Writer as McapWriter
@@ -118,6 +118,10 @@ class BagWriter:
                                 compression=CompressionType.ZSTD, enable_data_crcs=True)
         self._mcap.start(profile='ros2', library='hexapod_bringup')
         self.custom_data = dict(custom_data or {})
+        if self.custom_data.get('config') and 'config_sha256' not in self.custom_data:
+            # both copies of the config (this record and metadata.yaml) carry its digest, so
+            # that a damaged copy is told from the intact one (recover)
+            self.custom_data['config_sha256'] = config_digest(self.custom_data['config'])
         if self.custom_data:
             self._mcap.add_metadata(BAG_METADATA_KEY, self.custom_data)
         self.ts = ts or typestore()
@@ -208,6 +212,39 @@ def write_metadata(bag_dir: Path, file_name: str, topics: Sequence[_Topic],
     return path
 
 
+def config_digest(config: str) -> str:
+    """The SHA-256 of an experiment config's text, stored beside it in a bag."""
+    import hashlib
+    return hashlib.sha256(config.encode()).hexdigest()
+
+
+def _verified(custom: Optional[Mapping[str, str]]) -> bool:
+    return bool(custom) and bool(custom.get('config')) and \
+        custom.get('config_sha256') == config_digest(custom['config'])
+
+
+def choose_custom_data(from_yaml: Optional[Mapping[str, str]],
+                       from_mcap: Optional[Mapping[str, str]]) -> Tuple[Dict[str, str], str]:
+    """The bag's custom data (its experiment config) out of its two copies, metadata.yaml's
+    and the .mcap's metadata record, and a line saying which was used and why. A copy whose
+    config matches its SHA-256 is intact; where neither can be verified and they differ,
+    metadata.yaml's is kept (a flipped byte there mostly stops it parsing) and that is said."""
+    copies = [('metadata.yaml', dict(from_yaml or {})), ('the .mcap', dict(from_mcap or {}))]
+    for name, custom in copies:
+        if _verified(custom):
+            other = [n for n, c in copies if n != name and c and c.get('config') !=
+                     custom.get('config')]
+            return custom, (f'config: from {name} (its SHA-256 holds)' + (
+                f'; the copy in {other[0]} differs and was not used' if other else ''))
+    present = [(n, c) for n, c in copies if c.get('config')]
+    if not present:
+        return next((c for _, c in copies if c), {}), 'config: none in either copy'
+    if len(present) == 2 and present[0][1]['config'] != present[1][1]['config']:
+        return present[0][1], ('config: the copies in metadata.yaml and the .mcap differ and '
+                               'neither has a digest; kept metadata.yaml\'s (unverified)')
+    return present[0][1], f'config: from {present[0][0]} (no digest to verify it)'
+
+
 @dataclass
 class Recovery:
     """What recover() did: the messages kept and dropped per topic, the damage found, and
@@ -219,6 +256,7 @@ class Recovery:
     dropped_times: Dict[str, Tuple[int, int]] = field(default_factory=dict)  # ns, when known
     damage: List[str] = field(default_factory=list)
     set_aside: List[Path] = field(default_factory=list)
+    notes: List[str] = field(default_factory=list)     # where the config came from, ...
 
     @property
     def messages(self) -> int:
@@ -237,6 +275,7 @@ class Recovery:
         else:
             lines.append('dropped: none known')
         lines += [f'damage: {d}' for d in self.damage]
+        lines += self.notes
         lines += [f'original kept as {p}' for p in self.set_aside]
         return '\n'.join(lines)
 
@@ -258,10 +297,7 @@ def recover(bag_dir: Union[str, Path]) -> Recovery:
     metadata.yaml, if any) are set aside under free names (.damaged, .damaged-2 ...); a bag
     that is complete is left as it is."""
     bag = Path(bag_dir)
-    files = sorted(bag.glob('*.mcap'))
-    if not files:
-        raise FileNotFoundError(f'no .mcap file in {bag}')
-    src = files[0]
+    src = _mcap_file(bag)
     scan = scan_mcap(src)
     meta = bag / 'metadata.yaml'
     out = Recovery(bag)
@@ -269,7 +305,8 @@ def recover(bag_dir: Union[str, Path]) -> Recovery:
     kept: Dict[int, int] = {}
     for m in scan.messages:
         kept[m.channel_id] = kept.get(m.channel_id, 0) + 1
-    if scan.complete and meta.is_file():
+    listed = _metadata(meta)
+    if scan.complete and not _metadata_problem(bag, listed, {src.name: scan}):
         out.kept = {topic.get(c, f'channel {c}'): n for c, n in kept.items()}
         return out
     out.damage = [f'{d.what} at byte {d.offset}' + (
@@ -277,10 +314,16 @@ def recover(bag_dir: Union[str, Path]) -> Recovery:
         if d.start_ns is not None and d.end_ns is not None else '') for d in scan.damage]
     if scan.truncated:
         out.damage.append('file truncated (the writer did not finish it)')
+    if scan.complete:
+        out.damage.append('metadata.yaml ' + (_metadata_problem(bag, listed, {src.name: scan})
+                                              or 'unreadable') + ': rebuilt from the .mcap')
     ts = typestore()
     tmp_dir = Path(tempfile.mkdtemp(prefix=f'{bag.name}.recovering-', dir=bag.parent))
     tmp_dir.rmdir()                 # BagWriter creates it (and refuses an existing one)
-    writer = BagWriter(tmp_dir, custom_data=scan.metadata.get(BAG_METADATA_KEY), ts=ts)
+    custom, note = choose_custom_data((listed or {}).get('custom_data'),
+                                      scan.metadata.get(BAG_METADATA_KEY))
+    out.notes.append(note)
+    writer = BagWriter(tmp_dir, custom_data=custom, ts=ts)
     by_channel = {}
     for cid, ch in scan.channels.items():
         schema = scan.schemas.get(ch.schema_id)
@@ -297,6 +340,17 @@ def recover(bag_dir: Union[str, Path]) -> Recovery:
             writer.write(by_channel[m.channel_id], m.log_time, m.data, m.publish_time)
             written[m.channel_id] = written.get(m.channel_id, 0) + 1
     writer.close()
+    # what the bag held: the .mcap's summary; without one (cut short), metadata.yaml's counts
+    listed_counts = _listed_counts(listed)
+    if not scan.expected and listed_counts:
+        by_topic = {n: cid for cid, n in topic.items()}
+        for name, n in listed_counts.items():
+            if name not in by_topic:              # a topic of which nothing survived
+                by_topic[name] = cid = -1 - len(by_topic)
+                topic[cid] = name
+            scan.expected[by_topic[name]] = n
+        out.notes.append('what was lost: from the counts of the set-aside metadata.yaml (the '
+                         '.mcap has no summary)')
     for cid in set(kept) | set(scan.expected) | {c for d in scan.damage for c in d.lost}:
         name = topic.get(cid, f'channel {cid} (definition lost)')
         lost = [t for d in scan.damage for t in d.lost.get(cid, [])]
@@ -330,32 +384,96 @@ class BagError(ValueError):
     """A bag that cannot be read as it is; the message names the defect (one line)."""
 
 
+def _mcap_file(bag: Path) -> Path:
+    """The bag's .mcap file (FileNotFoundError naming what is there instead)."""
+    found = sorted(bag.glob('*.mcap'))
+    files = [p for p in found if p.is_file()]
+    if not files:
+        raise FileNotFoundError(f'no .mcap file in {bag}' + (
+            f' ({found[0].name} is a directory)' if found else ''))
+    return files[0]
+
+
+def _metadata(meta: Path) -> Optional[Dict[str, Any]]:
+    """metadata.yaml's rosbag2_bagfile_information, or None when missing or malformed."""
+    try:
+        info = yaml.safe_load(meta.read_text())['rosbag2_bagfile_information']
+        [Path(p).name for p in info['relative_file_paths']]
+        return info if isinstance(info, dict) else None
+    except Exception:  # noqa: BLE001 - any malformed YAML or structure
+        return None
+
+
+def _listed_counts(info: Optional[Mapping[str, Any]]) -> Dict[str, int]:
+    try:
+        return {t['topic_metadata']['name']: int(t['message_count'])
+                for t in (info or {}).get('topics_with_message_count') or []}
+    except (KeyError, TypeError, ValueError):
+        return {}
+
+
+def _metadata_problem(bag: Path, info: Optional[Mapping[str, Any]],
+                      scans: Mapping[str, Any]) -> str:
+    """What is wrong with metadata.yaml against the .mcap files it lists ('' : nothing):
+    every listed file there, each topic's count the file's summary count, the experiment
+    config the .mcap's own copy."""
+    if info is None:
+        return 'missing or not a rosbag2 metadata file'
+    listed = [Path(p).name for p in info['relative_file_paths']]
+    for name in listed:
+        if not (bag / name).is_file():
+            return f'lists {name}, which is missing'
+    counts = _listed_counts(info)
+    for name in listed:
+        scan = scans.get(name)
+        if scan is None or not scan.expected:
+            continue
+        actual: Dict[str, int] = {}
+        for cid, n in scan.expected.items():
+            ch = scan.channels.get(cid)
+            if ch is not None:
+                actual[ch.topic] = actual.get(ch.topic, 0) + n
+        wrong = sorted(t for t in set(actual) | set(counts) if actual.get(t, 0) !=
+                       counts.get(t, 0))
+        if wrong:
+            t = wrong[0]
+            more = f' ({len(wrong)} topics differ)' if len(wrong) > 1 else ''
+            return (f'counts {counts.get(t, 0)} messages on {t}, the .mcap holds '
+                    f'{actual.get(t, 0)}{more}')
+        mine = (info.get('custom_data') or {}).get('config')
+        theirs = (scan.metadata.get(BAG_METADATA_KEY) or {}).get('config')
+        if mine != theirs and (mine or theirs):
+            return "holds another experiment config than the .mcap's own copy"
+    return ''
+
+
 def check_bag(bag_dir: Union[str, Path]) -> None:
     """Raise BagError naming the first defect of a bag (not a directory, no metadata.yaml, a
-    metadata.yaml that does not parse, a missing or damaged .mcap), with the hint to run
-    `hexapod recover`; return if it reads."""
+    metadata.yaml that does not parse, lists a missing file, counts other messages or holds
+    another config than its .mcap, a damaged .mcap), with the hint to run `hexapod recover`;
+    return if it reads."""
     bag = Path(bag_dir)
     hint = f'; try: hexapod recover {bag}'
     if not bag.is_dir():
         raise BagError(f'{bag}: not a bag directory (a rosbag2 directory with metadata.yaml '
                        'and an .mcap file)')
-    files = sorted(bag.glob('*.mcap'))
+    files = [p for p in sorted(bag.glob('*.mcap')) if p.is_file()]
     meta = bag / 'metadata.yaml'
     if not meta.is_file():
         raise BagError(f'{bag}: no metadata.yaml' + (hint if files else
                                                      ' and no .mcap file: not a bag'))
-    try:
-        info = yaml.safe_load(meta.read_text())['rosbag2_bagfile_information']
-        listed = [Path(p).name for p in info['relative_file_paths']]
-    except Exception as e:  # noqa: BLE001 - any malformed YAML or structure
-        raise BagError(f'{meta}: not a rosbag2 metadata file ({type(e).__name__}){hint}'
-                       ) from None
-    for name in listed:
-        if not (bag / name).is_file():
-            raise BagError(f'{bag}: {name} listed in metadata.yaml is missing{hint}')
-        scan = scan_mcap(bag / name)
-        if not scan.complete:
-            raise BagError(f'{bag / name}: {scan.error}{hint}')
+    info = _metadata(meta)
+    if info is None:
+        raise BagError(f'{meta}: not a rosbag2 metadata file{hint}')
+    scans = {}
+    for name in [Path(p).name for p in info['relative_file_paths']]:
+        if (bag / name).is_file():
+            scans[name] = scan = scan_mcap(bag / name)
+            if not scan.complete:
+                raise BagError(f'{bag / name}: {scan.error}{hint}')
+    problem = _metadata_problem(bag, info, scans)
+    if problem:
+        raise BagError(f'{meta}: {problem}{hint}')
 
 
 @dataclass
@@ -372,6 +490,8 @@ def read_messages(bag_dir: Union[str, Path], topics: Optional[Sequence[str]] = N
     from rosbags.rosbag2 import Reader
     with Reader(Path(bag_dir)) as reader:
         conns = [c for c in reader.connections if topics is None or c.topic in topics]
+        if not conns:               # rosbags reads no connections as every connection
+            return
         for conn, t, data in reader.messages(connections=conns):
             yield BagMessage(conn.topic, conn.msgtype, t, bytes(data))
 

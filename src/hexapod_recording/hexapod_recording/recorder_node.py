@@ -31,7 +31,8 @@ from typing import Dict, List
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from hexapod_interface import topics as interface
 from hexapod_description.stamps import sec_nanosec
-from hexapod_interface.ros_interface import declare, die_with_parent, import_message
+from hexapod_interface.ros_interface import declare, die_with_parent, guard_parameters
+from hexapod_interface.ros_interface import import_message
 from hexapod_interface.ros_interface import INTERFACE_QOS, make_executor
 from hexapod_interface.ros_interface import ReadinessGate, READY_TOPIC, RECORDED_TICK_TOPIC
 from hexapod_interface.topics import DIAGNOSTICS, relative
@@ -137,6 +138,7 @@ class Recorder(Node):
         own = [(self.pub_tick, 1)] if self.pub_tick else []
         self.gate = ReadinessGate(self, lambda: [(self.subs.get(t), n)
                                                  for t, n in needs.items()] + own)
+        guard_parameters(self)
         self.get_logger().info(f'recording to {output}')
 
     def _wanted(self, topic: str) -> bool:

@@ -203,3 +203,105 @@ def test_a_file_cut_anywhere_keeps_every_chunk_before_the_cut(tmp_path):
         assert len(kept) >= 200 * cut / len(good) - 6, (cut, len(kept))
         assert 'truncated' in rec.summary() or len(kept) == 200
         shutil.rmtree(bag)
+
+
+def _meta(bag: Path) -> dict:
+    return yaml.safe_load((bag / 'metadata.yaml').read_text())
+
+
+def _edit_meta(bag: Path, edit) -> None:
+    meta = _meta(bag)
+    edit(meta['rosbag2_bagfile_information'])
+    (bag / 'metadata.yaml').write_text(yaml.safe_dump(meta, sort_keys=False))
+
+
+def _mcap_config_flip(bag: Path, old: bytes, new: bytes) -> None:
+    f = bag / f'{bag.name}_0.mcap'
+    data = f.read_bytes()
+    assert data.count(old) == 1
+    f.write_bytes(data.replace(old, new))
+
+
+def _config_bag(path: Path) -> Path:
+    w = BagWriter(path, flush_period=0.0, custom_data={'config': 'name: t\nlegs: {omega_n: '
+                                                       '300.0}\n'}, ts=TS)
+    w.add_topic('/joint_states', 'sensor_msgs/msg/JointState', [{}])
+    for k in range(50):
+        w.write('/joint_states', k * 50_000_000, _joint_state(TS, k))
+    w.close()
+    return path
+
+
+def test_recover_takes_the_intact_copy_of_the_config_and_says_so(tmp_path):
+    from hexapod_recording.bag import BagError, check_bag
+    # a targeted flip in the .mcap's own copy (its metadata record): omega_n 300 -> 800
+    bag = _config_bag(tmp_path / 'b')
+    _mcap_config_flip(bag, b'omega_n: 300.0', b'omega_n: 800.0')
+    with pytest.raises(BagError, match='hexapod recover'):       # the data section's CRC
+        check_bag(bag)
+    rec = recover(bag)
+    assert 'omega_n: 300.0' in _meta(bag)['rosbag2_bagfile_information']['custom_data'][
+        'config']
+    assert 'from metadata.yaml (its SHA-256 holds)' in rec.summary()
+    assert 'the .mcap differs' in rec.summary()
+    check_bag(bag)                                     # whole again, with the right config
+    # the other way round: metadata.yaml's copy altered, the .mcap's intact
+    bag = _config_bag(tmp_path / 'c')
+    _edit_meta(bag, lambda i: i['custom_data'].update(config='name: t\nlegs: {omega_n: 9}\n'))
+    rec = recover(bag)
+    assert 'omega_n: 300.0' in _meta(bag)['rosbag2_bagfile_information']['custom_data'][
+        'config'] and 'from the .mcap' in rec.summary()
+
+
+@pytest.mark.parametrize('damage', ['garbage', 'missing file', 'counts'])
+def test_a_wrong_metadata_yaml_is_refused_and_rebuilt_from_the_mcap(tmp_path, damage):
+    from hexapod_recording.bag import BagError, check_bag
+    bag = _config_bag(tmp_path / 'b')
+    if damage == 'garbage':
+        (bag / 'metadata.yaml').write_text('rosbag2_bagfile_information: [1, 2\n')
+    elif damage == 'missing file':
+        _edit_meta(bag, lambda i: i.update(relative_file_paths=['other_0.mcap']))
+    else:
+        _edit_meta(bag, lambda i: i['topics_with_message_count'][0].update(
+            message_count=999999))
+    with pytest.raises(BagError, match='hexapod recover'):
+        check_bag(bag)
+    rec = recover(bag)
+    assert 'nothing changed' not in rec.summary() and 'rebuilt from the .mcap' in rec.summary()
+    check_bag(bag)
+    assert bag_info(bag)['message_count'] == 50
+    assert list(bag.glob('metadata.yaml.damaged*'))        # the wrong one is kept aside
+
+
+@pytest.mark.parametrize('size', [0, 8])
+def test_a_file_cut_to_nothing_says_what_was_lost_from_its_metadata(tmp_path, size):
+    bag = _config_bag(tmp_path / 'b')
+    f = bag / 'b_0.mcap'
+    f.write_bytes(f.read_bytes()[:size])
+    rec = recover(bag)
+    assert rec.messages == 0 and rec.dropped == {'/joint_states': 50}, rec.summary()
+    assert 'set-aside metadata.yaml' in rec.summary()
+    assert 'omega_n: 300.0' in _meta(bag)['rosbag2_bagfile_information']['custom_data'][
+        'config']
+
+
+def test_a_file_cut_short_counts_its_loss_from_metadata_yaml(tmp_path):
+    bag = _config_bag(tmp_path / 'b')
+    f = bag / 'b_0.mcap'
+    f.write_bytes(f.read_bytes()[:f.stat().st_size * 3 // 10])
+    rec = recover(bag)
+    assert rec.dropped.get('/joint_states', 0) == 50 - rec.messages > 0, rec.summary()
+
+
+def test_an_mcap_that_is_a_directory_is_one_clear_error(tmp_path):
+    bag = tmp_path / 'b'
+    (bag / 'b_0.mcap').mkdir(parents=True)
+    with pytest.raises(FileNotFoundError, match='is a directory'):
+        recover(bag)
+
+
+def test_reading_a_topic_the_bag_lacks_reads_nothing(tmp_path):
+    from hexapod_recording.bag import read_messages
+    bag = _config_bag(tmp_path / 'b')
+    assert list(read_messages(bag, ['/no_such_topic'])) == []
+    assert len(list(read_messages(bag, ['/joint_states']))) == 50

@@ -20,8 +20,8 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Point
 from hexapod_interface.ros_interface import declare as declare_parameter, declare_param
 from hexapod_interface.ros_interface import COMMAND_READER_QOS, INTERFACE_QOS
-from hexapod_interface.ros_interface import InterfacePublishers, log_parameter_changes
-from hexapod_interface.ros_interface import matched
+from hexapod_interface.ros_interface import InterfacePublishers, guard_parameters
+from hexapod_interface.ros_interface import matched, PublisherWatch
 from hexapod_interface.ros_interface import RECORDED_TICK_TOPIC, reject_non_finite
 from hexapod_interface.ros_interface import run_node, wait_for_acks
 from hexapod_interface.command_filter import CommandFilter
@@ -95,7 +95,7 @@ class SimBridge(Node):
         # only what /sim/foot_loads reports crossings against: the legs' force_threshold
         force_threshold = declare_param(self, replace(FORCE_THRESHOLD, read_only=True))
         self.add_on_set_parameters_callback(self._on_set_parameters)
-        log_parameter_changes(self)
+        guard_parameters(self)
 
         if self.mode not in MODES:
             raise ValueError(f'parameter mode must be one of {MODES}, got {self.mode!r}')
@@ -107,7 +107,8 @@ class SimBridge(Node):
         self.tick = 0
         self.pending: Dict[str, float] = {}
         self.stats = dict(ticks=0, lockstep_timeouts=0, recorder_timeouts=0, stale_commands=0,
-                          future_commands=0, late_ticks=0, watchdog_trips=0)
+                          future_commands=0, late_ticks=0, watchdog_trips=0,
+                          reset_requests=0, pause_requests=0, commands_refused_intruded=0)
         self._recorded = -1     # stamp (ns) of the last tick the recorder acknowledged
         self.waiting_for = ''   # what the last tick lacked when it timed out ('' once one
         # completes again)
@@ -125,8 +126,11 @@ class SimBridge(Node):
         self.pub_clock = self.create_publisher(Clock, relative(CLOCK), qos)
         self.pub_feet = self.create_publisher(FeetGroundTruth, relative(SIM_FEET), qos)
         self.pub_loads = self.create_publisher(FootLoads, relative(SIM_FOOT_LOADS), qos)
-        self.sub_cmd = self.create_subscription(JointState, relative(JOINT_COMMANDS),
-                                                self._on_command, COMMAND_READER_QOS)
+        # the graph's command publishers (the six legs); more matched: a foreign one
+        self.command_publishers = PublisherWatch(self.wait_for_command_publishers or None)
+        self.sub_cmd = self.create_subscription(
+            JointState, relative(JOINT_COMMANDS), self._on_command, COMMAND_READER_QOS,
+            event_callbacks=self.command_publishers.callbacks())
         self.sub_recorded = self.create_subscription(
             Header, RECORDED_TICK_TOPIC, self._on_recorded, qos) \
             if self.wait_for_recorder and self.mode == 'lockstep' else None
@@ -148,6 +152,7 @@ class SimBridge(Node):
         return result
 
     def _on_reset(self, request, response):
+        self.stats['reset_requests'] += 1
         self.sim.reset()
         self.pending.clear()
         response.success, response.message = True, 'reset to the standing keyframe'
@@ -155,6 +160,8 @@ class SimBridge(Node):
         return response
 
     def _on_pause(self, request, response):
+        if request.data and not self.paused:
+            self.stats['pause_requests'] += 1
         self.paused = bool(request.data)
         response.success, response.message = True, 'paused' if self.paused else 'running'
         self.get_logger().info(response.message)
@@ -168,6 +175,13 @@ class SimBridge(Node):
             self.get_logger().warning(text)
 
     def _on_command(self, msg: JointState) -> None:
+        if self.command_publishers.intruded:
+            self.stats['commands_refused_intruded'] += 1
+            self._warn('intruded', f'command refused: {self.command_publishers.current} '
+                       f'publishers on /joint_commands, the graph has '
+                       f'{self.command_publishers.expected} (counted '
+                       f'{self.stats["commands_refused_intruded"]})')
+            return
         if self.mode == 'lockstep':
             stamp = stamp_ns(msg.header.stamp)
             current = self.tick * self.period_ns
@@ -251,6 +265,7 @@ class SimBridge(Node):
                      clamped_joints=str(self.filter.clamped),
                      accepted_commands=str(self.filter.accepted),
                      physics_resets=str(self.sim.physics_resets),
+                     foreign_command_publishers=str(self.command_publishers.foreign),
                      sim_time=f'{self.sim.time:.3f}',
                      real_time_factor=f'{self.real_time_factor():.3f}')
         items.update({f'rejected_{k}': str(v) for k, v in self.filter.rejected.items()})

@@ -250,9 +250,13 @@ def test_the_watchdog_cannot_be_disabled_and_every_change_is_logged(procs, ros_p
     assert client.wait_for_services(timeout_sec=30)
 
     def set_(name, value):
-        future = client.set_parameters([Parameter(name, value=value)])
-        assert ros_probe.spin_until(future.done, 10)
-        return future.result().results[0]
+        # a service found may not have matched the client's ends yet: a first request (or
+        # its answer) can be lost on a loaded machine, so it is sent again (as resume_bridge)
+        for _ in range(5):
+            future = client.set_parameters([Parameter(name, value=value)])
+            if ros_probe.spin_until(future.done, 3):
+                return future.result().results[0]
+        raise AssertionError(f'set_parameters {name} never answered')
 
     assert not set_('command_timeout', 3600.0).successful      # read-only: refused
     assert not set_('lockstep_timeout', 1e6).successful        # beyond its bounds: refused

@@ -18,7 +18,7 @@ from hexapod_description.robot import load_robot
 from hexapod_description.robot_state import RobotStateModel
 from hexapod_description.stamps import stamp_ns
 from hexapod_interface.ros_interface import declare, Endpoints, INTERFACE_QOS, LATCHED_QOS
-from hexapod_interface.ros_interface import ReadinessGate, run_node
+from hexapod_interface.ros_interface import guard_parameters, ReadinessGate, run_node
 from hexapod_interface.topics import BODY_POSE, JOINT_STATES, relative
 from hexapod_interface.topics import ROBOT_DESCRIPTION, TF, TF_STATIC
 from rclpy.node import Node
@@ -42,6 +42,7 @@ class StatePublisherNode(Node):
                             'joints alone on every /joint_states (a robot without a pose)', **ro)
         tf_subscribers = declare(self, 'tf_subscribers', 0, 'matched subscriptions /tf needs '
                                  'before the inputs are subscribed (e.g. a recorder)', **ro)
+        guard_parameters(self)
         self.urdf = build_urdf(load_robot(robot_file or None))
         self.model = RobotStateModel(self.urdf)
         self.pairing = StatePairing(self.model, body_pose)

@@ -9,6 +9,7 @@ resumable; no ROS in the planning and bookkeeping (the runs go through the orche
       - stairs:direction=0,difficulty=0.5
     cases: [case1, case2, case3, case4, case5]   # shipped experiment names or YAML files
     rates: [20.0]                  # control rates (Hz)
+    description: what it asks      # free text, in its report
 
 Each run is the case's experiment with the family's scene, the seed, the rate and the
 duration. Its key is a hash of that experiment and of the code revision: results.jsonl in the
@@ -32,7 +33,7 @@ import numpy as np
 
 from hexapod_experiment.experiment import ConfigError, Experiment, load_config, load_experiment
 from hexapod_experiment.experiment import parse_experiment, resolve_experiment, share_directory
-from hexapod_experiment.experiment import shipped_file
+from hexapod_experiment.experiment import check_name, shipped_file
 
 SPEC_KEYS = {'name', 'duration', 'seeds', 'families', 'cases', 'rates', 'description'}
 RESULTS = 'results.jsonl'
@@ -85,11 +86,20 @@ class Campaign:
                         runs.append(PlannedRun(key, exp.name, family, seed, case, rate, exp))
         return runs
 
+    def case_label(self, case: str) -> str:
+        """A case's short name in its runs' names: a shipped name as it is, a file by its stem
+        (numbered where two cases share one)."""
+        labels = [_slug(Path(c).stem if c.endswith(('.yaml', '.yml')) else c)
+                  for c in self.cases]
+        k = self.cases.index(case)
+        label = labels[k]
+        return label if labels.count(label) == 1 else f'{label}-{labels[:k + 1].count(label)}'
+
     def _experiment(self, case: str, family: str, seed: int, rate: float) -> Experiment:
         base = self.case_experiments[case]
         d = base.to_dict()
-        d.update(name=f'{_slug(family)}_s{seed}_{rate:g}hz_{case}', scene=family, seed=seed,
-                 control_rate=rate, duration=self.duration)
+        d.update(name=f'{_slug(family)}_s{seed}_{rate:g}hz_{self.case_label(case)}',
+                 scene=family, seed=seed, control_rate=rate, duration=self.duration)
         return parse_experiment(d, base.source)
 
 
@@ -143,6 +153,10 @@ def parse_campaign(spec: Any, resolve_case: Callable[[str], Path]) -> Campaign:
     name = spec.get('name')
     if not isinstance(name, str) or not name:
         raise ConfigError('name: must be a non-empty string')
+    check_name(name)                # it names the campaign's directory
+    description = spec.get('description', '')
+    if not isinstance(description, str):
+        raise ConfigError(f'description: must be a string, got {description!r}')
     duration = spec.get('duration', 30.0)
     if isinstance(duration, bool) or not isinstance(duration, (int, float)) or \
             not math.isfinite(duration) or duration <= 0:
@@ -156,13 +170,25 @@ def parse_campaign(spec: Any, resolve_case: Callable[[str], Path]) -> Campaign:
             isinstance(s, int) and not isinstance(s, bool) and s >= 0 for s in seeds)):
         raise ConfigError('seeds: must be a count >= 1 or a list of integers >= 0')
     families = _list(spec, 'families', str, '')
+    terrains: Dict[Any, str] = {}
     for f in families:
         try:
-            parse_scene_spec(f)
+            family, params = parse_scene_spec(f)
         except ValueError as e:
             raise ConfigError(f'families: {e}') from None
+        same = terrains.setdefault((family, tuple(sorted(params.items()))), f)
+        if same != f:
+            raise ConfigError(f'families: {same!r} and {f!r} are the same terrain')
+        slug = _slug(f)
+        if any(_slug(g) == slug for g in families[:families.index(f)]):
+            raise ConfigError(f'families: {f!r} names its runs like another family ({slug})')
     cases = _list(spec, 'cases', str, '')
     rates = _list(spec, 'rates', float, '') if 'rates' in spec else [20.0]
+    labels = [f'{r:g}' for r in rates]
+    for r, label in zip(rates, labels):
+        if labels.count(label) > 1:
+            raise ConfigError(f'rates: {", ".join(repr(x) for x in rates if f"{x:g}" == label)}'
+                              f' would name their runs alike ({label} Hz); give rates apart')
     experiments = {}
     for case in cases:
         try:
@@ -170,7 +196,7 @@ def parse_campaign(spec: Any, resolve_case: Callable[[str], Path]) -> Campaign:
         except ConfigError as e:
             raise ConfigError(f'cases: {case}: {e}') from None
     camp = Campaign(name, float(duration), list(seeds), families, cases, rates,
-                    str(spec.get('description', '')), experiments)
+                    description, experiments)
     for rate in rates:          # every run's experiment must be valid, e.g. the period
         camp._experiment(cases[0], families[0], seeds[0], rate)
     return camp
@@ -245,13 +271,26 @@ def pending(plan: Iterable[PlannedRun], results: Mapping[str, dict]) -> List[Pla
     return [r for r in plan if r.key not in results]
 
 
-def estimate_seconds(runs: Sequence[PlannedRun], jobs: int, tick: float = 0.0045,
-                     physics: float = 0.03, startup: float = 1.5) -> float:
+TICK_S, PHYSICS_S, STARTUP_S = 0.0045, 0.03, 1.5   # see estimate_seconds
+
+
+def estimate_seconds(runs: Sequence[PlannedRun], jobs: int) -> float:
     """Wall seconds the runs should take, `jobs` at a time, from benchmarks/bench_profile.py
-    (composed graph, 2 cores): about `tick` s of messaging per control tick whatever the
-    rate, `physics` s of MuJoCo per sim second, `startup` s per run."""
-    total = sum(r.experiment.duration * (r.rate * tick + physics) + startup for r in runs)
+    (composed graph, 2 cores): about TICK_S of messaging per control tick whatever the rate,
+    PHYSICS_S of MuJoCo per sim second, STARTUP_S per run."""
+    total = sum(_run_seconds(r.experiment.duration, r.rate) for r in runs)
     return total / max(jobs, 1)
+
+
+def _run_seconds(duration: float, rate: float) -> float:
+    return duration * (rate * TICK_S + PHYSICS_S) + STARTUP_S
+
+
+def campaign_seconds(camp: 'Campaign', jobs: int) -> float:
+    """estimate_seconds of every run of `camp`, from its counts (no run planned: a spec of a
+    million runs is estimated at once)."""
+    per_rate = len(camp.families) * len(camp.seeds) * len(camp.cases)
+    return sum(per_rate * _run_seconds(camp.duration, r) for r in camp.rates) / max(jobs, 1)
 
 
 def execute(run: PlannedRun, bag: Path, composed: bool = True,
@@ -307,7 +346,7 @@ def write_campaign_report(directory: Path, camp: Campaign, plan: Sequence[Planne
     """report/: summary.csv (every family x rate x case: runs, failures, falls, each measure's
     mean and bootstrap 95 % interval), claims.csv and report.md (the paper's claims over all
     runs and per family and rate), and the plots. Returns report.md."""
-    from .stats import evaluate_claims, summary
+    from .stats import evaluate_claims, MIN_PAIRS, summary
     out = Path(directory) / 'report'
     out.mkdir(parents=True, exist_ok=True)
     rows = [results[r.key] for r in plan if r.key in results]
@@ -336,7 +375,9 @@ def write_campaign_report(directory: Path, camp: Campaign, plan: Sequence[Planne
              'A claim is tested on pairs of runs on the same terrain, seed and rate: it '
              '*holds* when the bootstrap 95 % interval of the mean paired difference is above '
              '0 for every comparison it makes, *does not hold* when one is below 0, and is '
-             '*undecided* otherwise. Effect: mean difference [95 % interval], d_z.', '',
+             '*undecided* otherwise (so always with fewer than '
+             f'{MIN_PAIRS} pairs: a row over {len(camp.seeds)} seeds has at most that many pairs '
+             'per terrain and rate). Effect: mean difference [95 % interval], d_z.', '',
              '| over | claim | verdict | comparisons (worse - better) |',
              '| --- | --- | --- | --- |']
     for title, value, claim, verdict, comps in md:
@@ -387,16 +428,25 @@ def _fall_section(out: Path, camp: Campaign, rows: Sequence[Mapping[str, Any]],
         lines.append(f'| {t} | {rate:g} | {case} | '
                      f'{"none fell" if onset is None else f"{onset:g}"} | ' +
                      ' | '.join(cells) + ' |')
-    plots.append(_fall_plot(out, curves))
+    plot = _fall_plot(out, curves)
+    if plot is not None:
+        plots.append(plot)
     return lines
 
 
-def _fall_plot(out: Path, curves: Mapping) -> Path:
+def _fall_plot(out: Path, curves: Mapping) -> Optional[Path]:
+    """Falls against difficulty, a panel per terrain where some run fell (the others are
+    named below the panels: an all-zero panel says less than the table); None when no run
+    fell anywhere."""
     import matplotlib
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
-    terrains = sorted({k[0] for k in curves})
-    fig, axes = plt.subplots(1, len(terrains), figsize=(3.4 * len(terrains), 3.2),
+    every = sorted({k[0] for k in curves})
+    terrains = [t for t in every if any(p.falls for k, pts in curves.items() if k[0] == t
+                                        for p in pts)]
+    if not terrains:
+        return None
+    fig, axes = plt.subplots(1, len(terrains), figsize=(max(4.2 * len(terrains), 6.0), 3.6),
                              squeeze=False)
     for ax, terrain in zip(axes[0], terrains):
         for j, ((t, rate, case), pts) in enumerate(
@@ -406,14 +456,17 @@ def _fall_plot(out: Path, curves: Mapping) -> Path:
             err = np.array([[fi - p.low, p.high - fi] for fi, p in zip(f, pts)]).T
             ax.errorbar(d + (j - 1) * 0.008, f, yerr=err, fmt='o-', capsize=3,
                         label=f'{case}, {rate:g} Hz')
-        ax.set_title(terrain, fontsize=8)
+        ax.set_title(short_label(terrain), fontsize=9)
         ax.set_xlabel('difficulty')
         ax.set_ylim(-0.05, 1.05)
         ax.grid(True, alpha=0.3)
     axes[0][0].set_ylabel('fraction of runs that fell')
-    axes[0][-1].legend(fontsize=7)
-    fig.suptitle('Falls against difficulty (Wilson 95 % intervals)', fontsize=9)
-    fig.tight_layout()
+    axes[0][-1].legend(fontsize=8)
+    fig.suptitle('Falls against difficulty (Wilson 95 % intervals)', fontsize=10)
+    calm = [short_label(t) for t in every if t not in terrains]
+    if calm:
+        fig.text(0.5, 0.01, 'no run fell on: ' + ', '.join(calm), ha='center', fontsize=8)
+    fig.tight_layout(rect=(0, 0.05 if calm else 0, 1, 1))
     return _save_png(fig, out / 'falls_vs_difficulty')
 
 
@@ -433,8 +486,18 @@ def short_label(family: str) -> str:
     from hexapod_description.scenes import split_difficulty
     base, d = split_difficulty(family)
     name, _, params = base.partition(':')
-    label = name + ''.join(f' {p.replace("=", " ")}' for p in params.split(',') if p)
+    words = []
+    for p in filter(None, params.split(',')):
+        key, _, value = p.partition('=')
+        way = DIRECTIONS.get(name, {}).get(value) if key == 'direction' else None
+        words.append(way or f'{key} {value}')
+    label = ' '.join([name] + words)
     return label + ('' if d is None else f', d {d:g}')
+
+
+# what a family's direction means, for a reader (scenes.py)
+DIRECTIONS = {'slope': {'0': 'up', '1': 'down', '2': 'across'},
+              'stairs': {'0': 'up', '1': 'down'}}
 
 
 def _plots(out: Path, camp: Campaign, rows: Sequence[Mapping[str, Any]]) -> List[Path]:
@@ -490,19 +553,25 @@ def _plots(out: Path, camp: Campaign, rows: Sequence[Mapping[str, Any]]) -> List
                             pair.setdefault(r['seed'], {})[r['case']] = r[measure]
                     d = [p['case1'] - p['case4'] for p in pair.values()
                          if 'case1' in p and 'case4' in p]
-                    x = i + (j - (len(camp.rates) - 1) / 2) * 0.2
-                    ax.plot([x] * len(d), d, '.', alpha=0.5, color=f'C{j}',
-                            label=f'{rate:g} Hz' if i == 0 else None)
+                    if not d:
+                        continue
+                    x = i + (j - (len(camp.rates) - 1) / 2) * 0.25
+                    # the seeds' dots spread a little about their mean's x, not beside it
+                    spread = np.linspace(-0.06, 0.06, len(d)) if len(d) > 1 else [0.0]
+                    ax.plot(x + np.asarray(spread), d, 'o', ms=3, alpha=0.45,
+                            color=f'C{j}', label=f'{rate:g} Hz, a seed' if i == 0 else None)
                     m, lo, hi = bootstrap_ci(d)
                     if math.isfinite(lo):
-                        ax.errorbar([x + 0.07], [m], yerr=[[m - lo], [hi - m]], fmt='s',
-                                    color=f'C{j}', capsize=3)
+                        ax.errorbar([x], [m], yerr=[[m - lo], [hi - m]], fmt='_', ms=14,
+                                    mew=2, color=f'C{j}', capsize=4, elinewidth=1.5,
+                                    label=f'{rate:g} Hz, mean and 95 %' if i == 0 else None)
             ax.axhline(0, color='k', lw=0.8)
             ax.set_xticks(range(n), [short_label(f) for f in camp.families], rotation=60,
                           fontsize=7, ha='right')
-            ax.set_title(f'{LABELS[measure]}: case 1 - case 4', fontsize=9)
+            ax.set_title(f'{LABELS[measure]}\ncase 1 - case 4 (> 0: case 1 worse)', fontsize=9)
             ax.grid(True, alpha=0.3)
         axes[0].legend(fontsize=7)
+        fig.suptitle('Paired differences on the same terrain and seed', fontsize=10)
         fig.tight_layout()
         paths.append(_save_png(fig, out / 'paired_case1_minus_case4'))
     return paths

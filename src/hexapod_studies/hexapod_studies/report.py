@@ -14,7 +14,7 @@ import numpy as np
 import yaml
 
 from hexapod_recording.bag import bag_info, decode_topics, typestore
-from .metrics import FallCriteria, run_metrics, RunMetrics, unwrapped_rpy
+from .metrics import FallCriteria, height_above_feet, run_metrics, RunMetrics, unwrapped_rpy
 
 LEGS = ('lf', 'lm', 'lr', 'rf', 'rm', 'rr')
 
@@ -148,36 +148,49 @@ def reference_run(runs: Sequence[RunData]) -> RunData:
 def figure_posture(runs: Sequence[RunData], out: Path) -> List[Path]:
     """Fig. 4: (a) roll, (b) pitch, (c) torso height over time, a line per run, the times a
     foot stands on a block shaded; with several runs, (d) each run's height minus the
-    reference run's (case 4), where curves that overlap in (c) come apart."""
+    reference run's (case 4), where curves that overlap in (c) come apart; with the feet's
+    ground truth, the torso's height above its feet in contact (the height that sinks when
+    the legs fold, whatever the ground's rise)."""
     import matplotlib
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
     ref = reference_run(runs)
-    n = 4 if len(runs) > 1 else 3
-    fig, axes = plt.subplots(n, 1, figsize=(8, 2.4 * n + 0.8), sharex=True)
+    titles = ['roll (deg)', 'pitch (deg)', 'torso height\n(mm)']
+    if len(runs) > 1:
+        titles.append(f'height minus\n{ref.name} (mm)')
+    feet = all(len(r.foot_world) for r in runs)
+    if feet:
+        titles.append('height above the feet\nin contact (mm)')
+    n = len(titles)
+    fig, axes = plt.subplots(n, 1, figsize=(8, 2.2 * n + 1.2), sharex=True)
     for k, run in enumerate(runs):
         rpy = np.degrees(unwrapped_rpy(run.base_quat))
         style, label = _style(k), _case_label(run)
         axes[0].plot(run.t, rpy[:, 0], label=label, **style)
         axes[1].plot(run.t, rpy[:, 1], **style)
         axes[2].plot(run.t, run.base_pos[:, 2] * 1e3, **style)
-        if n == 4 and run is not ref:
+        if len(runs) > 1 and run is not ref:
             axes[3].plot(run.t, (run.base_pos[:, 2] - np.interp(
                 run.t, ref.t, ref.base_pos[:, 2])) * 1e3, **style)
+        if feet:
+            pos = np.column_stack([np.interp(run.feet_t, run.t, run.base_pos[:, i])
+                                   for i in range(3)])
+            axes[-1].plot(run.feet_t, height_above_feet(pos, run.foot_world,
+                                                        run.foot_contact) * 1e3, **style)
     mask = on_blocks(ref, blocks_of(ref))
     for ax in axes:
         if mask.any():
             _shade(ax, ref.feet_t, mask, 'a foot on a block' if ax is axes[0] else None)
         ax.grid(True, alpha=0.3)
-    titles = ['(a) roll (deg)', '(b) pitch (deg)', '(c) torso height (mm)',
-              f'(d) height - {_case_label(ref)} (mm)']
-    for ax, title in zip(axes, titles):
-        ax.set_ylabel(title, fontsize=8)
+    for k, (ax, title) in enumerate(zip(axes, titles)):
+        ax.set_ylabel(f'({"abcde"[k]}) {title}', fontsize=9)
     axes[-1].set_xlabel('sim time (s)')
-    axes[0].set_title('Torso posture (cf. the paper\'s Fig. 4)')
-    fig.legend(*axes[0].get_legend_handles_labels(), loc='lower center', fontsize=7,
-               ncol=min(3, len(runs) + 1), frameon=False)
-    fig.tight_layout(rect=(0, 0.06, 1, 1))
+    fig.suptitle('Torso posture (cf. the paper\'s Fig. 4)')
+    # the legend under the title, where a reader looks first, at the size of the axes' text
+    fig.legend(*axes[0].get_legend_handles_labels(), loc='upper center', fontsize=9,
+               ncol=min(3, len(runs) + 1), frameon=False, bbox_to_anchor=(0.5, 0.965))
+    rows = -(-(len(runs) + 1) // 3)
+    fig.tight_layout(rect=(0, 0, 1, 0.962 - 0.018 * rows))
     return _save(fig, out / 'fig4_posture')
 
 

@@ -50,10 +50,18 @@ def test_fig4_has_its_panels_and_the_difference_to_case_4(tmp_path):
     assert all(p.stat().st_size > 10000 for p in paths)
     axes = captured['fig'].axes
     labels = [ax.get_ylabel() for ax in axes]
-    assert labels[:3] == ['(a) roll (deg)', '(b) pitch (deg)', '(c) torso height (mm)']
-    assert labels[3].startswith('(d) height - case4')
+    assert labels[:3] == ['(a) roll (deg)', '(b) pitch (deg)', '(c) torso height\n(mm)']
+    assert labels[3] == '(d) height minus\ncase4 (mm)'
+    assert labels[4] == '(e) height above the feet\nin contact (mm)'
     diff = axes[3].lines[0].get_ydata()          # case 1 minus case 4: the 5 mm offset
     np.testing.assert_allclose(diff, 5.0, atol=1e-9)
+    # the torso above its feet in contact (all at z 0 here): its height, case 1 5 mm higher
+    above = [ln.get_ydata() for ln in axes[4].lines]
+    np.testing.assert_allclose(above[0], 130.0, atol=1e-6)
+    np.testing.assert_allclose(above[1], 125.0, atol=1e-6)
+    legend = captured['fig'].legends[0]           # one legend, under the title, readable
+    assert legend.get_texts()[0].get_fontsize() >= 9
+    assert legend.get_window_extent().y0 > axes[0].get_window_extent().y1
     assert len(axes[0].patches) >= 1             # the shaded span, from 2 s on
     assert len(set(ln.get_linestyle() for ln in axes[0].lines)) == 2
 

@@ -64,7 +64,7 @@ class FoxgloveView:
                  ) -> None:
         import foxglove
         from foxglove.channels import SceneUpdateChannel
-        from foxglove.websocket import ServerListener
+        from foxglove.websocket import Capability, ServerListener
         self._fg = foxglove
         self.ts = typestore()
         self.channels: Dict[str, Any] = {}
@@ -76,14 +76,19 @@ class FoxgloveView:
         self.terrain = SceneUpdateChannel(TERRAIN_TOPIC)
         self.feet = SceneUpdateChannel(FEET_TOPIC)
         self._boxes = terrain_boxes(scene_spec, robot_file)
-        self._now = time.time_ns()      # the latest stamp logged (a bag: its sim time)
+        self._now = 0                   # the latest stamp logged (a bag: its sim time)
+        self.subscribed = threading.Event()     # a client subscribed to something
         view = self
 
         class Listener(ServerListener):
             def on_subscribe(self, client, channel) -> None:
+                view.subscribed.set()
                 view._on_subscribe(channel.topic)
 
+        # the Time capability: the server's time is the run's (sim) time, so Foxglove's
+        # timeline is the run's, not the wall clock's
         self.server = foxglove.start_server(name=name, host=host, port=port,
+                                            capabilities=[Capability.Time],
                                             server_listener=Listener())
         self.log_terrain(self._now)
 
@@ -108,6 +113,8 @@ class FoxgloveView:
     def log_raw(self, topic: str, msgtype: str, data: bytes, stamp: int) -> None:
         """One ROS message (CDR) at `stamp` (ns), and the foot entities it changes."""
         self._channel(topic, msgtype).log(data, log_time=stamp)
+        if stamp != self._now:
+            self.server.broadcast_time(stamp)
         self._now = stamp
         if topic in self._latched_topics:
             with self._lock:
@@ -187,10 +194,12 @@ def _colour(rgba: Iterable[float]):
 
 
 def view_bag(bag, host: str = '127.0.0.1', port: int = DEFAULT_PORT, rate: float = 1.0,
-             loop: bool = False, ready: Any = None, max_loops: int = 0) -> int:
+             loop: bool = False, ready: Any = None, max_loops: int = 0,
+             wait: Optional[float] = None) -> int:
     """Serve a bag's messages with their recorded timing scaled by 1/rate; returns the number
     sent. ready(view), if given, is called once the server listens (before the first
-    message)."""
+    message). wait: play only once a client subscribed (at most that many s; None: at
+    once), so that a client that connects after a while sees the run from its start."""
     from hexapod_recording.bag import bag_info, read_messages
     from hexapod_experiment.experiment import recorded_experiment
     if not (math.isfinite(rate) and rate > 0):
@@ -204,6 +213,8 @@ def view_bag(bag, host: str = '127.0.0.1', port: int = DEFAULT_PORT, rate: float
     try:
         if ready is not None:
             ready(view)
+        if wait is not None and not view.subscribed.wait(wait):
+            raise TimeoutError(f'no Foxglove client subscribed within {wait:g} s')
         while True:
             start, first = time.monotonic(), None
             for m in read_messages(bag):

@@ -338,12 +338,17 @@ def _writer(path: Path, kind: str, size, fps: float):
 
 
 def progress_bar(done: int, total: int) -> None:
-    """A one-line progress bar on stderr."""
-    if done == total or done % 10 == 0:
-        sys.stderr.write(f'\rrender [{"#" * (30 * done // total):<30}] {done}/{total} frames')
-        if done == total:
-            sys.stderr.write('\n')
-        sys.stderr.flush()
+    """Progress on stderr: a bar redrawn in place on a terminal; elsewhere (a log, a pipe) a
+    line at every tenth of the frames."""
+    if sys.stderr.isatty():
+        if done == total or done % 10 == 0:
+            sys.stderr.write(f'\rrender [{"#" * (30 * done // total):<30}] {done}/{total} '
+                             'frames')
+            if done == total:
+                sys.stderr.write('\n')
+    elif done == total or done * 10 // total != (done - 1) * 10 // total:
+        sys.stderr.write(f'render: {done}/{total} frames\n')
+    sys.stderr.flush()
 
 
 def render_in_child(kwargs: dict, progress: bool = False) -> int:

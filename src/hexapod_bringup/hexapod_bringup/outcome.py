@@ -1,0 +1,85 @@
+"""A run's outcome, checked and not assumed; no ROS.
+
+A run is "ok" only when it was the experiment it was configured as, whole: its driver ran
+every tick of the configured duration and the bag holds them, in lockstep every tick complete
+and none advanced on a timeout, no command was stale or foreign, the physics was never reset
+(by divergence or a /sim/reset call), never paused but by the orchestrator, and no parameter
+changed unless the experiment allows it (live_parameters). `problems` says what was not so,
+each in words a reader of the run's summary understands.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Dict, List, Mapping, Optional, Sequence
+
+# a driver's statistic (its closing /diagnostics) whose count > 0 makes the run another one
+# than configured: the count, then what it means
+ALTERING_COUNTS: Dict[str, str] = {
+    'lockstep_timeouts': 'lockstep timeouts (a tick advanced without all 18 commands)',
+    'recorder_timeouts': 'recorder timeouts (a tick advanced before the bag held it)',
+    'stale_commands': 'stale commands (stamped for a tick already past)',
+    'future_commands': 'commands stamped ahead of the tick',
+    'physics_resets': 'physics resets (the simulation diverged)',
+    'reset_requests': '/sim/reset calls (the robot was put back to its start)',
+    'pause_requests': '/sim/pause calls that paused it',
+    'foreign_command_publishers': 'foreign /joint_commands publishers (matched beyond the '
+                                  "graph's six legs)",
+    'commands_refused_intruded': 'commands refused while a foreign publisher was matched',
+    'watchdog_trips': 'watchdog trips (commands stopped)',
+    'faults': 'driver faults (torque off)',
+}
+
+
+@dataclass
+class Evidence:
+    """What a finished run left: its configured length, what its driver counted at the end
+    (None: its closing statistics never arrived), the ticks in its bag (None: not recorded),
+    the incomplete lockstep ticks of the bag (None: not checked), foreign publishers the
+    orchestrator saw, and the parameter changes the graph's nodes accepted."""
+
+    duration: float
+    control_rate: float
+    driver_stats: Optional[Mapping[str, str]]
+    bag_ticks: Optional[int] = None
+    incomplete_ticks: Optional[int] = None
+    foreign: Sequence[str] = ()
+    parameter_changes: Sequence[str] = ()
+    live_parameters: bool = False
+    counted: Dict[str, str] = field(default_factory=lambda: dict(ALTERING_COUNTS))
+
+    @property
+    def expected_ticks(self) -> int:
+        """Ticks 0 .. duration x rate (the first one published before any step)."""
+        return int(round(self.duration * self.control_rate)) + 1
+
+
+def _int(value: Optional[str]) -> int:
+    try:
+        return int(float(value)) if value is not None else 0
+    except ValueError:
+        return 0
+
+
+def problems(ev: Evidence) -> List[str]:
+    """What makes the run not the configured experiment ([]: it was, whole)."""
+    out: List[str] = []
+    stats = ev.driver_stats
+    if stats is None:
+        out.append("the driver's closing statistics never arrived (it did not end its run)")
+    else:
+        advanced = _int(stats.get('ticks'))
+        if 'sim_time' in stats and advanced + 1 < ev.expected_ticks:
+            out.append(f'cut short: the driver stopped at {float(stats["sim_time"]):.2f} s of '
+                       f'{ev.duration:g} s ({advanced + 1} of {ev.expected_ticks} ticks)')
+        for key, meaning in ev.counted.items():
+            n = _int(stats.get(key))
+            if n:
+                out.append(f'{n} {meaning}')
+    if ev.bag_ticks is not None and ev.bag_ticks != ev.expected_ticks:
+        out.append(f'the bag holds {ev.bag_ticks} ticks of {ev.expected_ticks}')
+    if ev.incomplete_ticks:
+        out.append(f'{ev.incomplete_ticks} incomplete ticks in the bag')
+    out.extend(f'foreign publisher: {f}' for f in ev.foreign)
+    if ev.parameter_changes and not ev.live_parameters:
+        out.append('parameters changed during the run: ' + '; '.join(ev.parameter_changes))
+    return out
