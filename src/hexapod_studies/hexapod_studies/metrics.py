@@ -44,21 +44,35 @@ def unwrapped_rpy(q: np.ndarray) -> np.ndarray:
 class FallCriteria:
     """A run fell at the first tick at which the torso tilts beyond `tilt_deg`, is upside
     down (tilt beyond 90 deg), or its centre is less than `clearance` m above the median of
-    the feet (ground truth; without feet: below `clearance` absolute), the robot then lies
-    on the ground whatever the terrain's height."""
+    the feet it stands on: those in contact (ground truth; at a tick with none in contact,
+    all six; without feet: below `clearance` absolute), the robot then lies on the ground
+    whatever the terrain's height. A swing foot does not count: on stairs up it is above
+    the next step, and would make a torso still 43 mm above its standing feet "fallen"."""
 
     tilt_deg: float = 30.0
     clearance: float = 0.04
 
 
+def standing_height(foot_world: np.ndarray, in_contact: Optional[np.ndarray] = None
+                    ) -> np.ndarray:
+    """The height the robot stands at, per tick (m): the median height of its feet in
+    contact; all six where none is (or no contacts are known)."""
+    fz = np.asarray(foot_world, float)[:, :, 2]
+    if in_contact is None:
+        return np.median(fz, axis=1)
+    fc = np.asarray(in_contact, bool)
+    return np.array([np.median(z[c]) if c.any() else np.median(z) for z, c in zip(fz, fc)])
+
+
 def fall(t: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray,
          foot_world: Optional[np.ndarray] = None,
-         criteria: FallCriteria = FallCriteria()) -> Tuple[float, str]:
+         criteria: FallCriteria = FallCriteria(),
+         foot_contact: Optional[np.ndarray] = None) -> Tuple[float, str]:
     """(time of the fall in s, what: 'tilt', 'upside down', 'height'), or (nan, '')."""
     ang = np.degrees(tilt(base_quat))
     z = np.asarray(base_pos, float)[:, 2]
     if foot_world is not None and len(foot_world) == len(z):
-        z = z - np.median(np.asarray(foot_world, float)[:, :, 2], axis=1)
+        z = z - standing_height(foot_world, foot_contact)
     hits = {'upside down': ang > 90.0, 'tilt': ang > criteria.tilt_deg,
             'height': z < criteria.clearance}
     firsts = [(int(np.argmax(h)), order, reason)
@@ -215,7 +229,7 @@ def run_metrics(t: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray,
     quat = np.asarray(base_quat, float)[sel]
     rpy = np.degrees(unwrapped_rpy(quat))
     slip, margin, rel = float('nan'), float('nan'), float('nan')
-    fw = None
+    fw = fc = None
     if foot_world is not None and foot_contact is not None:
         fw = np.asarray(foot_world, float)[sel]
         fc = np.asarray(foot_contact, bool)[sel]
@@ -225,7 +239,7 @@ def run_metrics(t: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray,
         margin = float(np.min(valid) * 1e3) if valid else float('nan')
         h = height_above_feet(pos, fw, fc)
         rel = rms_about_mean(h[np.isfinite(h)]) * 1e3
-    fell_at, fell_how = fall(t[sel], pos, quat, fw, criteria) if len(pos) else (
+    fell_at, fell_how = fall(t[sel], pos, quat, fw, criteria, fc) if len(pos) else (
         float('nan'), '')
     progress, path, net = travel(pos, quat)
     return RunMetrics(

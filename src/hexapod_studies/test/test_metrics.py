@@ -142,3 +142,21 @@ def test_on_a_slope_the_relative_height_ignores_the_climb():
     assert m.relative_height_rms_mm == pytest.approx(math.sqrt(2), rel=0.05)  # 2 mm sine
     contact[:] = False
     assert math.isnan(run_metrics(t, pos, quat, feet, contact).relative_height_rms_mm)
+
+
+def test_a_fall_is_measured_over_the_feet_the_robot_stands_on():
+    """On stairs up the swing tripod is above the next step: a torso 43 mm above its feet in
+    contact stands (the median of all six feet would call it fallen); at 20 mm it fell."""
+    from hexapod_studies.metrics import fall
+    t = np.arange(3) * 0.05
+    quat = np.tile([1.0, 0, 0, 0], (3, 1))
+    feet = np.zeros((3, 6, 3))
+    feet[:, 3:, 2] = 0.06                       # the swing tripod, over the next step
+    contact = np.tile([True, True, True, False, False, False], (3, 1))
+    standing = np.column_stack([0 * t, 0 * t, [0.043] * 3])
+    assert fall(t, standing, quat, feet)[1] == 'height'           # all six: a false fall
+    assert math.isnan(fall(t, standing, quat, feet, foot_contact=contact)[0])
+    down = np.column_stack([0 * t, 0 * t, [0.043, 0.043, 0.02]])
+    assert fall(t, down, quat, feet, foot_contact=contact) == (pytest.approx(0.1), 'height')
+    none = np.zeros((3, 6), bool)               # no foot in contact: all six count
+    assert fall(t, down, quat, feet, foot_contact=none)[1] == 'height'
