@@ -8,7 +8,7 @@ from hexapod_bringup.graph import wait_for_graph
 from hexapod_studies.metrics import quat_to_rpy
 from hexapod_recording.recorder_node import RECORD_QOS
 from hexapod_description.robot import LEGS, TRIPODS
-from hexapod_msgs.msg import FeetGroundTruth, FootLoads, LegState, LegTarget
+from hexapod_msgs.msg import FeetGroundTruth, FootLoads, JointWork, LegState, LegTarget
 import numpy as np
 import pytest
 from sensor_msgs.msg import Imu, JointState
@@ -21,7 +21,7 @@ pytestmark = pytest.mark.ros
 def run_graph(procs, probe, **config):
     exp = parse_experiment(dict(name='test', **config))
     node = probe.node
-    rec = dict(pose=[], feet=[], tf=[], state={leg: [] for leg in LEGS},
+    rec = dict(pose=[], feet=[], tf=[], work=[], state={leg: [] for leg in LEGS},
                target={leg: [] for leg in LEGS})
     # the probe listens to every topic of the chain, so that the graph (told of one extra
     # subscriber) starts only once the probe is matched; with the recorder's deep history,
@@ -35,6 +35,8 @@ def run_graph(procs, probe, **config):
             node.create_subscription(FeetGroundTruth, '/sim/feet', rec['feet'].append,
                                      RECORD_QOS),
             node.create_subscription(FootLoads, '/sim/foot_loads', lambda m: None,
+                                     RECORD_QOS),
+            node.create_subscription(JointWork, '/sim/joint_work', rec['work'].append,
                                      RECORD_QOS),
             node.create_subscription(Imu, '/imu', lambda m: None, RECORD_QOS),
             node.create_subscription(TFMessage, '/tf', rec['tf'].append, RECORD_QOS)]

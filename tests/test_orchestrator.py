@@ -30,6 +30,7 @@ RECORDED = {
     '/diagnostics': 'diagnostic_msgs/msg/DiagnosticArray', '/clock': 'rosgraph_msgs/msg/Clock',
     '/sim/feet': 'hexapod_msgs/msg/FeetGroundTruth',
     '/sim/foot_loads': 'hexapod_msgs/msg/FootLoads',
+    '/sim/joint_work': 'hexapod_msgs/msg/JointWork',
     '/robot_description': 'std_msgs/msg/String', '/tf': 'tf2_msgs/msg/TFMessage',
     '/tf_static': 'tf2_msgs/msg/TFMessage',
     **{f'/feet/{leg}/wrench': 'geometry_msgs/msg/WrenchStamped' for leg in LEGS},
@@ -79,7 +80,8 @@ def test_run_bag_decodes_completely_with_an_independent_reader(short_bag):
         assert m.ros_msg is not None
     ticks = int(round(3.0 * 20)) + 1
     assert types == RECORDED
-    for topic in ['/clock', '/joint_states', '/body/pose', '/imu', '/sim/feet'] + [
+    for topic in ['/clock', '/joint_states', '/body/pose', '/imu', '/sim/feet',
+                  '/sim/joint_work'] + [
             f'/feet/{leg}/wrench' for leg in LEGS] + [
             f'/legs/{leg}/{k}' for leg in LEGS for k in ('target', 'state')]:
         assert counts[topic] == ticks, topic

@@ -11,6 +11,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/LegState.msg"
   "msg/FeetGroundTruth.msg"
   "msg/FootLoads.msg"
+  "msg/JointWork.msg"
   DEPENDENCIES std_msgs geometry_msgs
 )
 

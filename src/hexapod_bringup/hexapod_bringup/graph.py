@@ -153,7 +153,8 @@ def graph_parameters(exp: Experiment, start_paused: bool = True, extra_subscribe
                   wait_for_wrench_subscribers=1 + x.least(map(interface.wrench_topic, LEGS)),
                   wait_for_sensor_subscribers=x.least((interface.CLOCK, interface.IMU,
                                                        interface.SIM_FEET,
-                                                       interface.SIM_FOOT_LOADS)),
+                                                       interface.SIM_FOOT_LOADS,
+                                                       interface.SIM_JOINT_WORK)),
                   wait_for_pose_subscribers=1 + x(interface.BODY_POSE),
                   wait_for_command_publishers=len(LEGS),
                   wait_for_recorder=recorder_barrier,
@@ -279,6 +280,7 @@ def expected_endpoints(extra_subscribers: int = 0, sim: bool = True,
         e[interface.CLOCK] = (1, 0)
         e[interface.SIM_FEET] = (1, 0)
         e[interface.SIM_FOOT_LOADS] = (1, 0)
+        e[interface.SIM_JOINT_WORK] = (1, 0)
     e[interface.IMU] = (1, 0)
     e[interface.BODY_POSE] = (1, 1)
     e[interface.TF] = (1, 0)

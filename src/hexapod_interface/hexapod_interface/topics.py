@@ -35,6 +35,7 @@ DIAGNOSTICS = '/diagnostics'
 CLOCK = '/clock'
 SIM_FEET = '/sim/feet'
 SIM_FOOT_LOADS = '/sim/foot_loads'
+SIM_JOINT_WORK = '/sim/joint_work'
 JOINT_COMMANDS = '/joint_commands'
 ROBOT_DESCRIPTION = '/robot_description'
 TF = '/tf'
@@ -69,6 +70,7 @@ TOPICS: Tuple[Topic, ...] = (
     Topic(CLOCK, 'rosgraph_msgs/msg/Clock', 'sim'),
     Topic(SIM_FEET, 'hexapod_msgs/msg/FeetGroundTruth', 'sim'),
     Topic(SIM_FOOT_LOADS, 'hexapod_msgs/msg/FootLoads', 'sim'),
+    Topic(SIM_JOINT_WORK, 'hexapod_msgs/msg/JointWork', 'sim'),
     Topic(JOINT_COMMANDS, 'sensor_msgs/msg/JointState', 'command'),
     *(Topic(leg_target_topic(leg), 'hexapod_msgs/msg/LegTarget', 'graph', 'base_link')
       for leg in LEGS),

@@ -29,8 +29,9 @@ from hexapod_description.parameters import CONTROL_RATE, FORCE_THRESHOLD, RUN_DU
 from hexapod_description.robot import JOINT_NAMES, LEGS
 from hexapod_description.stamps import sec_nanosec, stamp_ns
 from hexapod_interface.topics import CLOCK, JOINT_COMMANDS, relative
-from hexapod_interface.topics import SIM_FEET, SIM_FOOT_LOADS, SIM_PAUSE, SIM_RESET
-from hexapod_msgs.msg import FeetGroundTruth, FootLoads
+from hexapod_interface.topics import SIM_FEET, SIM_FOOT_LOADS, SIM_JOINT_WORK, SIM_PAUSE
+from hexapod_interface.topics import SIM_RESET
+from hexapod_msgs.msg import FeetGroundTruth, FootLoads, JointWork
 import numpy as np
 import rclpy
 from rclpy.executors import Executor
@@ -82,7 +83,7 @@ class SimBridge(Node):
             **ro)
         self.wait_for_sensor_subscribers = declare(
             'wait_for_sensor_subscribers', 0, 'lockstep: and /clock, /imu, /sim/feet, '
-            '/sim/foot_loads this many (e.g. a recorder)', **ro)
+            '/sim/foot_loads, /sim/joint_work this many (e.g. a recorder)', **ro)
         self.wait_for_pose_subscribers = declare(
             'wait_for_pose_subscribers', 0, 'lockstep: and /body/pose this many (the state '
             'publisher, a recorder)', **ro)
@@ -126,6 +127,7 @@ class SimBridge(Node):
         self.pub_clock = self.create_publisher(Clock, relative(CLOCK), qos)
         self.pub_feet = self.create_publisher(FeetGroundTruth, relative(SIM_FEET), qos)
         self.pub_loads = self.create_publisher(FootLoads, relative(SIM_FOOT_LOADS), qos)
+        self.pub_work = self.create_publisher(JointWork, relative(SIM_JOINT_WORK), qos)
         # the graph's command publishers (the six legs); more matched: a foreign one
         self.command_publishers = PublisherWatch(self.wait_for_command_publishers or None)
         self.sub_cmd = self.create_subscription(
@@ -253,6 +255,10 @@ class SimBridge(Node):
                               crossing_time=self.sim.crossing_time.tolist())
             loads.header.stamp = stamp
             self.pub_loads.publish(loads)
+            work = JointWork(positive_work=self.sim.positive_work,
+                             absolute_work=self.sim.absolute_work)
+            work.header.stamp = stamp
+            self.pub_work.publish(work)
 
     def real_time_factor(self) -> float:
         wall = time.monotonic() - self._wall_start
@@ -304,6 +310,7 @@ class SimBridge(Node):
                         (self.out.pose, self.wait_for_pose_subscribers),
                         (self.pub_feet, sensors if self.ground_truth else 0),
                         (self.pub_loads, sensors if self.ground_truth else 0),
+                        (self.pub_work, sensors if self.ground_truth else 0),
                         (self.sub_cmd, self.wait_for_command_publishers),
                         *(((self.sub_recorded, 1),) if self.sub_recorded else ())])
 

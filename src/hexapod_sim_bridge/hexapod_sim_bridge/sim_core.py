@@ -18,6 +18,15 @@ import numpy as np
 
 from .parameters import INTERPOLATIONS
 
+
+def joint_work(power: np.ndarray, dt: float) -> tuple:
+    """(positive, absolute) mechanical work (J) of joint powers `power` (W; a row per physics
+    step, a column per joint: actuator force x joint velocity) over steps of dt s: the sums of
+    max(P, 0) dt and |P| dt (JointWork.msg)."""
+    p = np.asarray(power, float)
+    return float(np.clip(p, 0.0, None).sum() * dt), float(np.abs(p).sum() * dt)
+
+
 # MuJoCo resets the data to qpos0 by itself on these; the bridge resets to the keyframe instead
 _DIVERGENCE = (mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL,
                mujoco.mjtWarning.mjWARN_BADQACC)
@@ -104,6 +113,8 @@ class SimCore:
         # row per step, the peaks and crossings computed once per period
         self._load_index = np.array([self._sensor[(leg, 'force')][0] + 2 for leg in LEGS])
         self._loads = np.zeros((self.substeps, len(LEGS)))
+        self._power = np.zeros((self.substeps, len(JOINT_NAMES)))   # W, per step and joint
+        self.positive_work = self.absolute_work = 0.0      # J, over the last period
         self._load_time = np.zeros(self.substeps)
         self.force_threshold = 1.0    # N: the legs' force_threshold (the bridge sets it)
         self.peak_load = np.zeros(len(LEGS))
@@ -155,7 +166,8 @@ class SimCore:
         then reset to the keyframe and counted in physics_resets)."""
         m, d = self.model, self.data
         start = d.ctrl[self._act].copy()
-        loads, times, sensordata = self._loads, self._load_time, d.sensordata
+        loads, times, sensordata, power = self._loads, self._load_time, d.sensordata, \
+            self._power
         for k in range(1, self.substeps + 1):
             if self.interpolation == 'linear':
                 d.ctrl[self._act] = start + (self.targets - start) * (k / self.substeps)
@@ -164,7 +176,10 @@ class SimCore:
             times[k - 1] = d.time       # the sensors mj_step computes are of this state
             mujoco.mj_step(m, d)
             loads[k - 1] = sensordata[self._load_index]
+            # the servo's torque of this step times the joint's velocity it produced
+            power[k - 1] = d.actuator_force[self._act] * d.qvel[self._vadr]
         self._foot_loads()
+        self.positive_work, self.absolute_work = joint_work(power, m.opt.timestep)
         diverged = any(d.warning[w].number > 0 for w in _DIVERGENCE)
         if diverged or not (np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all()):
             self.physics_resets += 1

@@ -89,3 +89,25 @@ def test_crossing_is_taken_from_below_to_above_only():
     sim._loads[:] = -0.5                  # never above: no crossing
     sim._foot_loads()
     assert np.isnan(sim.crossing_time).all()
+
+
+def test_joint_work_by_hand():
+    from hexapod_sim_bridge.sim_core import joint_work
+    # two steps of 1 ms, three joints: powers in W
+    power = np.array([[2.0, -1.0, 0.5], [1.0, 3.0, -4.0]])
+    positive, absolute = joint_work(power, 0.001)
+    assert positive == pytest.approx((2.0 + 0.5 + 1.0 + 3.0) * 0.001)
+    assert absolute == pytest.approx((2.0 + 1.0 + 0.5 + 1.0 + 3.0 + 4.0) * 0.001)
+
+
+def test_the_servos_do_work_when_the_robot_moves_and_none_when_it_is_still():
+    from hexapod_sim_bridge.sim_core import make_sim
+    sim = make_sim('flat', 0.05)
+    for _ in range(20):                 # settled standing: nearly nothing moves
+        sim.advance()
+    still = sim.absolute_work
+    lift = {'lf_ctr': sim.targets[JOINT_NAMES.index('lf_ctr')] + 0.3}  # against gravity
+    sim.set_targets(lift)
+    sim.advance()
+    assert sim.positive_work > 10 * max(still, 1e-6) and sim.positive_work > 1e-3
+    assert sim.absolute_work >= sim.positive_work

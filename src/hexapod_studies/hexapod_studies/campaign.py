@@ -326,14 +326,15 @@ def execute(run: PlannedRun, bag: Path, composed: bool = True,
 MEASURES = ('roll_rms_deg', 'pitch_rms_deg', 'height_rms_mm', 'relative_height_rms_mm',
             'slippage_mm', 'progress',
             'min_stability_margin_mm', 'early_touchdowns', 'touchdown_force_n',
-            'detection_latency_ms')
+            'detection_latency_ms', 'cost_of_transport', 'mean_abs_power_w')
 LABELS = {'roll_rms_deg': 'roll RMS (deg)', 'pitch_rms_deg': 'pitch RMS (deg)',
           'height_rms_mm': 'height RMS (mm)',
           'relative_height_rms_mm': 'height above feet RMS (mm)', 'slippage_mm': 'slippage (mm)',
           'progress': 'progress (m)', 'min_stability_margin_mm': 'min margin (mm)',
           'early_touchdowns': 'early touchdowns',
           'touchdown_force_n': 'load at detection (N)',
-          'detection_latency_ms': 'crossing to detection (ms)'}
+          'detection_latency_ms': 'crossing to detection (ms)',
+          'cost_of_transport': 'cost of transport', 'mean_abs_power_w': 'mean |joint power| (W)'}
 
 
 def _fmt(v: Any, digits: int = 2) -> str:
@@ -510,7 +511,9 @@ def _plots(out: Path, camp: Campaign, rows: Sequence[Mapping[str, Any]]) -> List
     ok = [r for r in rows if r.get('ok')]
     paths = []
     n = len(camp.families)
-    for measure in ('roll_rms_deg', 'height_rms_mm', 'slippage_mm'):
+    for measure in ('roll_rms_deg', 'height_rms_mm', 'slippage_mm', 'cost_of_transport'):
+        if not any(r.get(measure) is not None for r in ok):
+            continue                        # (runs recorded before the measure existed)
         cols = min(n, 4)                    # a grid of at most four panels a row
         nrows = -(-n // cols)
         fig, grid = plt.subplots(nrows, cols, figsize=(3.2 * cols, 3.0 * nrows + 0.4),
@@ -522,9 +525,10 @@ def _plots(out: Path, camp: Campaign, rows: Sequence[Mapping[str, Any]]) -> List
             for j, rate in enumerate(camp.rates):
                 means, errs = [], []
                 for case in camp.cases:
-                    m, lo, hi = bootstrap_ci([r.get(measure) for r in ok if r['family'] ==
+                    m, lo, hi = bootstrap_ci([r[measure] for r in ok if r['family'] ==
                                               family and r['rate'] == rate and
-                                              r['case'] == case])
+                                              r['case'] == case and
+                                              r.get(measure) is not None])
                     means.append(m)
                     errs.append([m - lo if math.isfinite(lo) else 0.0,
                                  hi - m if math.isfinite(hi) else 0.0])

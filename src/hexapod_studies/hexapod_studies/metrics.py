@@ -97,6 +97,18 @@ def travel(base_pos: np.ndarray, base_quat: np.ndarray) -> Tuple[float, float, f
     return progress, path, float(np.linalg.norm(d))
 
 
+GRAVITY = 9.81      # m/s^2
+
+
+def cost_of_transport(positive_work: float, mass: float, distance: float,
+                      g: float = GRAVITY) -> float:
+    """The dimensionless cost of transport: the joints' positive mechanical work (J) over the
+    weight moved the distance walked, W+ / (m g d); nan when it did not move (d < 1 mm)."""
+    if not (distance >= 1e-3 and mass > 0):
+        return float('nan')
+    return float(positive_work / (mass * g * distance))
+
+
 def rms_about_mean(x: np.ndarray) -> float:
     x = np.asarray(x, float)
     return float(np.sqrt(np.mean((x - x.mean()) ** 2))) if len(x) else float('nan')
@@ -197,6 +209,8 @@ class RunMetrics:
     detection_latency_ms: float = float('nan')  # median: first crossing -> detecting tick
     touchdown_peak_n: float = float('nan')    # median peak load in the detecting period (N)
     relative_height_rms_mm: float = float('nan')  # RMS of the height above the stance feet
+    cost_of_transport: float = float('nan')   # W+ / (m g distance), from the settle time
+    mean_abs_power_w: float = float('nan')    # the 18 joints' mean |torque x velocity| (W)
 
     def as_dict(self) -> Dict[str, float]:
         return dict(self.__dict__)
@@ -208,7 +222,9 @@ def run_metrics(t: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray,
                 touchdowns: int = 0, settle: float = 0.0,
                 criteria: FallCriteria = FallCriteria(),
                 touchdown_forces: Sequence[float] = (),
-                detections: Sequence[Tuple[float, float]] = ()) -> RunMetrics:
+                detections: Sequence[Tuple[float, float]] = (),
+                joint_work: Optional[Tuple[np.ndarray, np.ndarray, np.ndarray]] = None,
+                mass: float = 0.0) -> RunMetrics:
     """The report's row for one run. Measures from `settle` s on (the stand-up transient).
 
     Angles are unwrapped (quat_to_rpy, then np.unwrap); `distance` is the net horizontal
@@ -222,7 +238,10 @@ def run_metrics(t: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray,
     (the threshold is crossed somewhere within the tick before: what the sampled detection
     sees of the paper's 1.0 N); detections: (latency s from the load's first crossing of the
     threshold to the detecting tick, peak load N over that period), from the simulator's
-    physics steps (/sim/foot_loads)."""
+    physics steps (/sim/foot_loads). joint_work: (tick stamps s, positive J, absolute J) of
+    each control period (/sim/joint_work: the work over the period ending at the stamp), with
+    the robot's `mass` (kg): the cost of transport over the distance walked from `settle` on,
+    and the mean absolute joint power."""
     t = np.asarray(t, float)
     sel = t >= settle
     pos = np.asarray(base_pos, float)[sel]
@@ -242,6 +261,13 @@ def run_metrics(t: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray,
     fell_at, fell_how = fall(t[sel], pos, quat, fw, criteria, fc) if len(pos) else (
         float('nan'), '')
     progress, path, net = travel(pos, quat)
+    cot = power = float('nan')
+    if joint_work is not None and len(joint_work[0]) and len(t[sel]):
+        wt, wpos, wabs = (np.asarray(a, float) for a in joint_work)
+        window = wt > t[sel][0] + 1e-9          # the periods that end after the settle time
+        span = float(t[sel][-1] - t[sel][0])
+        cot = cost_of_transport(float(wpos[window].sum()), mass, net)
+        power = float(wabs[window].sum() / span) if span > 0 else float('nan')
     return RunMetrics(
         duration=float(t[-1] - t[0]) if len(t) else 0.0,
         distance=net,
@@ -258,6 +284,7 @@ def run_metrics(t: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray,
         detection_latency_ms=_median([d[0] * 1e3 for d in detections]),
         touchdown_peak_n=_median([d[1] for d in detections]),
         relative_height_rms_mm=rel,
+        cost_of_transport=cot, mean_abs_power_w=power,
     )
 
 

@@ -39,7 +39,7 @@ def load_run(bag: Path, settle: float = 0.5, ts=None) -> RunData:
     ts = ts or typestore()
     info = bag_info(bag)
     config = yaml.safe_load((info['custom_data'] or {}).get('config') or '{}') or {}
-    topics = ['/body/pose', '/sim/feet', '/sim/foot_loads'] + [
+    topics = ['/body/pose', '/sim/feet', '/sim/foot_loads', '/sim/joint_work'] + [
         f'/legs/{leg}/state' for leg in LEGS]
     data = decode_topics(bag, [t for t in topics if t in info['topics']], ts)
     poses = data.get('/body/pose', [])
@@ -65,17 +65,29 @@ def load_run(bag: Path, settle: float = 0.5, ts=None) -> RunData:
                   if ns in loads and math.isfinite(loads[ns].crossing_time[k])]
     run = RunData(config.get('name', bag.name), bag, config, t, pos, quat, ft, fw, fc,
                   touchdowns)
+    work = data.get('/sim/joint_work', [])
+    effort = dict(joint_work=(np.array([stamp_ns(m.header.stamp) * 1e-9 for _, m in work]),
+                              np.array([m.positive_work for _, m in work]),
+                              np.array([m.absolute_work for _, m in work])),
+                  mass=_robot_mass(config)) if work else {}
     # align the feet with the poses (both published every tick)
     common = np.intersect1d(np.round(t, 6), np.round(ft, 6)) if len(ft) else np.array([])
     if len(common):
         ip = np.isin(np.round(t, 6), common)
         jf = np.isin(np.round(ft, 6), common)
         run.metrics = run_metrics(t[ip], pos[ip], quat[ip], fw[jf], fc[jf], touchdowns,
-                                  settle, touchdown_forces=forces, detections=detections)
+                                  settle, touchdown_forces=forces, detections=detections,
+                                  **effort)
     else:
         run.metrics = run_metrics(t, pos, quat, touchdowns=touchdowns, settle=settle,
-                                  touchdown_forces=forces, detections=detections)
+                                  touchdown_forces=forces, detections=detections, **effort)
     return run
+
+
+def _robot_mass(config: Dict[str, Any]) -> float:
+    """The mass (kg) of the robot a run simulated (its robot file, else the packaged one)."""
+    from hexapod_description.robot import load_robot
+    return load_robot((config.get('bridge') or {}).get('robot_file') or None).total_mass
 
 
 def _case_label(run: RunData) -> str:
@@ -248,6 +260,8 @@ COLUMNS = [('roll_rms_deg', 'roll RMS (deg)', 2), ('roll_p2p_deg', 'roll p-p (de
            ('slippage_mm', 'stance slippage (mm)', 1), ('distance', 'distance (m)', 3),
            ('progress', 'progress (m)', 3), ('early_touchdowns', 'early touchdowns', 0),
            ('min_stability_margin_mm', 'min stability margin (mm)', 1),
+           ('cost_of_transport', 'cost of transport', 1),
+           ('mean_abs_power_w', 'mean abs joint power (W)', 2),
            ('fell_at', 'fell at (s)', 2)]
 
 
@@ -285,9 +299,12 @@ def write_report(bags: Sequence[Path], out: Path, settle: float = 0.5) -> Path:
              'net horizontal displacement, progress = displacement along the commanded '
              'direction (negative: backwards); stability margin = distance of the torso CoM '
              'projection to the edge of the support polygon of the feet MuJoCo reports in '
-             'contact (ticks with at least three), negative outside; fell at = first tick '
-             f'with the torso tilted beyond {FallCriteria().tilt_deg:g} deg, upside down, or '
-             f'less than {FallCriteria().clearance * 100:g} cm above its feet (- : never). '
+             'contact (ticks with at least three), negative outside; cost of transport = the '
+             "18 joints' positive mechanical work (servo torque x joint velocity, every physics "
+             'step) / (m g distance); mean abs joint power = their mean |torque x velocity|; '
+             'fell at = first tick with the torso tilted beyond '
+             f'{FallCriteria().tilt_deg:g} deg, upside down, or less than '
+             f'{FallCriteria().clearance * 100:g} cm above its feet in contact (- : never). '
              'Angles are unwrapped.', '',
              table_markdown(runs), '',
              '## Torso posture (Fig. 4)', '', f'![posture]({fig4[0].name})', '',

@@ -160,3 +160,26 @@ def test_a_fall_is_measured_over_the_feet_the_robot_stands_on():
     assert fall(t, down, quat, feet, foot_contact=contact) == (pytest.approx(0.1), 'height')
     none = np.zeros((3, 6), bool)               # no foot in contact: all six count
     assert fall(t, down, quat, feet, foot_contact=none)[1] == 'height'
+
+
+def test_cost_of_transport_by_hand():
+    from hexapod_studies.metrics import cost_of_transport, GRAVITY
+    # 26.43 J put in to carry 1.347 kg 0.45 m: 26.43 / (1.347 x 9.81 x 0.45) = 4.4448
+    assert cost_of_transport(26.43, 1.347, 0.45) == pytest.approx(26.43 / (1.347 * 9.81 * 0.45))
+    assert cost_of_transport(26.43, 1.347, 0.45) == pytest.approx(4.4448, abs=1e-4)
+    assert GRAVITY == 9.81
+    assert math.isnan(cost_of_transport(5.0, 1.347, 0.0))           # it did not move
+
+
+def test_run_metrics_take_the_work_of_the_periods_after_the_settle_time():
+    from hexapod_studies.metrics import run_metrics
+    t = np.arange(0, 10.05, 0.05)
+    pos = np.stack([0.015 * t, 0 * t, 0.125 + 0 * t], 1)
+    quat = np.tile([1.0, 0, 0, 0], (len(t), 1))
+    # 0.2 J of positive and 0.3 J of absolute work each 50 ms period; the first second's
+    # periods (before settle = 1 s) do not count
+    work = (t, np.full(len(t), 0.2), np.full(len(t), 0.3))
+    m = run_metrics(t, pos, quat, settle=1.0, joint_work=work, mass=2.0)
+    periods = int(round(9.0 / 0.05))                      # (1, 10] s
+    assert m.cost_of_transport == pytest.approx(0.2 * periods / (2.0 * 9.81 * 0.015 * 9.0))
+    assert m.mean_abs_power_w == pytest.approx(0.3 * periods / 9.0)
