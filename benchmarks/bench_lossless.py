@@ -17,7 +17,8 @@ import time
 from hexapod_recording.bag import message_stamps
 from hexapod_experiment.experiment import parse_experiment
 from hexapod_bringup.graph import tick_topics
-from hexapod_bringup.orchestrator import RECORDED_TYPES, run_experiment
+from hexapod_bringup.orchestrator import run_experiment
+from hexapod_interface.topics import graph_types
 from hexapod_recording.ticks import incomplete_ticks
 
 
@@ -31,7 +32,7 @@ def bag_gaps(bag: Path):
     """(tick stamps, incomplete ticks) of a bag."""
     stamps = list(message_stamps(bag))
     return ([s for t, s in stamps if t == '/clock'],
-            incomplete_ticks(stamps, tick_topics(list(RECORDED_TYPES))))
+            incomplete_ticks(stamps, tick_topics(list(graph_types()))))
 
 
 def main() -> None:

@@ -9,7 +9,7 @@ import time
 
 from hexapod_recording.bag import decode_topics, message_stamps
 from hexapod_bringup.graph import expected_publishers, foreign_publishers, tick_topics
-from hexapod_bringup.orchestrator import RECORDED_TYPES
+from hexapod_interface.topics import graph_types
 from hexapod_bringup.session import DomainLock
 from hexapod_experiment.experiment import parse_experiment
 from hexapod_recording.ticks import incomplete_ticks
@@ -72,12 +72,12 @@ def test_every_tick_is_in_the_bag_beside_cpu_hogs(tmp_path, ros_env, rate):
     ticks = [s for t, s in stamps if t == '/clock']
     duration = 1.0 if rate > 100 else 2.0
     assert len(ticks) == int(round(duration * rate)) + 1
-    assert incomplete_ticks(stamps, tick_topics(list(RECORDED_TYPES))) == []
+    assert incomplete_ticks(stamps, tick_topics(list(graph_types()))) == []
 
 
 def test_the_tick_check_fails_on_a_bag_with_a_lost_message(tmp_path):
     """The check above can fail: one leg state removed from a complete tick is found."""
-    expected = tick_topics(list(RECORDED_TYPES))
+    expected = tick_topics(list(graph_types()))
     tick = [(t, 50_000_000) for t, n in expected.items() for _ in range(n)]
     assert incomplete_ticks(tick, expected) == []
     tick.remove(('/legs/rm/state', 50_000_000))
@@ -206,4 +206,4 @@ def test_the_sweep_end_to_end(tmp_path, jobs):
         assert f'| {case} (' in report
         stamps = list(message_stamps(root / case))
         assert len([s for t, s in stamps if t == '/clock']) == 31
-        assert incomplete_ticks(stamps, tick_topics(list(RECORDED_TYPES))) == []
+        assert incomplete_ticks(stamps, tick_topics(list(graph_types()))) == []

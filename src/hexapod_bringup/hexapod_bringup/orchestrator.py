@@ -33,7 +33,6 @@ from .outcome import Evidence, problems
 from .process_group import ProcessGroup
 from .session import DomainLock, RosSession
 
-RECORDED_TYPES = topics.types()         # by default every topic of the graph is recorded
 DRIVER_STATUS = ('sim_bridge', 'dynamixel_driver')    # a driver's /diagnostics status name
 
 

@@ -9,7 +9,7 @@ each in words a reader of the run's summary understands.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Dict, List, Mapping, Optional, Sequence
 
 # a driver's statistic (its closing /diagnostics) whose count > 0 makes the run another one
@@ -45,7 +45,6 @@ class Evidence:
     foreign: Sequence[str] = ()
     parameter_changes: Sequence[str] = ()
     live_parameters: bool = False
-    counted: Dict[str, str] = field(default_factory=lambda: dict(ALTERING_COUNTS))
 
     @property
     def expected_ticks(self) -> int:
@@ -71,7 +70,7 @@ def problems(ev: Evidence) -> List[str]:
         if 'sim_time' in stats and advanced + 1 < ev.expected_ticks:
             out.append(f'cut short: the driver stopped at {float(stats["sim_time"]):.2f} s of '
                        f'{ev.duration:g} s ({advanced + 1} of {ev.expected_ticks} ticks)')
-        for key, meaning in ev.counted.items():
+        for key, meaning in ALTERING_COUNTS.items():
             n = _int(stats.get(key))
             if n:
                 out.append(f'{n} {meaning}')

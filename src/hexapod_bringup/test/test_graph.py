@@ -1,7 +1,7 @@
 """The node graph of an experiment (no ROS process): what each node is given, the messages of
 one lockstep tick."""
 from hexapod_bringup.graph import graph_commands, graph_parameters, tick_topics
-from hexapod_bringup.orchestrator import RECORDED_TYPES
+from hexapod_interface.topics import graph_types
 from hexapod_experiment.experiment import load_experiment, parse_experiment, resolve_experiment
 import pytest
 
@@ -48,11 +48,11 @@ def test_each_table1_case_gives_its_nodes_the_papers_values(case):
 
 
 def test_the_tick_of_the_recorded_graph():
-    ticks = tick_topics(list(RECORDED_TYPES))
+    ticks = tick_topics(list(graph_types()))
     assert ticks['/joint_commands'] == 6          # one per leg
     assert ticks['/clock'] == ticks['/legs/lf/state'] == ticks['/feet/rr/wrench'] == 1
     assert '/diagnostics' not in ticks             # published on wall time, not per tick
     assert ticks['/tf'] == 1                       # the whole tree, one message a tick
     # the latched ones are published once
     latched = {'/diagnostics', '/robot_description', '/tf_static'}
-    assert set(ticks) == set(RECORDED_TYPES) - latched
+    assert set(ticks) == set(graph_types()) - latched
