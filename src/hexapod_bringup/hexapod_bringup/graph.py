@@ -159,6 +159,10 @@ def graph_parameters(exp: Experiment, start_paused: bool = True, extra_subscribe
                   wait_for_command_publishers=len(LEGS),
                   wait_for_recorder=recorder_barrier,
                   force_threshold=exp.legs.get('force_threshold', FORCE_THRESHOLD.default))
+    if exp.posture_control:
+        # the planner listens to the feet's wrenches and the IMU too
+        bridge['wait_for_wrench_subscribers'] += 1
+        bridge['wait_for_imu_subscribers'] = 1 + x(interface.IMU)
     bridge.update(exp.bridge)
     bridge.setdefault('lockstep_timeout', defaults(BRIDGE_PARAMETERS)['lockstep_timeout'])
     if sim_time:
@@ -166,6 +170,10 @@ def graph_parameters(exp: Experiment, start_paused: bool = True, extra_subscribe
     planner = dict(use_sim_time=sim_time, target_subscribers=1 + monitors + x.least(
         map(interface.leg_target_topic, LEGS)), cmd_vel_publishers=0)
     planner.update(exp.gait)
+    if exp.posture_control:
+        planner.update(exp.posture, force_threshold=bridge['force_threshold'])
+        if sim_time and exp.mode == 'lockstep':
+            planner['input_timeout'] = bridge['lockstep_timeout']
     nodes['gait_planner'] = (NODE_MODULES['gait_planner'], planner)
     lockstep = sim_time and exp.mode == 'lockstep'
     for leg in LEGS:

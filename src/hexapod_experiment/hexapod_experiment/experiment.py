@@ -32,6 +32,7 @@ from hexapod_description.parameters import check_values, CONTROL_RATE, MAX_DURAT
 from hexapod_description.robot import LEGS, load_robot, physics_substeps
 from hexapod_description.scenes import make_scene
 from hexapod_gait_planner.parameters import GAIT_PARAMETERS, gait_params
+from hexapod_gait_planner.parameters import POSTURE_PARAMETERS, posture_params
 from hexapod_interface.topics import check_namespace, graph_types as interface_types
 from hexapod_leg_controller.parameters import LEG_PARAMETERS, leg_params
 from hexapod_sim_bridge.parameters import BRIDGE_PARAMETERS, MODES, PHYSICS_DT
@@ -39,14 +40,15 @@ import yaml
 
 # the node parameters each section sets: the nodes declare exactly these, with these bounds
 SECTIONS: Dict[str, Tuple[Param, ...]] = {'gait': GAIT_PARAMETERS, 'legs': LEG_PARAMETERS,
+                                          'posture': POSTURE_PARAMETERS,
                                           'bridge': BRIDGE_PARAMETERS}
 # top-level numbers: the nodes' own bounds, and a run of at most a day
 DURATION = Param('duration', 30.0, 'sim seconds', (1e-3, MAX_DURATION))
 TOP_NUMBERS = (DURATION, CONTROL_RATE, PHYSICS_DT)
 DYNAMIXEL_KEYS = {'port': str, 'sensor_port': str, 'emulate': bool, 'servo_config': str}
 TOP_KEYS = {'name', 'scene', 'duration', 'seed', 'driver', 'mode', 'control_rate',
-            'physics_dt', 'gait', 'legs', 'bridge', 'dynamixel', 'record', 'description',
-            'namespace', 'live_parameters'}
+            'physics_dt', 'gait', 'legs', 'posture', 'bridge', 'dynamixel', 'record',
+            'description', 'namespace', 'live_parameters'}
 DRIVERS = ('sim', 'dynamixel')
 TABLE1 = tuple(f'case{i}' for i in range(1, 6))     # the paper's five configurations
 
@@ -67,6 +69,7 @@ class Experiment:
     physics_dt: float = 0.001
     gait: Dict[str, Any] = field(default_factory=dict)
     legs: Dict[str, Any] = field(default_factory=dict)
+    posture: Dict[str, Any] = field(default_factory=dict)     # beyond the paper; off if empty
     bridge: Dict[str, Any] = field(default_factory=dict)
     dynamixel: Dict[str, Any] = field(default_factory=dict)
     record_topics: Optional[List[str]] = None     # None: all
@@ -74,6 +77,10 @@ class Experiment:
     namespace: str = ''       # the graph's ROS namespace ('' : the root), e.g. /robot1
     live_parameters: bool = False   # true: the nodes' parameters may change during the run
     source: Optional[str] = None
+
+    @property
+    def posture_control(self) -> bool:
+        return bool(self.posture.get('posture_control', False))
 
     def scene_spec(self) -> str:
         """The scene with the experiment's seed applied to random scenes."""
@@ -89,6 +96,7 @@ class Experiment:
         return dict(name=self.name, scene=self.scene, duration=self.duration, seed=self.seed,
                     driver=self.driver, mode=self.mode, control_rate=self.control_rate,
                     physics_dt=self.physics_dt, gait=dict(self.gait), legs=dict(self.legs),
+                    **({'posture': dict(self.posture)} if self.posture else {}),
                     bridge=dict(self.bridge), dynamixel=dict(self.dynamixel),
                     record=dict(topics=self.record_topics or 'all'),
                     description=self.description,
@@ -221,9 +229,12 @@ def parse_experiment(data: Any, source: Optional[str] = None) -> Experiment:
         raise ConfigError(f'mode: must be one of {", ".join(MODES)}, got {exp.mode!r}')
     exp.gait = _params_section(data, 'gait')
     exp.legs = _params_section(data, 'legs')
+    exp.posture = _params_section(data, 'posture')
     exp.bridge = _params_section(data, 'bridge')
     for name, check in (('gait', lambda: gait_params(exp.gait)),
-                        ('legs', lambda: leg_params(exp.legs, 1.0 / exp.control_rate))):
+                        ('legs', lambda: leg_params(exp.legs, 1.0 / exp.control_rate)),
+                        ('posture', lambda: posture_params(
+                            {k: v for k, v in exp.posture.items() if k != 'posture_control'}))):
         try:               # the constraints between parameters, as the node checks them
             check()
         except ValueError as e:

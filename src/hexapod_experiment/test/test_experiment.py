@@ -88,6 +88,10 @@ NONSENSE = {
     'legs.hysteresis': [-0.5], 'legs.min_swing_progress': [1.0, -0.1],
     'legs.ground_search_depth': [-0.01, 1.0], 'legs.ground_search_speed': [0.0, -0.05],
     'legs.input_timeout': [0.0, -1.0],
+    'posture.height_gain': [-1.0, 100.0], 'posture.level_gain': [-1.0, 100.0],
+    'posture.max_height_rate': [0.0, 5.0],      # the torso thrown up at 5 m/s
+    'posture.max_tilt_rate': [0.0, 50.0], 'posture.max_tilt': [-0.1, 2.0],
+    'posture.min_plane_area': [0.0, 1.0],       # a square metre of feet on a 0.4 m robot
     'bridge.lockstep_timeout': [0.0, -1.0],
     'bridge.command_timeout': [0.0, 60.0],      # a watchdog of a minute is no watchdog
     'bridge.stats_period': [0.0, -1.0],

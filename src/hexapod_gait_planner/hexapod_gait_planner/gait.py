@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 import math
-from typing import Dict, Mapping, Sequence, Tuple
+from typing import Callable, Dict, Mapping, Optional, Sequence, Tuple
 
 from hexapod_description.robot import STANCE, SWING, TRIPODS
 import numpy as np
@@ -146,19 +146,46 @@ class GaitPlanner:
     stance feet agree and none is dragged; a swing goes to the foothold home + S / 2. A new
     command takes effect for each leg at its next lift-off, so trajectories stay continuous.
     Before start_time every foot stands at home.
+
+    With posture control (posture.py, beyond the paper) the node calls move_feet every tick:
+    each stance foot, and each swing's foothold, is moved by the torso's twist (P5), the
+    targets' stance velocities include it, and set_walk_plane puts each new swing's foothold
+    on the walk plane. Without those calls the trajectories are the paper's, bit for bit.
     """
 
     def __init__(self, params: GaitParams, home: Mapping[str, Sequence[float]]) -> None:
         self.params = params.validate()
         self.home = {leg: np.asarray(p, float) for leg, p in home.items()}
         self.velocity = (params.stroke / self.params.stance, 0.0, 0.0)
+        self._foot_velocity: Optional[Callable[[np.ndarray], np.ndarray]] = None
+        self._plane: Optional[Callable[[float, float], float]] = None
         self.reset()
 
     def reset(self) -> None:
         """Forget every leg's phase (e.g. after the clock went backwards)."""
         self._legs: Dict[str, dict] = {
-            leg: dict(index=-1, start=h.copy(), end=h.copy(), stroke=self._stroke_of(leg))
+            leg: dict(index=-1, start=h.copy(), end=h.copy(), stroke=self._stroke_of(leg),
+                      shift=np.zeros(3), position=h.copy(), phase=STANCE)
             for leg, h in self.home.items()}
+
+    def set_walk_plane(self, height: Optional[Callable[[float, float], float]]) -> None:
+        """The ground's height z(x, y) in base_link (posture.plane_height of the walk plane)
+        at which each swing starting from now ends; None: at the home height."""
+        self._plane = height
+
+    def move_feet(self, foot_velocity: Optional[Callable[[np.ndarray], np.ndarray]],
+                  dt: float) -> None:
+        """Move every stance foot, and every swing's foothold, by foot_velocity(p) * dt (the
+        velocity in base_link of a point fixed in the world, posture.BodyTwist.foot_velocity);
+        the targets' stance velocities include it from now on. None: no motion."""
+        self._foot_velocity = foot_velocity
+        if foot_velocity is None or dt <= 0:
+            return
+        for st in self._legs.values():
+            if st['index'] < 0:
+                continue
+            point = st['position'] if st['phase'] == STANCE else st['end'] + st['shift']
+            st['shift'] = st['shift'] + foot_velocity(point) * dt
 
     def set_body_velocity(self, vx: float, vy: float, wz: float) -> None:
         """Walk at (vx, vy) m/s and wz rad/s; refused (ValueError) when not finite or when a
@@ -189,13 +216,16 @@ class GaitPlanner:
         if ph.index != st['index']:
             # a new phase starts where the previous one ended; a swing latches the command
             if st['index'] >= 0:
-                st['start'] = st['end']
+                st['start'] = st['end'] + st['shift'] if self._foot_velocity else st['end']
+            st['shift'] = np.zeros(3)
             if ph.phase == SWING:
                 st['stroke'] = self._stroke_of(leg)
             st['index'] = ph.index
             v = -st['stroke'] / p.stance
             if ph.phase == SWING:
                 st['end'] = home + st['stroke'] / 2
+                if self._plane is not None:
+                    st['end'][2] = self._plane(st['end'][0], st['end'][1])
             elif ph.index == 0:
                 st['end'] = st['start'] + v * max(0.0, ph.duration - p.start_time)
             else:
@@ -207,9 +237,17 @@ class GaitPlanner:
             elapsed = (max(0.0, t - p.start_time) if ph.index == 0
                        else ph.progress * ph.duration)
             pos = st['start'] + v * elapsed
+            end = st['end']
         else:
-            ctrl = swing_control_points(st['start'], st['end'], p.step_height, v,
-                                        p.swing_period)
+            end = st['end']
+            if self._foot_velocity is not None:
+                end = end + st['shift']
+            ctrl = swing_control_points(st['start'], end, p.step_height, v, p.swing_period)
             pos = bezier(ctrl, ph.progress)
-        return FootTarget(ph.phase, ph.progress, ph.index, ph.duration, pos, st['end'].copy(),
+        if self._foot_velocity is not None:
+            if ph.phase == STANCE:
+                pos, end = pos + st['shift'], end + st['shift']
+            st['position'], st['phase'] = pos, ph.phase
+            v = v + self._foot_velocity(pos)
+        return FootTarget(ph.phase, ph.progress, ph.index, ph.duration, pos, end.copy(),
                           v, p.step_height, float(np.linalg.norm(stroke)))

@@ -7,6 +7,7 @@ from typing import Any, Mapping, Tuple
 from hexapod_description.parameters import defaults, Param
 
 from .gait import GaitParams, GAITS, MAX_STROKE
+from .posture import BOUNDS, PostureParams
 
 _D = GaitParams()
 GAIT_PARAMETERS: Tuple[Param, ...] = tuple(Param(*a, read_only=True) for a in (
@@ -27,3 +28,29 @@ def gait_params(values: Mapping[str, Any]) -> GaitParams:
     constraints between them (a gait's stance long enough for one group to swing at a time);
     ValueError names the parameter."""
     return GaitParams(**{**defaults(GAIT_PARAMETERS), **values}).validate()
+
+
+_P = PostureParams()
+_POSTURE_DOC = {
+    'height_gain': 'body height loop gain k_h of (P2) (1/s); 0 off',
+    'level_gain': 'IMU levelling loop gain k_l of (P3) (1/s); 0 off',
+    'max_height_rate': 'fastest body rise or descent (m/s)',
+    'max_tilt_rate': 'fastest body roll/pitch change (rad/s)',
+    'max_tilt': 'largest tilt of the torso from the walk plane that levelling gives (rad)',
+    'min_plane_area': 'smallest triangle of feet in contact for a walk plane (m^2)',
+}
+# the experiment config's `posture:` section (posture.py, docs/posture.md); off in Table 1
+POSTURE_PARAMETERS: Tuple[Param, ...] = (
+    Param('posture_control', False, 'body posture control: height above the walk plane of '
+          'the feet in contact and IMU levelling (posture.py); false: the paper\'s '
+          'controller', read_only=True),
+    *(Param(name, getattr(_P, name), doc, BOUNDS[name], read_only=True)
+      for name, doc in _POSTURE_DOC.items()),
+)
+
+
+def posture_params(values: Mapping[str, Any]) -> PostureParams:
+    """PostureParams from parameter values (missing ones at their defaults; posture_control
+    itself is not one), validated; ValueError names the parameter."""
+    v = {**defaults(POSTURE_PARAMETERS), **values}
+    return PostureParams(**{k: v[k] for k in _POSTURE_DOC}).validate()

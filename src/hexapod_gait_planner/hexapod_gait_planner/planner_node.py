@@ -6,27 +6,46 @@ linear.x, linear.y, angular.z in base_link) sets the body velocity; without it t
 walks straight ahead with the configured stroke, the paper's experiment. A /cmd_vel older than
 cmd_vel_timeout (sim time) stops the walk (feet step in place).
 
+With posture_control (beyond the paper, posture.py) the planner also listens to the six foot
+wrenches and /imu: a tick is answered once its /joint_states, wrenches and IMU (all stamped
+t_k) are in; the walk plane of the feet in contact (FK of the joint states) and the IMU's
+attitude give the torso's twist, by which the stance feet and the footholds move (P5), and
+new swings end on the walk plane. A tick whose inputs are still incomplete input_timeout wall
+seconds after the first arrived is answered without a posture correction (counted).
+
 Start-up (wait_for_legs): /joint_states is subscribed only once every target publisher is
-matched to its subscribers; once /joint_states is matched too, the planner says so on
-/graph/ready (ros_interface.ReadinessGate).
+matched to its subscribers (and, with posture control, the wrench and IMU subscriptions to
+their publishers); once /joint_states is matched too, the planner says so on /graph/ready
+(ros_interface.ReadinessGate).
 """
 from __future__ import annotations
 
-from geometry_msgs.msg import Twist, TwistStamped
+import math
+import time
+from typing import Any, Dict, Optional
+
+from geometry_msgs.msg import Twist, TwistStamped, WrenchStamped
+from hexapod_description.kinematics import LegKinematics
+from hexapod_description.parameters import FORCE_THRESHOLD
 from hexapod_interface.ros_interface import declare, declare_param, Endpoints
 from hexapod_interface.ros_interface import INTERFACE_QOS as QOS, guard_parameters
 from hexapod_interface.ros_interface import PublisherWatch, ReadinessGate, reject_non_finite
 from hexapod_interface.ros_interface import run_node
-from hexapod_description.robot import LEGS, load_robot
-from hexapod_description.stamps import stamp_s
-from hexapod_interface.topics import CMD_VEL, JOINT_STATES, leg_target_topic, relative
+from hexapod_description.robot import leg_joint_names, LEGS, load_robot
+from hexapod_description.stamps import stamp_ns, stamp_s
+from hexapod_interface.tick_inputs import TickInputs
+from hexapod_interface.topics import CMD_VEL, IMU, JOINT_STATES, leg_target_topic, relative
+from hexapod_interface.topics import wrench_topic
 from hexapod_msgs.msg import LegTarget
+import numpy as np
+from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
-from sensor_msgs.msg import JointState
+from sensor_msgs.msg import Imu, JointState
 
 from .gait import GaitPlanner
 from .messages import leg_target
-from .parameters import GAIT_PARAMETERS, gait_params
+from .parameters import GAIT_PARAMETERS, gait_params, POSTURE_PARAMETERS, posture_params
+from .posture import plane_height, PostureController
 from .velocity import VelocityCommand, VelocityLimits
 
 
@@ -64,10 +83,22 @@ class GaitPlannerNode(Node):
                     'vy follow a command (m/s^2)', (1e-4, 10.0), **ro),
             declare(self, 'max_angular_accel', _L.max_angular_accel, '/cmd_vel: how fast wz '
                     'follows a command (rad/s^2)', (1e-4, 50.0), **ro))
+        posture = {p.name: declare_param(self, p) for p in POSTURE_PARAMETERS}
+        self.force_threshold = declare_param(self, FORCE_THRESHOLD)
+        self.input_timeout = declare(self, 'input_timeout', 0.25, 'posture control: wall '
+                                     'seconds to wait for a tick\'s wrenches and IMU before '
+                                     'answering it with the body offset held', (1e-3, 60.0),
+                                     **ro)
         self.add_on_set_parameters_callback(self._on_set_parameters)
         guard_parameters(self)
         robot = load_robot(robot_file or None)
-        self.planner = GaitPlanner(params, {leg: robot.standing_foot(leg) for leg in LEGS})
+        home = {leg: robot.standing_foot(leg) for leg in LEGS}
+        self.planner = GaitPlanner(params, home)
+        self.posture: Optional[PostureController] = None
+        if posture.pop('posture_control'):
+            self.posture = PostureController(posture_params(posture),
+                                             -float(np.mean([h[2] for h in home.values()])))
+        self.posture_held = 0          # ticks answered without a correction (inputs missing)
         self.default_velocity = self.planner.velocity
         # the configured walk until a /cmd_vel arrives; from then on the commands, within limits
         self.velocity = VelocityCommand(limits, self.planner.velocity)
@@ -84,12 +115,30 @@ class GaitPlannerNode(Node):
                                  event_callbacks=self.cmd_vel_publishers.callbacks())
         self._tick_sub = None
         first = tuple((pub, self.target_subscribers) for pub in self.pubs.values())
+        if self.posture is not None:
+            first += self._posture_inputs(robot)
         self.gate = ReadinessGate(self, lambda: first if wait_for_legs else (),
                                   self._subscribe_ticks)
         self.get_logger().info(
             f'{params.gait} gait: swing {params.swing_period:g} s, stance '
             f'{params.stance:g} s, step height {params.step_height:g} m, stroke '
             f'{params.stroke:g} m, start at {params.start_time:g} s')
+
+    def _posture_inputs(self, robot) -> Endpoints:
+        """The posture loop's inputs: each foot's wrench and the IMU, assembled per tick with
+        the joint states (TickInputs); their subscriptions (one publisher each)."""
+        self.kin = {leg: LegKinematics(robot, leg) for leg in LEGS}
+        self.joint_names = {leg: leg_joint_names(leg) for leg in LEGS}
+        self.ticks = TickInputs(('joints', *LEGS, 'imu'))
+        subs = [self.create_subscription(
+            WrenchStamped, relative(wrench_topic(leg)),
+            lambda msg, leg=leg: self._store(msg.header.stamp, leg, msg), QOS)
+            for leg in LEGS]
+        subs.append(self.create_subscription(
+            Imu, relative(IMU), lambda msg: self._store(msg.header.stamp, 'imu', msg), QOS))
+        self.create_timer(0.02, self._check_timeouts,
+                          clock=Clock(clock_type=ClockType.STEADY_TIME))
+        return tuple((sub, 1) for sub in subs)
 
     def _subscribe_ticks(self) -> Endpoints:
         self._tick_sub = self.create_subscription(JointState, relative(JOINT_STATES),
@@ -125,7 +174,67 @@ class GaitPlannerNode(Node):
         self._last_cmd_vel = self.get_clock().now().nanoseconds
 
     def _on_tick(self, msg: JointState) -> None:
-        stamp = msg.header.stamp
+        if self.posture is None:
+            self._answer(msg.header.stamp)
+        else:
+            self._store(msg.header.stamp, 'joints', msg)
+
+    def _store(self, stamp, key: str, msg) -> None:
+        ns = stamp_ns(stamp)
+        if key == 'joints' and ns <= self.ticks.answered:      # the clock went backwards
+            self.ticks = TickInputs(self.ticks.keys)
+        slot = self.ticks.add(ns, key, msg, time.monotonic())
+        if slot is not None:
+            self._answer(stamp, slot)
+
+    def _check_timeouts(self) -> None:
+        for ns, slot in self.ticks.overdue(time.monotonic(), self.input_timeout):
+            if 'joints' not in slot:        # no tick without its /joint_states
+                continue
+            self.posture_held += 1
+            self.get_logger().warning(
+                f'tick {ns * 1e-9:.3f} s: missing {", ".join(self.ticks.missing(slot))}; no '
+                f'posture correction (count {self.posture_held})', throttle_duration_sec=2.0)
+            self._answer(slot['joints'].header.stamp)
+
+    def _update_posture(self, slot: Optional[Dict[str, Any]], dt: float) -> None:
+        """(P1)-(P5) from the tick's joint states, wrenches and IMU; without them (`slot`
+        None: a tick answered on a timeout) no correction."""
+        if slot is None:
+            self.planner.move_feet(None, dt)
+            return
+        joints = slot['joints']
+        index = {name: k for k, name in enumerate(joints.name)}
+        feet, contact = [], []
+        for leg in LEGS:
+            try:
+                q = np.array([joints.position[index[j]] for j in self.joint_names[leg]])
+            except (KeyError, IndexError):
+                self.get_logger().warning(f'/joint_states without the joints of {leg}: no '
+                                          'posture correction', throttle_duration_sec=2.0)
+                self.planner.move_feet(None, dt)
+                return
+            force = slot[leg].wrench.force
+            feet.append(self.kin[leg].fk(q))
+            contact.append(math.isfinite(force.z) and force.z > self.force_threshold)
+        o = slot['imu'].orientation
+        quat = (o.w, o.x, o.y, o.z)
+        if not (np.isfinite(np.array(feet)).all() and all(map(math.isfinite, quat))):
+            self.get_logger().warning('non-finite joint states or IMU: no posture correction',
+                                      throttle_duration_sec=2.0)
+            self.planner.move_feet(None, dt)
+            return
+        twist = self.posture.update(np.array(feet), contact, quat)
+        plane = self.posture.plane
+        self.planner.set_walk_plane(
+            None if plane is None else lambda x, y: plane_height(plane, x, y))
+        self.planner.move_feet(twist.foot_velocity, dt)
+
+    def _answer(self, stamp, slot: Optional[Dict[str, Any]] = None) -> None:
+        """Every leg's target of tick `stamp`; with posture control, the torso's twist from
+        the tick's inputs (`slot`; None: none) applied first."""
+        if self.posture is not None:
+            self.ticks.answer(stamp_ns(stamp))
         t = stamp_s(stamp)
         dt = 0.0 if self._last_t is None else t - self._last_t
         if self._last_t is not None and t < self._last_t:
@@ -140,6 +249,8 @@ class GaitPlannerNode(Node):
             self.get_logger().info('/cmd_vel stale: slowing to step in place')
         if self._commanded and dt > 0:
             self._follow(dt)
+        if self.posture is not None:
+            self._update_posture(slot, dt)
         for leg in LEGS:
             self.pubs[leg].publish(leg_target(leg, stamp, self.planner.target(leg, t)))
 

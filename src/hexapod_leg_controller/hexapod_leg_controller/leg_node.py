@@ -27,6 +27,7 @@ from hexapod_interface.ros_interface import declare, declare_param, Endpoints, I
 from hexapod_interface.ros_interface import guard_parameters, ReadinessGate
 from hexapod_interface.ros_interface import reject_non_finite, run_node
 from hexapod_description.stamps import stamp_ns
+from hexapod_interface.tick_inputs import TickInputs
 from hexapod_interface.topics import JOINT_COMMANDS, JOINT_STATES, leg_state_topic
 from hexapod_interface.topics import leg_target_topic, relative, wrench_topic
 from hexapod_msgs.msg import LegState, LegTarget
@@ -40,7 +41,6 @@ from sensor_msgs.msg import JointState
 from .leg import LegController, LegParams
 from .messages import leg_state, leg_tick
 from .parameters import DYNAMIC, LEG_PARAMETERS, leg_params
-from .tick_inputs import TickInputs
 
 
 class LegControllerNode(Node):
@@ -188,7 +188,7 @@ class LegControllerNode(Node):
         for ns, slot in self.ticks.overdue(time.monotonic(), self.input_timeout):
             hold = self._last_command if self._last_command is not None else self._last_joints
             self.missed += 1
-            missing = ', '.join(TickInputs.missing(slot))
+            missing = ', '.join(self.ticks.missing(slot))
             self.get_logger().warning(
                 f'tick {ns * 1e-9:.3f} s: missing {missing}; holding the last command '
                 f'(missed {self.missed})', throttle_duration_sec=2.0)

@@ -84,6 +84,9 @@ class SimBridge(Node):
         self.wait_for_sensor_subscribers = declare(
             'wait_for_sensor_subscribers', 0, 'lockstep: and /clock, /imu, /sim/feet, '
             '/sim/foot_loads, /sim/joint_work this many (e.g. a recorder)', **ro)
+        self.wait_for_imu_subscribers = declare(
+            'wait_for_imu_subscribers', 0, 'lockstep: and /imu at least this many (a planner '
+            'with posture control, a recorder)', **ro)
         self.wait_for_pose_subscribers = declare(
             'wait_for_pose_subscribers', 0, 'lockstep: and /body/pose this many (the state '
             'publisher, a recorder)', **ro)
@@ -306,7 +309,8 @@ class SimBridge(Node):
         sensors = self.wait_for_sensor_subscribers
         return matched([(self.out.joint_states, self.wait_for_subscribers),
                         *((p, self.wait_for_wrench_subscribers) for p in self.out.wrench.values()),
-                        *((p, sensors) for p in (self.pub_clock, self.out.imu)),
+                        (self.pub_clock, sensors),
+                        (self.out.imu, max(sensors, self.wait_for_imu_subscribers)),
                         (self.out.pose, self.wait_for_pose_subscribers),
                         (self.pub_feet, sensors if self.ground_truth else 0),
                         (self.pub_loads, sensors if self.ground_truth else 0),

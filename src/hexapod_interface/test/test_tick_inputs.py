@@ -1,5 +1,5 @@
-"""The leg's per-tick input assembly (tick_inputs.TickInputs), without ROS."""
-from hexapod_leg_controller.tick_inputs import TickInputs
+"""The per-tick input assembly (tick_inputs.TickInputs), without ROS."""
+from hexapod_interface.tick_inputs import TickInputs
 
 
 def test_a_tick_is_complete_with_its_three_inputs_in_any_order():
@@ -16,7 +16,7 @@ def test_an_incomplete_tick_is_overdue_timeout_after_its_first_input():
     t.add(100, 'joints', 'q', 10.2)
     assert t.overdue(10.24, 0.25) == []
     (ns, slot), = t.overdue(10.25, 0.25)
-    assert ns == 100 and TickInputs.missing(slot) == ['wrench']
+    assert ns == 100 and t.missing(slot) == ['wrench']
     assert t.overdue(20.0, 0.25) == []          # handed out once
 
 
