@@ -76,8 +76,8 @@ class QuasiStaticHexapod:
                  for leg in LEGS}
         if self.posture is not None:
             feet = np.array([self.kin[leg].fk(joints[leg]) for leg in LEGS])
-            contact = [force[leg][2] > 1.0 for leg in LEGS]
-            twist = self.posture.update(feet, contact, quat_wxyz(self.r))
+            twist = self.posture.update(feet, [force[leg][2] for leg in LEGS],
+                                        quat_wxyz(self.r))
             plane = self.posture.plane
             self.planner.set_walk_plane(
                 None if plane is None else lambda x, y: plane_height(plane, x, y))

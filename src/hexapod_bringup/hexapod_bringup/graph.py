@@ -171,7 +171,7 @@ def graph_parameters(exp: Experiment, start_paused: bool = True, extra_subscribe
         map(interface.leg_target_topic, LEGS)), cmd_vel_publishers=0)
     planner.update(exp.gait)
     if exp.posture_control:
-        planner.update(exp.posture, force_threshold=bridge['force_threshold'])
+        planner.update(exp.posture)
         if sim_time and exp.mode == 'lockstep':
             planner['input_timeout'] = bridge['lockstep_timeout']
     nodes['gait_planner'] = (NODE_MODULES['gait_planner'], planner)

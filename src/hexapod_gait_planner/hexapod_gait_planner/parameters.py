@@ -38,6 +38,8 @@ _POSTURE_DOC = {
     'max_tilt_rate': 'fastest body roll/pitch change (rad/s)',
     'max_tilt': 'largest tilt of the torso from the walk plane that levelling gives (rad)',
     'min_plane_area': 'smallest triangle of feet in contact for a walk plane (m^2)',
+    'plane_load': 'load from which a foot counts for the walk plane (N; below the touchdown '
+                  'threshold)',
 }
 # the experiment config's `posture:` section (posture.py, docs/posture.md); off in Table 1
 POSTURE_PARAMETERS: Tuple[Param, ...] = (

@@ -26,7 +26,6 @@ from typing import Any, Dict, Optional
 
 from geometry_msgs.msg import Twist, TwistStamped, WrenchStamped
 from hexapod_description.kinematics import LegKinematics
-from hexapod_description.parameters import FORCE_THRESHOLD
 from hexapod_interface.ros_interface import declare, declare_param, Endpoints
 from hexapod_interface.ros_interface import INTERFACE_QOS as QOS, guard_parameters
 from hexapod_interface.ros_interface import PublisherWatch, ReadinessGate, reject_non_finite
@@ -84,7 +83,6 @@ class GaitPlannerNode(Node):
             declare(self, 'max_angular_accel', _L.max_angular_accel, '/cmd_vel: how fast wz '
                     'follows a command (rad/s^2)', (1e-4, 50.0), **ro))
         posture = {p.name: declare_param(self, p) for p in POSTURE_PARAMETERS}
-        self.force_threshold = declare_param(self, FORCE_THRESHOLD)
         self.input_timeout = declare(self, 'input_timeout', 0.25, 'posture control: wall '
                                      'seconds to wait for a tick\'s wrenches and IMU before '
                                      'answering it with the body offset held', (1e-3, 60.0),
@@ -205,7 +203,7 @@ class GaitPlannerNode(Node):
             return
         joints = slot['joints']
         index = {name: k for k, name in enumerate(joints.name)}
-        feet, contact = [], []
+        feet, loads = [], []
         for leg in LEGS:
             try:
                 q = np.array([joints.position[index[j]] for j in self.joint_names[leg]])
@@ -216,7 +214,7 @@ class GaitPlannerNode(Node):
                 return
             force = slot[leg].wrench.force
             feet.append(self.kin[leg].fk(q))
-            contact.append(math.isfinite(force.z) and force.z > self.force_threshold)
+            loads.append(force.z if math.isfinite(force.z) else 0.0)
         o = slot['imu'].orientation
         quat = (o.w, o.x, o.y, o.z)
         if not (np.isfinite(np.array(feet)).all() and all(map(math.isfinite, quat))):
@@ -224,7 +222,7 @@ class GaitPlannerNode(Node):
                                       throttle_duration_sec=2.0)
             self.planner.move_feet(None, dt)
             return
-        twist = self.posture.update(np.array(feet), contact, quat)
+        twist = self.posture.update(np.array(feet), loads, quat)
         plane = self.posture.plane
         self.planner.set_walk_plane(
             None if plane is None else lambda x, y: plane_height(plane, x, y))

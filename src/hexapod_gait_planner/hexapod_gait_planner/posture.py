@@ -7,7 +7,7 @@ edge) the torso sinks onto its legs, and a tilt the reflexes latched stays (docs
 This module closes those loops from what a real robot knows, never the simulator's ground
 truth: the joint states, the foot forces and the IMU.
 
-Walk plane. The feet in contact (normal load above the contact threshold), at their
+Walk plane. The feet in contact (normal load above plane_load), at their
 positions p_i = FK(q_i) in base_link, fit the plane z = a x + b y + c by least squares (as
 OpenSHC's walk plane, over the stance tips). The body's clearance above it, along its
 normal, and the body's tilt relative to it (ZYX roll and pitch, small-angle exact for a
@@ -65,15 +65,19 @@ Plane = Tuple[float, float, float]      # (a, b, c) of z = a x + b y + c, base_l
 
 @dataclass(frozen=True)
 class PostureParams:
-    """Gains (1/s), rate limits (m/s, rad/s), the tilt bound (rad) and the smallest walk-plane
-    triangle (m^2) of (P1)-(P4); a gain of 0 turns that loop off."""
+    """Gains (1/s), rate limits (m/s, rad/s), the tilt bound (rad), the smallest walk-plane
+    triangle (m^2) and the load (N) from which a foot counts as standing on the ground, of
+    (P1)-(P4); a gain of 0 turns that loop off. plane_load is below the reflex's touchdown
+    threshold: a standing foot the others unload (the third of a tripod, on a step) still
+    says where the ground is."""
 
     height_gain: float = 2.0
     level_gain: float = 2.0
     max_height_rate: float = 0.03
     max_tilt_rate: float = 0.3
-    max_tilt: float = 0.35
+    max_tilt: float = 0.21
     min_plane_area: float = 1e-3
+    plane_load: float = 0.3
 
     def validate(self) -> 'PostureParams':
         for name, (lo, hi) in BOUNDS.items():
@@ -87,7 +91,8 @@ class PostureParams:
 
 # the range of each parameter (the node's descriptors and the experiment's `posture:` section)
 BOUNDS = dict(height_gain=(0.0, 20.0), level_gain=(0.0, 20.0), max_height_rate=(1e-4, 0.5),
-              max_tilt_rate=(1e-4, 5.0), max_tilt=(0.0, 0.6), min_plane_area=(1e-6, 0.1))
+              max_tilt_rate=(1e-4, 5.0), max_tilt=(0.0, 0.6), min_plane_area=(1e-6, 0.1),
+              plane_load=(0.0, 100.0))
 
 
 @dataclass(frozen=True)
@@ -169,13 +174,13 @@ class PostureController:
         self.clearance: Optional[float] = None     # the last estimate of (P1)
         self.twist = BodyTwist()
 
-    def update(self, feet: np.ndarray, contact: Sequence[bool],
+    def update(self, feet: np.ndarray, loads: Sequence[float],
                imu_quat: Optional[Sequence[float]]) -> BodyTwist:
-        """The torso's twist from this tick's feet (6, 3) in base_link, their contacts and the
-        IMU's orientation (None: no levelling)."""
+        """The torso's twist from this tick's feet (6, 3) in base_link, their normal loads (N)
+        and the IMU's orientation (None: no levelling)."""
         p = self.params
-        self.plane = walk_plane(np.asarray(feet, float)[np.asarray(contact, bool)],
-                                p.min_plane_area)
+        standing = np.asarray(loads, float) > p.plane_load
+        self.plane = walk_plane(np.asarray(feet, float)[standing], p.min_plane_area)
         self.clearance = None if self.plane is None else clearance(self.plane)
         vz = wx = wy = 0.0
         if self.clearance is not None:

@@ -61,7 +61,7 @@ def test_no_plane_from_too_few_or_collinear_feet():
     assert walk_plane(line) is None
     assert walk_plane(np.array([[0, 0, -0.1], [0.1, 0, -0.1], [0, np.nan, -0.1]])) is None
     c = PostureController(PostureParams(), H0)
-    twist = c.update(FEET, [True, True] + [False] * 4, quat(0.1, 0.0))
+    twist = c.update(FEET, [5.0, 5.0] + [0.0] * 4, quat(0.1, 0.0))
     assert twist.vz == 0.0 and c.plane is None
     assert twist.wx < 0            # levelling still acts, towards level
 
@@ -70,16 +70,16 @@ def test_the_twist_drives_height_and_tilt_back_with_the_right_signs_and_limits()
     p = PostureParams()
     c = PostureController(p, H0)
     low = FEET + np.array([0.0, 0.0, 0.01])       # the torso 1 cm too low over its feet
-    assert c.update(low, [True] * 6, quat()).vz == pytest.approx(p.height_gain * 0.01)
-    assert c.update(FEET + [0, 0, 0.5], [True] * 6, quat()).vz == p.max_height_rate
+    assert c.update(low, [4.0] * 6, quat()).vz == pytest.approx(p.height_gain * 0.01)
+    assert c.update(FEET + [0, 0, 0.5], [4.0] * 6, quat()).vz == p.max_height_rate
     # rolled left side up and pitched nose down over level ground: rotate back
     r = rot_y(0.05) @ rot_x(0.04)
     world = FEET.copy()
     world[:, 2] = 0.0
-    t = c.update(seen_from(world, r, np.array([0, 0, H0])), [True] * 6, quat(0.04, 0.05))
+    t = c.update(seen_from(world, r, np.array([0, 0, H0])), [4.0] * 6, quat(0.04, 0.05))
     assert t.wx == pytest.approx(-p.level_gain * 0.04) and \
         t.wy == pytest.approx(-p.level_gain * 0.05)
-    assert c.update(FEET, [True] * 6, quat(1.0, -1.0)).wx == -p.max_tilt_rate
+    assert c.update(FEET, [4.0] * 6, quat(1.0, -1.0)).wx == -p.max_tilt_rate
 
 
 def test_levelling_follows_a_slope_steeper_than_max_tilt():
@@ -92,7 +92,7 @@ def test_levelling_follows_a_slope_steeper_than_max_tilt():
     for pitch_deg, expected_sign in ((-30.0, +1), (-10.0, 0), (0.0, -1)):
         pitch = math.radians(pitch_deg)   # ZYX pitch: nose up is negative
         feet = seen_from(world, rot_y(pitch), np.array([0, 0, H0]))
-        twist = PostureController(p, H0).update(feet, [True] * 6, quat(0.0, pitch))
+        twist = PostureController(p, H0).update(feet, [4.0] * 6, quat(0.0, pitch))
         assert np.sign(round(twist.wy, 9)) == expected_sign, pitch_deg
 
 
