@@ -159,9 +159,9 @@ def graph_parameters(exp: Experiment, start_paused: bool = True, extra_subscribe
                   wait_for_command_publishers=len(LEGS),
                   wait_for_recorder=recorder_barrier,
                   force_threshold=exp.legs.get('force_threshold', FORCE_THRESHOLD.default))
-    if exp.posture_control:
-        # the planner listens to the feet's wrenches and the IMU too
+    if exp.posture_control:     # the planner listens to the feet's wrenches too
         bridge['wait_for_wrench_subscribers'] += 1
+    if exp.body_inputs:         # and to the IMU
         bridge['wait_for_imu_subscribers'] = 1 + x(interface.IMU)
     bridge.update(exp.bridge)
     bridge.setdefault('lockstep_timeout', defaults(BRIDGE_PARAMETERS)['lockstep_timeout'])
@@ -170,8 +170,9 @@ def graph_parameters(exp: Experiment, start_paused: bool = True, extra_subscribe
     planner = dict(use_sim_time=sim_time, target_subscribers=1 + monitors + x.least(
         map(interface.leg_target_topic, LEGS)), cmd_vel_publishers=0)
     planner.update(exp.gait)
-    if exp.posture_control:
-        planner.update(exp.posture)
+    planner.update(exp.posture)
+    planner.update(exp.guard)
+    if exp.body_inputs:
         if sim_time and exp.mode == 'lockstep':
             planner['input_timeout'] = bridge['lockstep_timeout']
     nodes['gait_planner'] = (NODE_MODULES['gait_planner'], planner)
@@ -307,7 +308,8 @@ def expected_publishers(exp: Experiment, recorder_barrier: bool) -> Dict[str, in
     sim = exp.driver == 'sim'
     out = {t: pubs for t, (pubs, _) in expected_endpoints(1, sim).items()}
     out[interface.CMD_VEL] = 0                       # an experiment walks its configured stroke
-    out[interface.DIAGNOSTICS] = 2                   # the driver and the recorder
+    # the driver and the recorder, and the planner with its body behaviours
+    out[interface.DIAGNOSTICS] = 2 + exp.body_inputs
     out[interface.TF_STATIC] = out[interface.ROBOT_DESCRIPTION] = 1     # the state publisher
     out[READY_TOPIC] = len(ready_nodes(exp)) + 1
     out[RECORDED_TICK_TOPIC] = 1 if recorder_barrier else 0

@@ -34,6 +34,7 @@ from .process_group import ProcessGroup
 from .session import DomainLock, RosSession
 
 DRIVER_STATUS = ('sim_bridge', 'dynamixel_driver')    # a driver's /diagnostics status name
+PLANNER_STATUS = 'gait_planner'     # the planner's, with its body behaviours (tip-over guard)
 
 
 class RunFailed(RuntimeError):
@@ -93,6 +94,7 @@ class RunResult:
     ticks: int = 0
     problems: List[str] = field(default_factory=list)     # why it is not the configured run
     parameter_changes: List[str] = field(default_factory=list)   # accepted during the run
+    halted: str = ''          # the planner's tip-over guard stopped the walk: its words
 
 
 def code_revision() -> str:
@@ -289,6 +291,8 @@ class Run:
                 values = {kv.key: kv.value for kv in status.values}
                 if status.name in DRIVER_STATUS:
                     self.driver_stats = values
+                elif status.name == PLANNER_STATUS and 'halted_at' in values:
+                    self.result.halted = status.message
                 watch.diagnostics(status.name, values, time.monotonic())
         node.create_subscription(DiagnosticArray, relative(DIAGNOSTICS), on_diagnostics, 10)
         self._watch_changes()
@@ -489,6 +493,8 @@ class Run:
         """A run that went to its end is ok only if it was the configured run, whole
         (outcome.problems); accepted parameter changes are reported either way."""
         result, exp = self.result, self.exp
+        if result.halted:       # a behaviour of the run, not a defect of it
+            result.message += f'; {result.halted}'
         if result.parameter_changes and exp.live_parameters:
             result.message += (f'; {len(result.parameter_changes)} parameter changes: '
                                + '; '.join(result.parameter_changes))

@@ -32,6 +32,7 @@ from hexapod_description.parameters import check_values, CONTROL_RATE, MAX_DURAT
 from hexapod_description.robot import LEGS, load_robot, physics_substeps
 from hexapod_description.scenes import make_scene
 from hexapod_gait_planner.parameters import GAIT_PARAMETERS, gait_params
+from hexapod_gait_planner.parameters import GUARD_PARAMETERS, guard_params
 from hexapod_gait_planner.parameters import POSTURE_PARAMETERS, posture_params
 from hexapod_interface.topics import check_namespace, graph_types as interface_types
 from hexapod_leg_controller.parameters import LEG_PARAMETERS, leg_params
@@ -41,13 +42,14 @@ import yaml
 # the node parameters each section sets: the nodes declare exactly these, with these bounds
 SECTIONS: Dict[str, Tuple[Param, ...]] = {'gait': GAIT_PARAMETERS, 'legs': LEG_PARAMETERS,
                                           'posture': POSTURE_PARAMETERS,
+                                          'guard': GUARD_PARAMETERS,
                                           'bridge': BRIDGE_PARAMETERS}
 # top-level numbers: the nodes' own bounds, and a run of at most a day
 DURATION = Param('duration', 30.0, 'sim seconds', (1e-3, MAX_DURATION))
 TOP_NUMBERS = (DURATION, CONTROL_RATE, PHYSICS_DT)
 DYNAMIXEL_KEYS = {'port': str, 'sensor_port': str, 'emulate': bool, 'servo_config': str}
 TOP_KEYS = {'name', 'scene', 'duration', 'seed', 'driver', 'mode', 'control_rate',
-            'physics_dt', 'gait', 'legs', 'posture', 'bridge', 'dynamixel', 'record',
+            'physics_dt', 'gait', 'legs', 'posture', 'guard', 'bridge', 'dynamixel', 'record',
             'description', 'namespace', 'live_parameters'}
 DRIVERS = ('sim', 'dynamixel')
 TABLE1 = tuple(f'case{i}' for i in range(1, 6))     # the paper's five configurations
@@ -70,6 +72,7 @@ class Experiment:
     gait: Dict[str, Any] = field(default_factory=dict)
     legs: Dict[str, Any] = field(default_factory=dict)
     posture: Dict[str, Any] = field(default_factory=dict)     # beyond the paper; off if empty
+    guard: Dict[str, Any] = field(default_factory=dict)       # beyond the paper; off if empty
     bridge: Dict[str, Any] = field(default_factory=dict)
     dynamixel: Dict[str, Any] = field(default_factory=dict)
     record_topics: Optional[List[str]] = None     # None: all
@@ -81,6 +84,16 @@ class Experiment:
     @property
     def posture_control(self) -> bool:
         return bool(self.posture.get('posture_control', False))
+
+    @property
+    def tip_over_guard(self) -> bool:
+        return bool(self.guard.get('tip_over_guard', False))
+
+    @property
+    def body_inputs(self) -> bool:
+        """The planner listens to the IMU (and reports on /diagnostics): posture control or
+        the tip-over guard."""
+        return self.posture_control or self.tip_over_guard
 
     def scene_spec(self) -> str:
         """The scene with the experiment's seed applied to random scenes."""
@@ -97,6 +110,7 @@ class Experiment:
                     driver=self.driver, mode=self.mode, control_rate=self.control_rate,
                     physics_dt=self.physics_dt, gait=dict(self.gait), legs=dict(self.legs),
                     **({'posture': dict(self.posture)} if self.posture else {}),
+                    **({'guard': dict(self.guard)} if self.guard else {}),
                     bridge=dict(self.bridge), dynamixel=dict(self.dynamixel),
                     record=dict(topics=self.record_topics or 'all'),
                     description=self.description,
@@ -230,11 +244,12 @@ def parse_experiment(data: Any, source: Optional[str] = None) -> Experiment:
     exp.gait = _params_section(data, 'gait')
     exp.legs = _params_section(data, 'legs')
     exp.posture = _params_section(data, 'posture')
+    exp.guard = _params_section(data, 'guard')
     exp.bridge = _params_section(data, 'bridge')
     for name, check in (('gait', lambda: gait_params(exp.gait)),
                         ('legs', lambda: leg_params(exp.legs, 1.0 / exp.control_rate)),
-                        ('posture', lambda: posture_params(
-                            {k: v for k, v in exp.posture.items() if k != 'posture_control'}))):
+                        ('posture', lambda: posture_params(exp.posture)),
+                        ('guard', lambda: guard_params(exp.guard))):
         try:               # the constraints between parameters, as the node checks them
             check()
         except ValueError as e:

@@ -93,6 +93,7 @@ NONSENSE = {
     'posture.max_tilt_rate': [0.0, 50.0], 'posture.max_tilt': [-0.1, 2.0],
     'posture.min_plane_area': [0.0, 1.0],       # a square metre of feet on a 0.4 m robot
     'posture.plane_load': [-1.0, 1000.0],
+    'guard.guard_max_tilt': [0.0, 3.0], 'guard.guard_max_tilt_rate': [0.0, 1000.0],
     'bridge.lockstep_timeout': [0.0, -1.0],
     'bridge.command_timeout': [0.0, 60.0],      # a watchdog of a minute is no watchdog
     'bridge.stats_period': [0.0, -1.0],

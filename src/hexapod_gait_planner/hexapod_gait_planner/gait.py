@@ -27,6 +27,9 @@ GAITS: Dict[str, Tuple[Tuple[str, ...], ...]] = {
 
 
 MAX_STROKE = 0.1    # m, the longest step stroke (the stroke parameter's bound and /cmd_vel's)
+# a halted walk (GaitPlanner.halt): every foot put down in HALT_SETTLE s, then the torso
+# lowered by HALT_LOWER m in HALT_LOWER_TIME s
+HALT_SETTLE, HALT_LOWER, HALT_LOWER_TIME = 0.5, 0.03, 1.0
 
 
 @dataclass(frozen=True)
@@ -99,6 +102,17 @@ def phase_of(params: GaitParams, leg: str, t: float) -> PhaseInfo:
     return PhaseInfo(STANCE, (r - sw) / st, 2 + 2 * k, st)
 
 
+def _smooth(s: float) -> float:
+    """3 s^2 - 2 s^3 on [0, 1] (0 before, 1 after)."""
+    s = min(max(s, 0.0), 1.0)
+    return s * s * (3.0 - 2.0 * s)
+
+
+def _smooth_rate(s: float) -> float:
+    """d/ds of _smooth."""
+    return 6.0 * s * (1.0 - s) if 0.0 < s < 1.0 else 0.0
+
+
 def bezier(points: np.ndarray, s: float) -> np.ndarray:
     """Bezier curve of the control points (n+1, 3) at s in [0, 1] (Bernstein form)."""
     n = len(points) - 1
@@ -151,6 +165,7 @@ class GaitPlanner:
     each stance foot, and each swing's foothold, is moved by the torso's twist (P5), the
     targets' stance velocities include it, and set_walk_plane puts each new swing's foothold
     on the walk plane. Without those calls the trajectories are the paper's, bit for bit.
+    halt (the tip-over guard) ends the walk: every foot stands from then on.
     """
 
     def __init__(self, params: GaitParams, home: Mapping[str, Sequence[float]]) -> None:
@@ -159,6 +174,7 @@ class GaitPlanner:
         self.velocity = (params.stroke / self.params.stance, 0.0, 0.0)
         self._foot_velocity: Optional[Callable[[np.ndarray], np.ndarray]] = None
         self._plane: Optional[Callable[[float, float], float]] = None
+        self.halted_at: Optional[float] = None
         self.reset()
 
     def reset(self) -> None:
@@ -167,6 +183,33 @@ class GaitPlanner:
             leg: dict(index=-1, start=h.copy(), end=h.copy(), stroke=self._stroke_of(leg),
                       shift=np.zeros(3), position=h.copy(), phase=STANCE)
             for leg, h in self.home.items()}
+
+    def halt(self, t: float) -> None:
+        """Stop the walk at t, for good: a foot in the air goes straight down to its foothold's
+        height, every foot then stands where it is, and the torso is lowered by HALT_LOWER
+        (the feet raised in base_link), each with a smooth start and end."""
+        if self.halted_at is not None:
+            return
+        self.halted_at = t
+        for st in self._legs.values():
+            st['halt_from'] = st['position'].copy()
+            st['halt_z'] = float(st['position'][2] if st['phase'] == STANCE
+                                 else (st['end'] + st['shift'])[2])
+            st['index'] += 1
+
+    def _halted(self, leg: str, t: float) -> FootTarget:
+        st = self._legs[leg]
+        elapsed = max(0.0, t - self.halted_at)
+        down = _smooth(elapsed / HALT_SETTLE)
+        lower = _smooth((elapsed - HALT_SETTLE) / HALT_LOWER_TIME)
+        pos = st['halt_from'].copy()
+        pos[2] += (st['halt_z'] - pos[2]) * down + HALT_LOWER * lower
+        rate = _smooth_rate((elapsed - HALT_SETTLE) / HALT_LOWER_TIME) * HALT_LOWER / \
+            HALT_LOWER_TIME
+        duration = HALT_SETTLE + HALT_LOWER_TIME
+        return FootTarget(STANCE, min(elapsed / duration, 1.0), st['index'], duration, pos,
+                          pos.copy(), np.array([0.0, 0.0, rate]), self.params.step_height,
+                          0.0)
 
     def set_walk_plane(self, height: Optional[Callable[[float, float], float]]) -> None:
         """The ground's height z(x, y) in base_link (posture.plane_height of the walk plane)
@@ -209,6 +252,8 @@ class GaitPlanner:
 
     def target(self, leg: str, t: float) -> FootTarget:
         """Nominal target of one leg at time t (t must not decrease between calls)."""
+        if self.halted_at is not None:
+            return self._halted(leg, t)
         p = self.params
         ph = phase_of(p, leg, t)
         st = self._legs[leg]
@@ -247,7 +292,7 @@ class GaitPlanner:
         if self._foot_velocity is not None:
             if ph.phase == STANCE:
                 pos, end = pos + st['shift'], end + st['shift']
-            st['position'], st['phase'] = pos, ph.phase
             v = v + self._foot_velocity(pos)
+        st['position'], st['phase'] = pos, ph.phase
         return FootTarget(ph.phase, ph.progress, ph.index, ph.duration, pos, end.copy(),
                           v, p.step_height, float(np.linalg.norm(stroke)))

@@ -7,6 +7,7 @@ from typing import Any, Mapping, Tuple
 from hexapod_description.parameters import defaults, Param
 
 from .gait import GaitParams, GAITS, MAX_STROKE
+from .guard import GUARD_BOUNDS, GuardParams
 from .posture import BOUNDS, PostureParams
 
 _D = GaitParams()
@@ -56,3 +57,21 @@ def posture_params(values: Mapping[str, Any]) -> PostureParams:
     itself is not one), validated; ValueError names the parameter."""
     v = {**defaults(POSTURE_PARAMETERS), **values}
     return PostureParams(**{k: v[k] for k in _POSTURE_DOC}).validate()
+
+
+_G = GuardParams()
+# the experiment config's `guard:` section (guard.py); off in Table 1
+GUARD_PARAMETERS: Tuple[Param, ...] = (
+    Param('tip_over_guard', False, 'stop the walk and lower the body beyond a tilt or tilt '
+          'rate (guard.py); false: the paper\'s controller', read_only=True),
+    Param('guard_max_tilt', _G.max_tilt, 'tip-over guard: the torso\'s tilt from the '
+          'vertical that halts the walk (rad)', GUARD_BOUNDS['max_tilt'], read_only=True),
+    Param('guard_max_tilt_rate', _G.max_tilt_rate, 'tip-over guard: the tilt rate that halts '
+          'the walk (rad/s)', GUARD_BOUNDS['max_tilt_rate'], read_only=True),
+)
+
+
+def guard_params(values: Mapping[str, Any]) -> GuardParams:
+    """GuardParams from parameter values (missing ones at their defaults), validated."""
+    v = {**defaults(GUARD_PARAMETERS), **values}
+    return GuardParams(v['guard_max_tilt'], v['guard_max_tilt_rate']).validate()

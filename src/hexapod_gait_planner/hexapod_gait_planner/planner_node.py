@@ -6,12 +6,13 @@ linear.x, linear.y, angular.z in base_link) sets the body velocity; without it t
 walks straight ahead with the configured stroke, the paper's experiment. A /cmd_vel older than
 cmd_vel_timeout (sim time) stops the walk (feet step in place).
 
-With posture_control (beyond the paper, posture.py) the planner also listens to the six foot
-wrenches and /imu: a tick is answered once its /joint_states, wrenches and IMU (all stamped
-t_k) are in; the walk plane of the feet in contact (FK of the joint states) and the IMU's
-attitude give the torso's twist, by which the stance feet and the footholds move (P5), and
-new swings end on the walk plane. A tick whose inputs are still incomplete input_timeout wall
-seconds after the first arrived is answered without a posture correction (counted).
+Beyond the paper (body.py), both off by default: with posture_control the planner also
+listens to the six foot wrenches and /imu, with tip_over_guard to /imu. A tick is then
+answered once its /joint_states, wrenches and IMU (all stamped t_k) are in: the guard halts
+the walk beyond a tilt or tilt rate (ERROR on /diagnostics, with the angles), posture control
+moves the stance feet and footholds by the torso's twist (posture.py). A tick whose inputs
+are still incomplete input_timeout wall seconds after the first arrived is answered without
+them (counted). With either, the planner reports on /diagnostics (status gait_planner).
 
 Start-up (wait_for_legs): /joint_states is subscribed only once every target publisher is
 matched to its subscribers (and, with posture control, the wrench and IMU subscriptions to
@@ -20,7 +21,6 @@ their publishers); once /joint_states is matched too, the planner says so on /gr
 """
 from __future__ import annotations
 
-import math
 import time
 from typing import Any, Dict, Optional
 
@@ -33,18 +33,23 @@ from hexapod_interface.ros_interface import run_node
 from hexapod_description.robot import leg_joint_names, LEGS, load_robot
 from hexapod_description.stamps import stamp_ns, stamp_s
 from hexapod_interface.tick_inputs import TickInputs
-from hexapod_interface.topics import CMD_VEL, IMU, JOINT_STATES, leg_target_topic, relative
-from hexapod_interface.topics import wrench_topic
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from hexapod_interface.topics import CMD_VEL, DIAGNOSTICS, IMU, JOINT_STATES
+from hexapod_interface.topics import leg_target_topic, relative, wrench_topic
 from hexapod_msgs.msg import LegTarget
 import numpy as np
+import rclpy
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from sensor_msgs.msg import Imu, JointState
 
 from .gait import GaitPlanner
 from .messages import leg_target
-from .parameters import GAIT_PARAMETERS, gait_params, POSTURE_PARAMETERS, posture_params
-from .posture import plane_height, PostureController
+from .body import BodyController, Senses
+from .guard import TipOverGuard
+from .parameters import GAIT_PARAMETERS, gait_params, GUARD_PARAMETERS, guard_params
+from .parameters import POSTURE_PARAMETERS, posture_params
+from .posture import PostureController
 from .velocity import VelocityCommand, VelocityLimits
 
 
@@ -83,20 +88,27 @@ class GaitPlannerNode(Node):
             declare(self, 'max_angular_accel', _L.max_angular_accel, '/cmd_vel: how fast wz '
                     'follows a command (rad/s^2)', (1e-4, 50.0), **ro))
         posture = {p.name: declare_param(self, p) for p in POSTURE_PARAMETERS}
-        self.input_timeout = declare(self, 'input_timeout', 0.25, 'posture control: wall '
-                                     'seconds to wait for a tick\'s wrenches and IMU before '
-                                     'answering it with the body offset held', (1e-3, 60.0),
+        guard = {p.name: declare_param(self, p) for p in GUARD_PARAMETERS}
+        self.input_timeout = declare(self, 'input_timeout', 0.25, 'posture control, tip-over '
+                                     'guard: wall seconds to wait for a tick\'s wrenches and '
+                                     'IMU before answering it without them', (1e-3, 60.0),
                                      **ro)
         self.add_on_set_parameters_callback(self._on_set_parameters)
         guard_parameters(self)
         robot = load_robot(robot_file or None)
         home = {leg: robot.standing_foot(leg) for leg in LEGS}
         self.planner = GaitPlanner(params, home)
-        self.posture: Optional[PostureController] = None
-        if posture.pop('posture_control'):
-            self.posture = PostureController(posture_params(posture),
-                                             -float(np.mean([h[2] for h in home.values()])))
-        self.posture_held = 0          # ticks answered without a correction (inputs missing)
+        self.body: Optional[BodyController] = None
+        if posture['posture_control'] or guard['tip_over_guard']:
+            self.body = BodyController(
+                self.planner, {leg: LegKinematics(robot, leg) for leg in LEGS},
+                PostureController(posture_params(posture),
+                                  -float(np.mean([h[2] for h in home.values()])))
+                if posture['posture_control'] else None,
+                TipOverGuard(guard_params(guard)) if guard['tip_over_guard'] else None)
+        self.inputs_missing = 0        # ticks answered without their body inputs
+        self.inputs_invalid = 0
+        self._reported = None          # sim time of the last /diagnostics
         self.default_velocity = self.planner.velocity
         # the configured walk until a /cmd_vel arrives; from then on the commands, within limits
         self.velocity = VelocityCommand(limits, self.planner.velocity)
@@ -113,8 +125,8 @@ class GaitPlannerNode(Node):
                                  event_callbacks=self.cmd_vel_publishers.callbacks())
         self._tick_sub = None
         first = tuple((pub, self.target_subscribers) for pub in self.pubs.values())
-        if self.posture is not None:
-            first += self._posture_inputs(robot)
+        if self.body is not None:
+            first += self._body_inputs()
         self.gate = ReadinessGate(self, lambda: first if wait_for_legs else (),
                                   self._subscribe_ticks)
         self.get_logger().info(
@@ -122,20 +134,23 @@ class GaitPlannerNode(Node):
             f'{params.stance:g} s, step height {params.step_height:g} m, stroke '
             f'{params.stroke:g} m, start at {params.start_time:g} s')
 
-    def _posture_inputs(self, robot) -> Endpoints:
-        """The posture loop's inputs: each foot's wrench and the IMU, assembled per tick with
-        the joint states (TickInputs); their subscriptions (one publisher each)."""
-        self.kin = {leg: LegKinematics(robot, leg) for leg in LEGS}
+    def _body_inputs(self) -> Endpoints:
+        """The body behaviours' inputs: the IMU and, for posture control, each foot's wrench,
+        assembled per tick with the joint states (TickInputs); their subscriptions (one
+        publisher each), and the /diagnostics publisher."""
         self.joint_names = {leg: leg_joint_names(leg) for leg in LEGS}
-        self.ticks = TickInputs(('joints', *LEGS, 'imu'))
+        wrenches = LEGS if self.body.posture is not None else ()
+        self.ticks = TickInputs(('joints', *wrenches, 'imu'))
         subs = [self.create_subscription(
             WrenchStamped, relative(wrench_topic(leg)),
             lambda msg, leg=leg: self._store(msg.header.stamp, leg, msg), QOS)
-            for leg in LEGS]
+            for leg in wrenches]
         subs.append(self.create_subscription(
             Imu, relative(IMU), lambda msg: self._store(msg.header.stamp, 'imu', msg), QOS))
         self.create_timer(0.02, self._check_timeouts,
                           clock=Clock(clock_type=ClockType.STEADY_TIME))
+        self.pub_diagnostics = self.create_publisher(DiagnosticArray, relative(DIAGNOSTICS),
+                                                     10)
         return tuple((sub, 1) for sub in subs)
 
     def _subscribe_ticks(self) -> Endpoints:
@@ -172,7 +187,7 @@ class GaitPlannerNode(Node):
         self._last_cmd_vel = self.get_clock().now().nanoseconds
 
     def _on_tick(self, msg: JointState) -> None:
-        if self.posture is None:
+        if self.body is None:
             self._answer(msg.header.stamp)
         else:
             self._store(msg.header.stamp, 'joints', msg)
@@ -189,49 +204,65 @@ class GaitPlannerNode(Node):
         for ns, slot in self.ticks.overdue(time.monotonic(), self.input_timeout):
             if 'joints' not in slot:        # no tick without its /joint_states
                 continue
-            self.posture_held += 1
+            self.inputs_missing += 1
             self.get_logger().warning(
-                f'tick {ns * 1e-9:.3f} s: missing {", ".join(self.ticks.missing(slot))}; no '
-                f'posture correction (count {self.posture_held})', throttle_duration_sec=2.0)
+                f'tick {ns * 1e-9:.3f} s: missing {", ".join(self.ticks.missing(slot))}; '
+                f'answered without them (count {self.inputs_missing})',
+                throttle_duration_sec=2.0)
             self._answer(slot['joints'].header.stamp)
 
-    def _update_posture(self, slot: Optional[Dict[str, Any]], dt: float) -> None:
-        """(P1)-(P5) from the tick's joint states, wrenches and IMU; without them (`slot`
-        None: a tick answered on a timeout) no correction."""
-        if slot is None:
-            self.planner.move_feet(None, dt)
-            return
+    def _senses(self, slot: Dict[str, Any]) -> Optional[Senses]:
+        """The tick's body inputs from its messages (None, counted, when they are unusable)."""
         joints = slot['joints']
         index = {name: k for k, name in enumerate(joints.name)}
-        feet, loads = [], []
-        for leg in LEGS:
-            try:
-                q = np.array([joints.position[index[j]] for j in self.joint_names[leg]])
-            except (KeyError, IndexError):
-                self.get_logger().warning(f'/joint_states without the joints of {leg}: no '
-                                          'posture correction', throttle_duration_sec=2.0)
-                self.planner.move_feet(None, dt)
-                return
-            force = slot[leg].wrench.force
-            feet.append(self.kin[leg].fk(q))
-            loads.append(force.z if math.isfinite(force.z) else 0.0)
-        o = slot['imu'].orientation
-        quat = (o.w, o.x, o.y, o.z)
-        if not (np.isfinite(np.array(feet)).all() and all(map(math.isfinite, quat))):
-            self.get_logger().warning('non-finite joint states or IMU: no posture correction',
-                                      throttle_duration_sec=2.0)
-            self.planner.move_feet(None, dt)
+        imu = slot['imu']
+        o, w = imu.orientation, imu.angular_velocity
+        try:
+            senses = Senses(
+                {leg: np.array([joints.position[index[j]] for j in self.joint_names[leg]])
+                 for leg in LEGS},
+                [slot[leg].wrench.force.z if leg in slot else 0.0 for leg in LEGS],
+                (o.w, o.x, o.y, o.z), (w.x, w.y, w.z))
+            problem = senses.problem()
+        except (KeyError, IndexError):
+            problem = '/joint_states without every leg\'s joints'
+        if problem:
+            self.inputs_invalid += 1
+            self.get_logger().warning(f'body inputs refused: {problem} (count '
+                                      f'{self.inputs_invalid})', throttle_duration_sec=2.0)
+            return None
+        return senses
+
+    def _report(self, t: float, now: bool = False) -> None:
+        """The planner's status on /diagnostics: every second of sim time, and at once when
+        the guard trips."""
+        if not now and self._reported is not None and t - self._reported < 1.0:
             return
-        twist = self.posture.update(np.array(feet), loads, quat)
-        plane = self.posture.plane
-        self.planner.set_walk_plane(
-            None if plane is None else lambda x, y: plane_height(plane, x, y))
-        self.planner.move_feet(twist.foot_velocity, dt)
+        self._reported = t
+        trip = self.body.trip
+        status = DiagnosticStatus(name='gait_planner', hardware_id='hexapod')
+        status.level = DiagnosticStatus.ERROR if trip else (
+            DiagnosticStatus.WARN if self.inputs_missing or self.inputs_invalid
+            else DiagnosticStatus.OK)
+        status.message = f'tip-over guard: {trip.describe()}; walk halted' if trip else (
+            'walking' if self.planner.halted_at is None else 'halted')
+        values = dict(inputs_missing=self.inputs_missing, inputs_invalid=self.inputs_invalid,
+                      rejected_cmd_vel=self.rejected_cmd_vel)
+        if trip:
+            values.update(halted_at=f'{trip.time:.3f}', roll=f'{trip.roll:.4f}',
+                          pitch=f'{trip.pitch:.4f}', tilt_rate=f'{trip.tilt_rate:.3f}')
+        posture = self.body.posture
+        if posture is not None and posture.clearance is not None:
+            values['clearance'] = f'{posture.clearance:.4f}'
+        status.values = [KeyValue(key=k, value=str(v)) for k, v in values.items()]
+        msg = DiagnosticArray(status=[status])
+        msg.header.stamp = rclpy.time.Time(nanoseconds=int(round(t * 1e9))).to_msg()
+        self.pub_diagnostics.publish(msg)
 
     def _answer(self, stamp, slot: Optional[Dict[str, Any]] = None) -> None:
         """Every leg's target of tick `stamp`; with posture control, the torso's twist from
         the tick's inputs (`slot`; None: none) applied first."""
-        if self.posture is not None:
+        if self.body is not None:
             self.ticks.answer(stamp_ns(stamp))
         t = stamp_s(stamp)
         dt = 0.0 if self._last_t is None else t - self._last_t
@@ -247,8 +278,13 @@ class GaitPlannerNode(Node):
             self.get_logger().info('/cmd_vel stale: slowing to step in place')
         if self._commanded and dt > 0:
             self._follow(dt)
-        if self.posture is not None:
-            self._update_posture(slot, dt)
+        if self.body is not None:
+            tripped = self.body.trip
+            self.body.step(t, dt, None if slot is None else self._senses(slot))
+            if self.body.trip is not tripped:
+                self.get_logger().error(f'tip-over guard: {self.body.trip.describe()}; walk '
+                                        'halted, body lowered')
+            self._report(t, now=self.body.trip is not tripped)
         for leg in LEGS:
             self.pubs[leg].publish(leg_target(leg, stamp, self.planner.target(leg, t)))
 

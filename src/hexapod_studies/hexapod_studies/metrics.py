@@ -211,6 +211,7 @@ class RunMetrics:
     relative_height_rms_mm: float = float('nan')  # RMS of the height above the stance feet
     cost_of_transport: float = float('nan')   # W+ / (m g distance), from the settle time
     mean_abs_power_w: float = float('nan')    # the 18 joints' mean |torque x velocity| (W)
+    halted_at: float = float('nan')   # s, when the planner's tip-over guard halted the walk
 
     def as_dict(self) -> Dict[str, float]:
         return dict(self.__dict__)

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import functools
 import math
 from pathlib import Path
-from typing import Any, Dict, List, Optional, Sequence
+from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 from hexapod_description.stamps import stamp_ns
 import numpy as np
@@ -39,8 +39,8 @@ def load_run(bag: Path, settle: float = 0.5, ts=None) -> RunData:
     ts = ts or typestore()
     info = bag_info(bag)
     config = yaml.safe_load((info['custom_data'] or {}).get('config') or '{}') or {}
-    topics = ['/body/pose', '/sim/feet', '/sim/foot_loads', '/sim/joint_work'] + [
-        f'/legs/{leg}/state' for leg in LEGS]
+    topics = ['/body/pose', '/sim/feet', '/sim/foot_loads', '/sim/joint_work',
+              '/diagnostics'] + [f'/legs/{leg}/state' for leg in LEGS]
     data = decode_topics(bag, [t for t in topics if t in info['topics']], ts)
     poses = data.get('/body/pose', [])
     if not poses:
@@ -81,7 +81,20 @@ def load_run(bag: Path, settle: float = 0.5, ts=None) -> RunData:
     else:
         run.metrics = run_metrics(t, pos, quat, touchdowns=touchdowns, settle=settle,
                                   touchdown_forces=forces, detections=detections, **effort)
+    run.metrics.halted_at = guard_halt(data.get('/diagnostics', []))
     return run
+
+
+def guard_halt(diagnostics: Sequence[Tuple[int, Any]]) -> float:
+    """When the planner's tip-over guard halted the walk (its gait_planner status on
+    /diagnostics says halted_at), NaN if it never did."""
+    for _, msg in diagnostics:
+        for status in msg.status:
+            if status.name == 'gait_planner':
+                values = {kv.key: kv.value for kv in status.values}
+                if 'halted_at' in values:
+                    return float(values['halted_at'])
+    return float('nan')
 
 
 def _robot_mass(config: Dict[str, Any]) -> float:
@@ -265,14 +278,20 @@ COLUMNS = [('roll_rms_deg', 'roll RMS (deg)', 2), ('roll_p2p_deg', 'roll p-p (de
            ('fell_at', 'fell at (s)', 2)]
 
 
+# shown only when some run has it (a planner with the tip-over guard halted its walk)
+HALTED = ('halted_at', 'halted at (s)', 2)
+
+
 def table_markdown(runs: Sequence[RunData]) -> str:
-    head = '| run | ' + ' | '.join(c[1] for c in COLUMNS) + ' |'
-    sep = '| --- |' + ' ---: |' * len(COLUMNS)
+    columns = COLUMNS + ([HALTED] if any(not math.isnan(r.metrics.halted_at) for r in runs)
+                         else [])
+    head = '| run | ' + ' | '.join(c[1] for c in columns) + ' |'
+    sep = '| --- |' + ' ---: |' * len(columns)
     rows = [head, sep]
     for run in runs:
         m = run.metrics.as_dict()
         cells = []
-        for key, _, digits in COLUMNS:
+        for key, _, digits in columns:
             v = m[key]
             cells.append('-' if isinstance(v, float) and math.isnan(v) else
                          (f'{v:.{digits}f}' if digits else str(int(v))))

@@ -1,0 +1,77 @@
+"""The planner's body behaviours beyond the paper, one tick at a time; no ROS.
+
+On each tick, from what the robot senses (its joint angles, its feet's normal loads, its IMU):
+first the tip-over guard (guard.py), which halts the walk for good once it trips; then, while
+walking, posture control (posture.py), which moves the planner's stance feet and footholds.
+The planner node parses the messages and calls step(); a tick whose inputs are missing or
+invalid is stepped with none (no correction, the guard not consulted).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+import math
+from typing import Mapping, Optional, Sequence
+
+from hexapod_description.kinematics import LegKinematics
+from hexapod_description.robot import LEGS
+import numpy as np
+
+from .gait import GaitPlanner
+from .guard import TipOverGuard, Trip
+from .posture import plane_height, PostureController
+
+
+@dataclass
+class Senses:
+    """One tick's inputs: each leg's joint angles (3,), each foot's normal load (N, LEGS
+    order), the IMU's orientation (w, x, y, z) and angular velocity (rad/s, base_link)."""
+
+    joints: Mapping[str, np.ndarray]
+    loads: Sequence[float]
+    imu_quat: Sequence[float]
+    imu_gyro: Sequence[float]
+
+    def problem(self) -> str:
+        """Why these inputs cannot be used ('' when they can)."""
+        if set(self.joints) != set(LEGS) or len(self.loads) != len(LEGS):
+            return 'not every leg'
+        values = [*np.concatenate([np.asarray(self.joints[leg], float) for leg in LEGS]),
+                  *self.loads, *self.imu_quat, *self.imu_gyro]
+        if not all(math.isfinite(float(v)) for v in values):
+            return 'non-finite joint angles, loads or IMU'
+        if abs(math.sqrt(sum(float(c) ** 2 for c in self.imu_quat)) - 1.0) > 1e-3:
+            return 'IMU orientation not a unit quaternion'
+        return ''
+
+
+class BodyController:
+
+    def __init__(self, planner: GaitPlanner, kinematics: Mapping[str, LegKinematics],
+                 posture: Optional[PostureController] = None,
+                 guard: Optional[TipOverGuard] = None) -> None:
+        self.planner, self.kin = planner, kinematics
+        self.posture, self.guard = posture, guard
+
+    @property
+    def trip(self) -> Optional[Trip]:
+        return None if self.guard is None else self.guard.trip
+
+    def step(self, t: float, dt: float, senses: Optional[Senses]) -> None:
+        """Before the planner's targets of tick t (dt s after the last one)."""
+        if senses is not None and senses.problem():
+            raise ValueError(f'body inputs refused: {senses.problem()}')
+        if self.guard is not None and senses is not None and self.trip is None:
+            if self.guard.update(t, senses.imu_quat, senses.imu_gyro) is not None:
+                self.planner.halt(t)
+        if self.posture is None:
+            return
+        if senses is None or self.planner.halted_at is not None:
+            self.planner.move_feet(None, dt)
+            return
+        feet = np.array([self.kin[leg].fk(np.asarray(senses.joints[leg], float))
+                         for leg in LEGS])
+        twist = self.posture.update(feet, senses.loads, senses.imu_quat)
+        plane = self.posture.plane
+        self.planner.set_walk_plane(
+            None if plane is None else lambda x, y: plane_height(plane, x, y))
+        self.planner.move_feet(twist.foot_velocity, dt)
