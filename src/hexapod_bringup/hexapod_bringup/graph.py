@@ -172,6 +172,9 @@ def graph_parameters(exp: Experiment, start_paused: bool = True, extra_subscribe
     planner.update(exp.gait)
     planner.update(exp.posture)
     planner.update(exp.guard)
+    if exp.posture_control and not exp.live_parameters:
+        # an experiment holds its configured pose (a live one is steered: it takes commands)
+        planner['cmd_body_pose_publishers'] = 0
     if exp.body_inputs:
         if sim_time and exp.mode == 'lockstep':
             planner['input_timeout'] = bridge['lockstep_timeout']
@@ -308,6 +311,8 @@ def expected_publishers(exp: Experiment, recorder_barrier: bool) -> Dict[str, in
     sim = exp.driver == 'sim'
     out = {t: pubs for t, (pubs, _) in expected_endpoints(1, sim).items()}
     out[interface.CMD_VEL] = 0                       # an experiment walks its configured stroke
+    if exp.posture_control and not exp.live_parameters:      # and holds its configured pose
+        out[interface.CMD_BODY_POSE] = 0
     # the driver and the recorder, and the planner with its body behaviours
     out[interface.DIAGNOSTICS] = 2 + exp.body_inputs
     out[interface.TF_STATIC] = out[interface.ROBOT_DESCRIPTION] = 1     # the state publisher

@@ -18,7 +18,7 @@ import numpy as np
 
 from .gait import GaitPlanner
 from .guard import TipOverGuard, Trip
-from .posture import plane_height, PostureController
+from .posture import BodyPose, plane_height, PostureController
 
 
 @dataclass
@@ -52,6 +52,23 @@ class BodyController:
         self.planner, self.kin = planner, kinematics
         self.posture, self.guard = posture, guard
 
+    def command_pose(self, pose: BodyPose) -> None:
+        """A body pose command: the posture's reference from now on. ValueError with the reason
+        when it is refused: beyond POSE_BOUNDS, or a leg could not reach its standing foot
+        (the planner's home) under it."""
+        if self.posture is None:
+            raise ValueError('posture control is off')
+        problem = pose.problem()
+        if not problem:
+            home = np.array([self.planner.home[leg] for leg in LEGS])
+            for leg, foot in zip(LEGS, pose.feet_at(home)):
+                if not self.kin[leg].ik(foot).reachable:
+                    problem = f'leg {leg} cannot reach its foot under it (workspace)'
+                    break
+        if problem:
+            raise ValueError(problem)
+        self.posture.command(pose)
+
     @property
     def trip(self) -> Optional[Trip]:
         return None if self.guard is None else self.guard.trip
@@ -70,7 +87,8 @@ class BodyController:
             return
         feet = np.array([self.kin[leg].fk(np.asarray(senses.joints[leg], float))
                          for leg in LEGS])
-        twist = self.posture.update(feet, senses.loads, senses.imu_quat)
+        twist = self.posture.update(feet, senses.loads, senses.imu_quat, dt)
+        self.planner.footprint_yaw = self.posture.yaw
         plane = self.posture.plane
         self.planner.set_walk_plane(
             None if plane is None else lambda x, y: plane_height(plane, x, y))

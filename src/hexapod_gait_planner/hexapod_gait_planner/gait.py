@@ -165,7 +165,8 @@ class GaitPlanner:
     each stance foot, and each swing's foothold, is moved by the torso's twist (P5), the
     targets' stance velocities include it, and set_walk_plane puts each new swing's foothold
     on the walk plane. Without those calls the trajectories are the paper's, bit for bit.
-    halt (the tip-over guard) ends the walk: every foot stands from then on.
+    halt (the tip-over guard) ends the walk: every foot stands from then on. request_gait
+    switches the gait at the next moment every foot is on the ground.
     """
 
     def __init__(self, params: GaitParams, home: Mapping[str, Sequence[float]]) -> None:
@@ -175,6 +176,9 @@ class GaitPlanner:
         self._foot_velocity: Optional[Callable[[np.ndarray], np.ndarray]] = None
         self._plane: Optional[Callable[[float, float], float]] = None
         self.halted_at: Optional[float] = None
+        self.footprint_yaw = 0.0     # rad: new footholds turned by -yaw (a yawed body pose)
+        self.switch: Optional[Tuple[str, float]] = None    # (gait, at t) requested
+        self._index_base = 0         # phase indices of the gaits before a switch
         self.reset()
 
     def reset(self) -> None:
@@ -183,6 +187,48 @@ class GaitPlanner:
             leg: dict(index=-1, start=h.copy(), end=h.copy(), stroke=self._stroke_of(leg),
                       shift=np.zeros(3), position=h.copy(), phase=STANCE)
             for leg, h in self.home.items()}
+
+    def request_gait(self, gait: str, now: float) -> float:
+        """Switch to `gait` at the first moment from `now` at which every foot is on the
+        ground: a boundary of the schedule, where one group ends its swing and the next would
+        start its own (or `now`, before the walk starts). The new gait keeps the swing period,
+        step height and body velocity; its stance is the configured one if long enough for
+        one group to swing at a time, else the shortest that is. Returns the switch time;
+        ValueError for an unknown gait, or one whose stroke at this velocity would exceed
+        MAX_STROKE."""
+        if gait not in GAITS:
+            raise ValueError(f'gait must be one of {", ".join(GAITS)}, got {gait!r}')
+        p = self.params
+        step = p.cycle / len(GAITS[p.gait])
+        at = now if now <= p.start_time else \
+            p.start_time + math.ceil((now - p.start_time) / step - 1e-9) * step
+        new = self._switched(gait, at)
+        longest = max(float(np.linalg.norm(self._stroke_of(leg, new))) for leg in self.home)
+        if longest > MAX_STROKE:
+            raise ValueError(f'{gait}: the body velocity needs a {longest:.3g} m stroke with '
+                             f'a {new.stance:g} s stance; at most {MAX_STROKE:g} m')
+        self.switch = (gait, at)
+        return at
+
+    def _switched(self, gait: str, at: float) -> GaitParams:
+        p = self.params
+        n = len(GAITS[gait])
+        stance = p.stance if p.stance >= (n - 1) * p.swing_period - 1e-9 else 0.0
+        return GaitParams(gait, p.swing_period, stance, p.step_height,
+                          p.stroke, at).validate()
+
+    def _do_switch(self) -> None:
+        """The requested gait from its switch time: every foot starts its new schedule's
+        first stance where the old schedule had it then."""
+        gait, at = self.switch
+        self.switch = None
+        where = {leg: self.target(leg, at) for leg in self.home}
+        self._index_base = max(t.index for t in where.values()) + 1
+        self.params = self._switched(gait, at)
+        self.reset()
+        for leg, t in where.items():
+            st = self._legs[leg]
+            st['start'], st['position'] = t.position.copy(), t.position.copy()
 
     def halt(self, t: float) -> None:
         """Stop the walk at t, for good: a foot in the air goes straight down to its foothold's
@@ -207,7 +253,8 @@ class GaitPlanner:
         rate = _smooth_rate((elapsed - HALT_SETTLE) / HALT_LOWER_TIME) * HALT_LOWER / \
             HALT_LOWER_TIME
         duration = HALT_SETTLE + HALT_LOWER_TIME
-        return FootTarget(STANCE, min(elapsed / duration, 1.0), st['index'], duration, pos,
+        return FootTarget(STANCE, min(elapsed / duration, 1.0), self._index_base + st['index'],
+                          duration, pos,
                           pos.copy(), np.array([0.0, 0.0, rate]), self.params.step_height,
                           0.0)
 
@@ -245,15 +292,17 @@ class GaitPlanner:
                              f'stroke; at most {MAX_STROKE:g} m (stance {self.params.stance:g} '
                              's)')
 
-    def _stroke_of(self, leg: str) -> np.ndarray:
+    def _stroke_of(self, leg: str, params: Optional[GaitParams] = None) -> np.ndarray:
         vx, vy, wz = self.velocity
         h = self.home[leg]
-        return np.array([vx - wz * h[1], vy + wz * h[0], 0.0]) * self.params.stance
+        return np.array([vx - wz * h[1], vy + wz * h[0], 0.0]) * (params or self.params).stance
 
     def target(self, leg: str, t: float) -> FootTarget:
         """Nominal target of one leg at time t (t must not decrease between calls)."""
         if self.halted_at is not None:
             return self._halted(leg, t)
+        if self.switch is not None and t >= self.switch[1] - 1e-9:     # (to rounding)
+            self._do_switch()
         p = self.params
         ph = phase_of(p, leg, t)
         st = self._legs[leg]
@@ -269,6 +318,10 @@ class GaitPlanner:
             v = -st['stroke'] / p.stance
             if ph.phase == SWING:
                 st['end'] = home + st['stroke'] / 2
+                if self.footprint_yaw:
+                    c, s_ = math.cos(self.footprint_yaw), math.sin(self.footprint_yaw)
+                    x, y = st['end'][0], st['end'][1]
+                    st['end'][0], st['end'][1] = c * x + s_ * y, -s_ * x + c * y
                 if self._plane is not None:
                     st['end'][2] = self._plane(st['end'][0], st['end'][1])
             elif ph.index == 0:
@@ -294,5 +347,5 @@ class GaitPlanner:
                 pos, end = pos + st['shift'], end + st['shift']
             v = v + self._foot_velocity(pos)
         st['position'], st['phase'] = pos, ph.phase
-        return FootTarget(ph.phase, ph.progress, ph.index, ph.duration, pos, end.copy(),
-                          v, p.step_height, float(np.linalg.norm(stroke)))
+        return FootTarget(ph.phase, ph.progress, self._index_base + ph.index, ph.duration, pos,
+                          end.copy(), v, p.step_height, float(np.linalg.norm(stroke)))

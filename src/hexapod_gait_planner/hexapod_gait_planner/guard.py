@@ -29,7 +29,7 @@ class GuardParams:
         return check_bounds(self, GUARD_BOUNDS)
 
 
-GUARD_BOUNDS = dict(max_tilt=(0.05, math.pi / 2), max_tilt_rate=(0.1, 100.0))
+GUARD_BOUNDS = dict(max_tilt=(0.01, math.pi / 2), max_tilt_rate=(0.1, 100.0))
 
 
 @dataclass(frozen=True)

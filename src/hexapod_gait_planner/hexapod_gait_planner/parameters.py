@@ -11,8 +11,11 @@ from .guard import GUARD_BOUNDS, GuardParams
 from .posture import BOUNDS, PostureParams
 
 _D = GaitParams()
-GAIT_PARAMETERS: Tuple[Param, ...] = tuple(Param(*a, read_only=True) for a in (
-    ('gait', _D.gait, f'gait: {", ".join(GAITS)}', None, tuple(GAITS)),
+GAIT_PARAMETERS: Tuple[Param, ...] = (
+    # changeable at run time: the planner switches at the next moment every foot is down
+    Param('gait', _D.gait, f'gait: {", ".join(GAITS)}; set at run time, it switches at the '
+          'next moment every foot is on the ground', None, tuple(GAITS)),
+) + tuple(Param(*a, read_only=True) for a in (
     ('swing_period', _D.swing_period, 'swing duration (s)', (0.05, 60.0)),
     ('stance_period', _D.stance_period, 'stance duration (s); 0: (groups - 1) x swing_period',
      (0.0, 600.0)),

@@ -24,7 +24,7 @@ from __future__ import annotations
 import time
 from typing import Any, Dict, Optional
 
-from geometry_msgs.msg import Twist, TwistStamped, WrenchStamped
+from geometry_msgs.msg import PoseStamped, Twist, TwistStamped, WrenchStamped
 from hexapod_description.kinematics import LegKinematics
 from hexapod_interface.ros_interface import declare, declare_param, Endpoints
 from hexapod_interface.ros_interface import INTERFACE_QOS as QOS, guard_parameters
@@ -34,12 +34,13 @@ from hexapod_description.robot import leg_joint_names, LEGS, load_robot
 from hexapod_description.stamps import stamp_ns, stamp_s
 from hexapod_interface.tick_inputs import TickInputs
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from hexapod_interface.topics import CMD_VEL, DIAGNOSTICS, IMU, JOINT_STATES
+from hexapod_interface.topics import CMD_BODY_POSE, CMD_VEL, DIAGNOSTICS, IMU, JOINT_STATES
 from hexapod_interface.topics import leg_target_topic, relative, wrench_topic
 from hexapod_msgs.msg import LegTarget
 import numpy as np
 import rclpy
 from rclpy.clock import Clock, ClockType
+from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
 from sensor_msgs.msg import Imu, JointState
 
@@ -49,7 +50,7 @@ from .body import BodyController, Senses
 from .guard import TipOverGuard
 from .parameters import GAIT_PARAMETERS, gait_params, GUARD_PARAMETERS, guard_params
 from .parameters import POSTURE_PARAMETERS, posture_params
-from .posture import PostureController
+from .posture import BodyPose, euler_zyx, PostureController
 from .velocity import VelocityCommand, VelocityLimits
 
 
@@ -74,6 +75,9 @@ class GaitPlannerNode(Node):
                                      'have (-1: any; 0: none, an experiment that walks its '
                                      'configured stroke: every /cmd_vel is refused)',
                                      (-1, 1000), **ro)
+        pose_publishers = declare(self, 'cmd_body_pose_publishers', -1, 'with posture '
+                                  'control: publishers /cmd_body_pose may have (-1: any; 0: '
+                                  'none, every command refused)', (-1, 1000), **ro)
         stamped = declare(self, 'cmd_vel_stamped', False, '/cmd_vel is geometry_msgs/'
                           'TwistStamped (frame base_link), as teleop_twist_keyboard and '
                           'twist_mux send it with stamped:=true; false: Twist', **ro)
@@ -106,6 +110,7 @@ class GaitPlannerNode(Node):
                                   -float(np.mean([h[2] for h in home.values()])))
                 if posture['posture_control'] else None,
                 TipOverGuard(guard_params(guard)) if guard['tip_over_guard'] else None)
+        self.rejected_pose = 0         # body pose commands refused
         self.inputs_missing = 0        # ticks answered without their body inputs
         self.inputs_invalid = 0
         self._reported = None          # sim time of the last /diagnostics
@@ -123,6 +128,11 @@ class GaitPlannerNode(Node):
         self.create_subscription(TwistStamped if stamped else Twist, relative(CMD_VEL),
                                  self._on_cmd_vel, 10,
                                  event_callbacks=self.cmd_vel_publishers.callbacks())
+        if self.body is not None and self.body.posture is not None:
+            self.pose_publishers = PublisherWatch(None if pose_publishers < 0
+                                                  else pose_publishers)
+            self.create_subscription(PoseStamped, relative(CMD_BODY_POSE), self._on_body_pose,
+                                     10, event_callbacks=self.pose_publishers.callbacks())
         self._tick_sub = None
         first = tuple((pub, self.target_subscribers) for pub in self.pubs.values())
         if self.body is not None:
@@ -160,10 +170,19 @@ class GaitPlannerNode(Node):
 
     def _on_set_parameters(self, params):
         result = reject_non_finite(params)
-        if result.successful:
-            for p in params:
-                if p.name == 'cmd_vel_timeout':
-                    self.cmd_vel_timeout = p.value
+        if not result.successful:
+            return result
+        for p in params:
+            if p.name == 'gait' and p.value != self.planner.params.gait:
+                try:
+                    at = self.planner.request_gait(p.value, self._last_t or 0.0)
+                except ValueError as e:
+                    return SetParametersResult(successful=False, reason=str(e))
+                self.get_logger().info(f'gait {self.planner.params.gait} -> {p.value} at '
+                                       f'{at:.2f} s (every foot on the ground)')
+        for p in params:
+            if p.name == 'cmd_vel_timeout':
+                self.cmd_vel_timeout = p.value
         return result
 
     def _on_cmd_vel(self, msg) -> None:
@@ -185,6 +204,33 @@ class GaitPlannerNode(Node):
             return
         self._commanded = True
         self._last_cmd_vel = self.get_clock().now().nanoseconds
+
+    def _on_body_pose(self, msg: PoseStamped) -> None:
+        """/cmd_body_pose: the torso's height (position.z) and attitude (orientation, ZYX) over
+        its feet, frame base_link; refused with the reason, and counted, when foreign, not
+        finite, in another frame, not a unit quaternion, beyond the bounds or out of reach."""
+        o = msg.pose.orientation
+        q = (o.w, o.x, o.y, o.z)
+        if self.pose_publishers.intruded:
+            reason = (f'{self.pose_publishers.current} publishers, this graph has '
+                      f'{self.pose_publishers.expected}')
+        elif msg.header.frame_id != 'base_link':
+            reason = f'frame {msg.header.frame_id!r}, not base_link'
+        elif not all(np.isfinite(q)) or abs(float(np.linalg.norm(q)) - 1.0) > 1e-3:
+            reason = 'orientation not a finite unit quaternion'
+        else:
+            p = msg.pose.position
+            roll, pitch, yaw = euler_zyx(q)
+            try:
+                if not all(np.isfinite((p.x, p.y))) or abs(p.x) > 1e-9 or abs(p.y) > 1e-9:
+                    raise ValueError('only a height (position.z) is a body offset')
+                self.body.command_pose(BodyPose(p.z, roll, pitch, yaw))
+                return
+            except ValueError as e:
+                reason = str(e)
+        self.rejected_pose += 1
+        self.get_logger().warning(f'/cmd_body_pose refused: {reason} (count '
+                                  f'{self.rejected_pose})', throttle_duration_sec=2.0)
 
     def _on_tick(self, msg: JointState) -> None:
         if self.body is None:
@@ -247,13 +293,18 @@ class GaitPlannerNode(Node):
         status.message = f'tip-over guard: {trip.describe()}; walk halted' if trip else (
             'walking' if self.planner.halted_at is None else 'halted')
         values = dict(inputs_missing=self.inputs_missing, inputs_invalid=self.inputs_invalid,
-                      rejected_cmd_vel=self.rejected_cmd_vel)
+                      rejected_cmd_vel=self.rejected_cmd_vel,
+                      rejected_body_pose=self.rejected_pose)
         if trip:
             values.update(halted_at=f'{trip.time:.3f}', roll=f'{trip.roll:.4f}',
                           pitch=f'{trip.pitch:.4f}', tilt_rate=f'{trip.tilt_rate:.3f}')
         posture = self.body.posture
-        if posture is not None and posture.clearance is not None:
-            values['clearance'] = f'{posture.clearance:.4f}'
+        if posture is not None:
+            ref = posture.reference
+            values['body_pose'] = (f'{ref.height:.4f} {ref.roll:.4f} {ref.pitch:.4f} '
+                                   f'{ref.yaw:.4f}')
+            if posture.clearance is not None:
+                values['clearance'] = f'{posture.clearance:.4f}'
         status.values = [KeyValue(key=k, value=str(v)) for k, v in values.items()]
         msg = DiagnosticArray(status=[status])
         msg.header.stamp = rclpy.time.Time(nanoseconds=int(round(t * 1e9))).to_msg()

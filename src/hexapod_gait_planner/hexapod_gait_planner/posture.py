@@ -16,19 +16,25 @@ plane seen from a tilted body) are
     h = -c / sqrt(1 + a^2 + b^2),   pitch_rel = atan(a),   roll_rel = -atan(b)    (P1)
 
 Body twist. The controller commands a velocity of the torso relative to its stance feet: a
-rise rate v_z along base_link z and a rotation rate w = (w_x, w_y, 0), proportional to the
+rise rate v_z along base_link z and a rotation rate w = (w_x, w_y, w_z), proportional to the
 errors, each clamped to its rate limit:
 
     v_z = clamp(k_h (h_ref - h), +-max_height_rate)                                (P2)
     w_x = clamp(k_l (roll_ref - roll), +-max_tilt_rate)                            (P3)
     w_y = clamp(k_l (pitch_ref - pitch), +-max_tilt_rate)
+    w_z = clamp(k_l (yaw_ref - yaw), +-max_tilt_rate),   yaw <- yaw + w_z dt
 
-with roll, pitch the torso's attitude from /imu (gravity-referenced), h_ref the standing
-clearance, and the attitude reference level, bounded to within max_tilt of the walk plane's
-own tilt (roll_t = roll - roll_rel, pitch_t = pitch - pitch_rel), so that on a slope steeper
-than max_tilt the torso follows the ground beyond it rather than folding its legs:
+with roll, pitch the torso's attitude from /imu (gravity-referenced), yaw its rotation over
+its footprint (integrated from w_z: the stance feet do not slip), h_ref the standing
+clearance plus the commanded height offset, and the attitude reference the commanded pose
+(level without one), bounded to within max_tilt of the walk plane's own tilt
+(roll_t = roll - roll_rel, pitch_t = pitch - pitch_rel), so that on a slope steeper than
+max_tilt the torso follows the ground beyond it rather than folding its legs:
 
-    roll_ref = clamp(0, roll_t - max_tilt, roll_t + max_tilt)   (pitch alike)      (P4)
+    roll_ref = clamp(roll_cmd, roll_t - max_tilt, roll_t + max_tilt)   (pitch alike) (P4)
+
+A body pose command (BodyPose: height, roll, pitch, yaw offsets) sets the references; one
+beyond POSE_BOUNDS, or whose standing feet a leg cannot reach, is refused (body.py).
 
 A foot standing on the ground, fixed in the world, moves in base_link at
 
@@ -108,11 +114,52 @@ class BodyTwist:
     vz: float = 0.0
     wx: float = 0.0
     wy: float = 0.0
+    wz: float = 0.0
 
     def foot_velocity(self, p: np.ndarray) -> np.ndarray:
         """(P5): the velocity in base_link of a foot fixed in the world at p."""
-        w = np.array([self.wx, self.wy, 0.0])
+        w = np.array([self.wx, self.wy, self.wz])
         return -(np.array([0.0, 0.0, self.vz]) + np.cross(w, np.asarray(p, float)))
+
+
+@dataclass(frozen=True)
+class BodyPose:
+    """A commanded offset of the torso over its feet: height (m), roll, pitch, yaw (rad)."""
+
+    height: float = 0.0
+    roll: float = 0.0
+    pitch: float = 0.0
+    yaw: float = 0.0
+
+    def problem(self) -> str:
+        """Why this pose is refused ('' when it is not): a non-finite value or one beyond
+        POSE_BOUNDS."""
+        for name, bound in POSE_BOUNDS.items():
+            v = getattr(self, name)
+            if not math.isfinite(v):
+                return f'{name} is not finite'
+            if abs(v) > bound:
+                return f'{name} {v:g} beyond +-{bound:g}'
+        return ''
+
+    def rotation(self) -> np.ndarray:
+        """R_z(yaw) R_y(pitch) R_x(roll)."""
+        cr, sr = math.cos(self.roll), math.sin(self.roll)
+        cp, sp = math.cos(self.pitch), math.sin(self.pitch)
+        cy, sy = math.cos(self.yaw), math.sin(self.yaw)
+        rx = np.array([[1.0, 0.0, 0.0], [0.0, cr, -sr], [0.0, sr, cr]])
+        ry = np.array([[cp, 0.0, sp], [0.0, 1.0, 0.0], [-sp, 0.0, cp]])
+        rz = np.array([[cy, -sy, 0.0], [sy, cy, 0.0], [0.0, 0.0, 1.0]])
+        return rz @ ry @ rx
+
+    def feet_at(self, feet: np.ndarray) -> np.ndarray:
+        """Where feet standing at `feet` (n, 3) are in base_link once the torso took this
+        pose: R^T (p - height e_z)."""
+        return (np.asarray(feet, float) - np.array([0.0, 0.0, self.height])) @ self.rotation()
+
+
+# the largest body pose offsets a command may ask (m, rad)
+POSE_BOUNDS = dict(height=0.03, roll=0.25, pitch=0.25, yaw=0.25)
 
 
 def roll_pitch(quat_wxyz: Sequence[float]) -> Tuple[float, float]:
@@ -121,6 +168,13 @@ def roll_pitch(quat_wxyz: Sequence[float]) -> Tuple[float, float]:
     roll = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
     pitch = math.asin(max(-1.0, min(1.0, 2 * (w * y - z * x))))
     return roll, pitch
+
+
+def euler_zyx(quat_wxyz: Sequence[float]) -> Tuple[float, float, float]:
+    """Roll, pitch and yaw (rad, ZYX) of a unit quaternion (w, x, y, z)."""
+    w, x, y, z = (float(c) for c in quat_wxyz)
+    roll, pitch = roll_pitch(quat_wxyz)
+    return roll, pitch, math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
 
 
 def largest_triangle(xy: np.ndarray) -> float:
@@ -175,32 +229,44 @@ class PostureController:
         if not (math.isfinite(nominal_clearance) and nominal_clearance > 0):
             raise ValueError('nominal_clearance must be > 0')
         self.nominal_clearance = nominal_clearance
+        self.reference = BodyPose()                # the commanded pose offset
+        self.yaw = 0.0                             # the torso's yaw over its footprint (rad)
         self.plane: Optional[Plane] = None
         self.clearance: Optional[float] = None     # the last estimate of (P1)
         self.twist = BodyTwist()
 
+    def command(self, pose: BodyPose) -> None:
+        """Take `pose` as the reference (ValueError with the reason when it is refused)."""
+        problem = pose.problem()
+        if problem:
+            raise ValueError(problem)
+        self.reference = pose
+
     def update(self, feet: np.ndarray, loads: Sequence[float],
-               imu_quat: Optional[Sequence[float]]) -> BodyTwist:
+               imu_quat: Optional[Sequence[float]], dt: float = 0.0) -> BodyTwist:
         """The torso's twist from this tick's feet (6, 3) in base_link, their normal loads (N)
-        and the IMU's orientation (None: no levelling)."""
-        p = self.params
+        and the IMU's orientation (None: no levelling); dt s since the last tick."""
+        p, ref = self.params, self.reference
         standing = np.asarray(loads, float) > p.plane_load
         self.plane = walk_plane(np.asarray(feet, float)[standing], p.min_plane_area)
         self.clearance = None if self.plane is None else clearance(self.plane)
         vz = wx = wy = 0.0
         if self.clearance is not None:
-            vz = _clamp(p.height_gain * (self.nominal_clearance - self.clearance),
+            vz = _clamp(p.height_gain * (self.nominal_clearance + ref.height - self.clearance),
                         p.max_height_rate)
         if imu_quat is not None:
             roll, pitch = roll_pitch(imu_quat)
-            ref_roll = ref_pitch = 0.0
+            ref_roll, ref_pitch = ref.roll, ref.pitch
             if self.plane is not None:
                 rel_roll, rel_pitch = relative_tilt(self.plane)
                 ground_roll, ground_pitch = roll - rel_roll, pitch - rel_pitch
-                ref_roll = min(max(0.0, ground_roll - p.max_tilt), ground_roll + p.max_tilt)
-                ref_pitch = min(max(0.0, ground_pitch - p.max_tilt),
+                ref_roll = min(max(ref_roll, ground_roll - p.max_tilt),
+                               ground_roll + p.max_tilt)
+                ref_pitch = min(max(ref_pitch, ground_pitch - p.max_tilt),
                                 ground_pitch + p.max_tilt)
             wx = _clamp(p.level_gain * (ref_roll - roll), p.max_tilt_rate)
             wy = _clamp(p.level_gain * (ref_pitch - pitch), p.max_tilt_rate)
-        self.twist = BodyTwist(vz, wx, wy)
+        wz = _clamp(p.level_gain * (ref.yaw - self.yaw), p.max_tilt_rate)
+        self.yaw += wz * max(dt, 0.0)
+        self.twist = BodyTwist(vz, wx, wy, wz)
         return self.twist

@@ -186,3 +186,69 @@ def test_a_body_velocity_the_gait_cannot_step_is_refused_and_the_walk_goes_on():
             planner.set_body_velocity(*v)
         assert planner.velocity == before
     planner.set_body_velocity(MAX_STROKE / planner.params.stance * 0.99, 0.0, 0.0)
+
+
+def _joint_steps(planner, legs_kin, t0, t1, dt):
+    """Per tick, the largest joint angle change of any leg (IK of the targets), and the
+    phases seen."""
+    last, steps, track = {}, [], {leg: [] for leg in LEGS}
+    for k in range(int(round((t1 - t0) / dt)) + 1):
+        t = t0 + k * dt
+        worst = 0.0
+        for leg in LEGS:
+            tgt = planner.target(leg, t)
+            track[leg].append(tgt)
+            q = legs_kin[leg].ik(tgt.position).angles
+            if leg in last:
+                worst = max(worst, float(np.abs(q - last[leg]).max()))
+            last[leg] = q
+        steps.append((t, worst))
+    return steps, track
+
+
+@pytest.mark.parametrize('start,then', [('tripod', 'ripple'), ('ripple', 'wave'),
+                                        ('wave', 'tripod'), ('tripod', 'wave')])
+def test_a_gait_change_at_run_time_is_phase_safe_and_smooth(start, then):
+    """The switch waits for a moment every foot is on the ground, no foot is dropped (each
+    keeps its position into the new schedule), the new gait's groups swing after it, and the
+    largest joint step across the switch is within the normal steps of the two gaits (each
+    walking at the same body speed: the switch keeps it)."""
+    from hexapod_description.kinematics import LegKinematics
+    kin = {leg: LegKinematics(ROBOT, leg) for leg in LEGS}
+    dt = 0.05
+    params = GaitParams(gait=start, stance_period=0.0, start_time=0.5)
+    normal = max(w for _, w in _joint_steps(GaitPlanner(params, HOME), kin, 0, 12, dt)[0])
+    speed = params.stroke / params.stance
+    n = len(GAITS[then])
+    other = GaitParams(gait=then, stance_period=0.0, start_time=0.5,
+                       stroke=speed * (n - 1) * params.swing_period)
+    normal = max(normal, max(w for _, w in _joint_steps(GaitPlanner(other, HOME), kin, 0, 12,
+                                                        dt)[0]))
+    planner = GaitPlanner(params, HOME)
+    before, _ = _joint_steps(planner, kin, 0.0, 3.3, dt)
+    at = planner.request_gait(then, 3.3)
+    assert at >= 3.3
+    # every foot on the ground at the switch: no leg is mid-swing in the old schedule
+    probe = GaitPlanner(params, HOME)
+    for leg in LEGS:
+        ph = phase_of(params, leg, at)
+        assert ph.phase == STANCE or ph.progress in (0.0, 1.0) or \
+            phase_of(params, leg, at - 1e-9).phase == SWING and \
+            phase_of(params, leg, at - 1e-9).progress > 0.999, (leg, ph)
+    del probe
+    after, track = _joint_steps(planner, kin, 3.3 + dt, at + 12.0, dt)
+    assert max(w for _, w in after) <= normal + 1e-9
+    assert planner.params.gait == then
+    new = [k for k in range(len(track['lf'])) if 3.3 + dt * (k + 1) >= at - 1e-9]
+    groups = {frozenset(leg for leg in LEGS if track[leg][k].phase == SWING)
+              for k in new} - {frozenset()}
+    assert groups == {frozenset(g) for g in GAITS[then]}
+    indices = [t.index for t in track['lf']]
+    assert all(b >= a for a, b in zip(indices, indices[1:]))   # phase indices keep counting
+
+
+def test_a_gait_change_to_an_unknown_gait_is_refused():
+    planner = GaitPlanner(PAPER, HOME)
+    with pytest.raises(ValueError, match='gait must be one of tripod, ripple, wave'):
+        planner.request_gait('gallop', 2.0)
+    assert planner.switch is None

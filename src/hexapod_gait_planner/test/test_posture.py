@@ -178,3 +178,60 @@ def test_a_swing_ends_on_the_walk_plane_given_at_its_lift_off():
         if tgt.phase == SWING:
             end = tgt.phase_end
             assert end[2] == pytest.approx(0.1 * end[0] - 0.05 * end[1] - 0.1, abs=1e-12)
+
+
+def test_a_body_pose_command_sets_the_references_and_is_refused_out_of_bounds():
+    from hexapod_description.kinematics import LegKinematics
+    from hexapod_gait_planner.body import BodyController
+    from hexapod_gait_planner.posture import BodyPose, euler_zyx
+    planner = GaitPlanner(GaitParams(), HOME)
+    kin = {leg: LegKinematics(ROBOT, leg) for leg in LEGS}
+    c = PostureController(PostureParams(), H0)
+    body = BodyController(planner, kin, posture=c)
+    body.command_pose(BodyPose(0.02, 0.1, -0.05, 0.1))
+    # 2 cm higher: over feet at the standing clearance the torso rises
+    assert c.update(FEET, [4.0] * 6, quat()).vz == pytest.approx(
+        min(p_gain() * 0.02, PostureParams().max_height_rate))
+    t = c.update(FEET, [4.0] * 6, quat(), dt=0.05)
+    assert t.wx > 0 and t.wy < 0 and t.wz > 0       # towards roll 0.1, pitch -0.05, yaw 0.1
+    assert c.yaw == pytest.approx(0.05 * t.wz)
+    for bad, words in ((BodyPose(height=0.05), 'height'), (BodyPose(roll=float('nan')),
+                                                           'not finite'),
+                       (BodyPose(yaw=-1.0), 'yaw')):
+        with pytest.raises(ValueError, match=words):
+            body.command_pose(bad)
+    assert c.reference == BodyPose(0.02, 0.1, -0.05, 0.1)       # a refusal changes nothing
+    # within the bounds, but high and rolled: the left middle leg cannot reach its foot
+    far = BodyPose(height=0.03, roll=0.25, pitch=0.25)
+    assert not far.problem()
+    with pytest.raises(ValueError, match='leg lm cannot reach its foot under it'):
+        body.command_pose(far)
+    w, x, y, z = 0.9, 0.1, -0.2, 0.3
+    n = math.sqrt(w * w + x * x + y * y + z * z)
+    r, p, yw = euler_zyx((w / n, x / n, y / n, z / n))
+    np.testing.assert_allclose(BodyPose(0, r, p, yw).rotation(),
+                               _rot_of((w / n, x / n, y / n, z / n)), atol=1e-12)
+
+
+def p_gain():
+    return PostureParams().height_gain
+
+
+def _rot_of(q):
+    w, x, y, z = q
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+                     [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+                     [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+
+
+def test_a_yawed_footprint_turns_the_new_footholds():
+    planner = GaitPlanner(GaitParams(), HOME)
+    planner.footprint_yaw = 0.2
+    for leg in LEGS:
+        for k in range(300):
+            tgt = planner.target(leg, k * 0.01)
+        if tgt.phase == SWING:
+            h = HOME[leg] + np.array([0.0075, 0.0, 0.0])
+            c, s = math.cos(0.2), math.sin(0.2)
+            np.testing.assert_allclose(tgt.phase_end[:2], [c * h[0] + s * h[1],
+                                                           -s * h[0] + c * h[1]], atol=1e-12)

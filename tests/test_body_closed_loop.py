@@ -1,0 +1,165 @@
+"""The planner's body behaviours closed loop, in MuJoCo (issue 22.2, 22.8): the orchestrator
+runs the experiment (its own domain), the bag is read back.
+
+Posture control: on a 15 deg slope up, case 4 pitches with the ground (the paper's
+controller has no attitude loop), case4_posture levels the torso; the run is the configured
+one (the planner's wrench and IMU inputs complete every tick, none answered on a timeout).
+Tip-over guard: with a guard tighter than the walk's own sway it trips, the run says so, the
+walk halts (no swing after it), the torso comes down and the report has the time.
+"""
+import math
+import subprocess
+import sys
+
+from hexapod_description.robot import LEGS
+from hexapod_description.stamps import stamp_ns
+from hexapod_experiment.experiment import load_experiment, resolve_experiment
+from hexapod_gait_planner.gait import HALT_LOWER_TIME, HALT_SETTLE
+from hexapod_recording.bag import decode_topics
+from hexapod_studies.metrics import unwrapped_rpy
+from hexapod_studies.report import load_run
+import numpy as np
+import pytest
+import yaml
+
+pytestmark = pytest.mark.ros
+
+CLI = [sys.executable, '-m', 'hexapod_cli.cli', '-q']
+
+
+def _run(tmp_path, ros_env, case: str, name: str, **over):
+    cfg = load_experiment(resolve_experiment(case)).to_dict()
+    gait = {**cfg['gait'], **over.pop('gait', {})}
+    cfg.update(name=name, record=dict(topics='all'), gait=gait, **over)
+    path = tmp_path / f'{name}.yaml'
+    path.write_text(yaml.safe_dump(cfg))
+    bag = tmp_path / name
+    proc = subprocess.run([*CLI, 'run', str(path), '--bag', str(bag)], env=ros_env,
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    return bag, proc.stdout + proc.stderr
+
+
+def _pitch_deg(bag, after: float) -> np.ndarray:
+    poses = decode_topics(bag, ['/body/pose'])['/body/pose']
+    t = np.array([stamp_ns(m.header.stamp) * 1e-9 for _, m in poses])
+    q = np.array([[m.pose.orientation.w, m.pose.orientation.x, m.pose.orientation.y,
+                   m.pose.orientation.z] for _, m in poses])
+    return np.degrees(unwrapped_rpy(q)[t > after, 1])
+
+
+def test_posture_control_levels_the_torso_on_a_slope(tmp_path, ros_env):
+    # a stroke of 45 mm (45 mm/s) takes it onto the slope in 6-12 s
+    scene = dict(scene='slope:direction=0,angle_deg=15', duration=20.0,
+                 gait=dict(start_time=0.5, stroke=0.045))
+    paper, _ = _run(tmp_path, ros_env, 'case4', 'paper', **scene)
+    posture, _ = _run(tmp_path, ros_env, 'case4_posture', 'posture', **scene)
+    p_paper, p_posture = _pitch_deg(paper, 14.0), _pitch_deg(posture, 14.0)
+    assert abs(p_paper.mean()) > 4.0, p_paper.mean()           # nose up with the ground
+    assert abs(p_posture.mean()) < abs(p_paper.mean()) / 2, \
+        (p_posture.mean(), p_paper.mean())
+    diag = decode_topics(posture, ['/diagnostics'])['/diagnostics']
+    last = [s for _, m in diag for s in m.status if s.name == 'gait_planner'][-1]
+    values = {kv.key: kv.value for kv in last.values}
+    assert values['inputs_missing'] == '0' and values['inputs_invalid'] == '0'
+    assert 0.09 < float(values['clearance']) < 0.14
+
+
+def test_the_tip_over_guard_halts_the_walk_and_the_run_says_so(tmp_path, ros_env):
+    bag, out = _run(tmp_path, ros_env, 'case4', 'guarded', duration=10.0,
+                    guard=dict(tip_over_guard=True, guard_max_tilt=0.03,
+                               guard_max_tilt_rate=5.0))
+    assert 'tip-over guard: tilt beyond 2 deg at' in out and 'walk halted' in out
+    run = load_run(bag)
+    halted = run.metrics.halted_at
+    assert 0.5 < halted < 10.0
+    states = decode_topics(bag, [f'/legs/{leg}/state' for leg in LEGS])
+    for leg in LEGS:
+        after = [m for _, m in states[f'/legs/{leg}/state']
+                 if stamp_ns(m.header.stamp) * 1e-9 > halted + 0.1]
+        assert after and all(m.planned_phase == 1 for m in after)        # no swing after
+    # the torso lowered once the feet were down
+    z = run.base_pos[:, 2]
+    settled = halted + HALT_SETTLE + HALT_LOWER_TIME
+    if settled < run.t[-1]:
+        before = z[np.searchsorted(run.t, halted)]
+        assert z[np.searchsorted(run.t, settled):].mean() < before - 0.01
+    assert not math.isnan(halted)
+
+
+def test_a_live_run_changes_gait_and_takes_body_pose_commands(tmp_path, ros_env, ros_probe):
+    """A live experiment (live_parameters) with posture control, steered while it walks: at
+    3 s the gait goes tripod -> ripple (switched with every foot down, the legs then swing in
+    ripple's groups), a body pose of +2 cm and 0.1 rad roll is taken and reached, and
+    nonsense poses are refused and counted; the run reports its parameter change."""
+    import time
+    from geometry_msgs.msg import PoseStamped
+    from hexapod_gait_planner.gait import GAITS
+    from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
+    from rcl_interfaces.srv import SetParameters
+    from rosgraph_msgs.msg import Clock
+    cfg = load_experiment(resolve_experiment('case4_posture')).to_dict()
+    cfg.update(name='steered', scene='flat', duration=16.0, live_parameters=True,
+               gait={**cfg['gait'], 'stance_period': 0.0})
+    path = tmp_path / 'steered.yaml'
+    path.write_text(yaml.safe_dump(cfg))
+    bag = tmp_path / 'steered'
+    proc = subprocess.Popen([*CLI, 'run', str(path), '--bag', str(bag)], env=ros_env,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    node = ros_probe.node
+    seen = []
+    node.create_subscription(Clock, '/clock', lambda m: seen.append(
+        m.clock.sec + m.clock.nanosec * 1e-9), 10)
+    assert ros_probe.spin_until(lambda: seen and seen[-1] > 3.0 or proc.poll() is not None,
+                                120.0), 'the run never got to 3 s'
+    assert proc.poll() is None, proc.communicate()
+    client = node.create_client(SetParameters, '/gait_planner/set_parameters')
+    assert client.wait_for_service(timeout_sec=10.0)
+    request = SetParameters.Request(parameters=[Parameter(name='gait', value=ParameterValue(
+        type=ParameterType.PARAMETER_STRING, string_value='ripple'))])
+    for _ in range(5):          # a first request can be lost on a loaded machine
+        future = client.call_async(request)
+        ros_probe.executor.spin_until_future_complete(future, timeout_sec=3.0)
+        if future.done():
+            break
+        client.remove_pending_request(future)
+    assert future.done() and future.result().results[0].successful
+    pub = node.create_publisher(PoseStamped, '/cmd_body_pose', 10)
+
+    def pose(frame='base_link', z=0.02, roll=0.1, w=None):
+        msg = PoseStamped()
+        msg.header.frame_id = frame
+        msg.pose.position.z = z
+        msg.pose.orientation.w = math.cos(roll / 2) if w is None else w
+        msg.pose.orientation.x = math.sin(roll / 2)
+        return msg
+    assert ros_probe.spin_until(lambda: pub.get_subscription_count() >= 1, 10)
+    for msg in (pose(frame='world'), pose(z=float('nan')), pose(z=0.5), pose(w=3.0),
+                pose()):
+        pub.publish(msg)
+        end = time.monotonic() + 0.2
+        while time.monotonic() < end:
+            ros_probe.executor.spin_once(timeout_sec=0.02)
+    out, err = proc.communicate(timeout=300)
+    assert proc.returncode == 0, out + err
+    assert "parameter changes: /gait_planner gait = 'ripple' at" in out + err
+    run = load_run(bag)
+    # the pose reached: about 2 cm higher than before it, rolled by about 0.1 rad
+    t, z = run.t, run.base_pos[:, 2]
+    roll = unwrapped_rpy(run.base_quat)[:, 0]
+    early, late = (t > 1.5) & (t < 3.0), t > 12.0
+    assert 0.012 < z[late].mean() - z[early].mean() < 0.028
+    assert 0.07 < roll[late].mean() < 0.13
+    states = decode_topics(bag, [f'/legs/{leg}/target' for leg in LEGS])
+    by_tick = {}
+    for leg in LEGS:
+        for _, m in states[f'/legs/{leg}/target']:
+            by_tick.setdefault(stamp_ns(m.header.stamp), set())
+            if m.phase == 0:
+                by_tick[stamp_ns(m.header.stamp)].add(leg)
+    swinging = {frozenset(v) for ns, v in by_tick.items() if ns * 1e-9 > 8.0 and v}
+    assert swinging == {frozenset(g) for g in GAITS['ripple']}
+    diag = decode_topics(bag, ['/diagnostics'])['/diagnostics']
+    last = [s for _, m in diag for s in m.status if s.name == 'gait_planner'][-1]
+    values = {kv.key: kv.value for kv in last.values}
+    assert values['rejected_body_pose'] == '4'
