@@ -6,6 +6,7 @@
                                                         Table 1's five cases + the report
     hexapod campaign SPEC [--jobs N] [--out DIR] [--yes]
                                                         terrains x seeds x cases x rates
+    hexapod compare DIR BASE VARIANT                    two cases of a campaign, paired
     hexapod replay BAG [--rate R] [--topics T ...] [--loop] [--wait-ready NODE ...]
     hexapod redrive BAG                                 recorded sensors -> fresh controllers,
                                                         commands compared with the recorded
@@ -249,6 +250,24 @@ def cmd_redrive(args) -> int:
     return 0 if res.ok else 1
 
 
+def cmd_compare(args) -> int:
+    from hexapod_studies.campaign import compare_cases, read_table, TABLE
+    table = Path(args.directory) / TABLE
+    if not table.is_file():
+        print(f'compare: {table}: no such file (a campaign directory has one)',
+              file=sys.stderr)
+        return 2
+    rows = read_table(table)
+    cases = {r.get('case') for r in rows}
+    for case in (args.base, args.variant):
+        if case not in cases:
+            print(f'compare: no runs of {case!r} in {table} (cases: '
+                  f'{", ".join(sorted(c for c in cases if c))})', file=sys.stderr)
+            return 2
+    print('\n'.join(compare_cases(rows, args.base, args.variant)))
+    return 0
+
+
 def cmd_report(args) -> int:
     from hexapod_studies.report import write_report
     for bag in args.bags:
@@ -455,6 +474,15 @@ def build_parser() -> argparse.ArgumentParser:
                    help='one process per node (default: composed, the same bags)')
     p.add_argument('--yes', action='store_true', help='start even if it takes over an hour')
     p.set_defaults(func=cmd_campaign)
+    p = sub.add_parser('compare', help="two cases of a campaign's runs, paired per terrain",
+                       description='Falls (Wilson 95 % intervals) and the mean paired '
+                       'difference VARIANT - BASE of each measure over the runs on the same '
+                       'terrain, seed and rate (bootstrap 95 % intervals), per terrain and '
+                       'over all runs, from DIR/runs.csv.')
+    p.add_argument('directory', help='campaign directory (holds runs.csv)')
+    p.add_argument('base', help='the case compared against, e.g. case4')
+    p.add_argument('variant', help='the other case, e.g. case4_posture')
+    p.set_defaults(func=cmd_compare)
     p = sub.add_parser('replay', help='publish a bag with its timing')
     p.add_argument('bag', help='bag directory')
     p.add_argument('--rate', type=_positive_float, default=1.0,

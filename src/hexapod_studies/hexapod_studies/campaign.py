@@ -27,7 +27,7 @@ import json
 import math
 from pathlib import Path
 import re
-from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence
+from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -397,10 +397,76 @@ def write_campaign_report(directory: Path, camp: Campaign, plan: Sequence[Planne
         lines.append(f'| {s["family"]} | {s["rate"]:g} | {s["case"]} | {s["runs"]} | '
                      f'{s["failed"]} | {s["fell"]} | ' + ' | '.join(cells) + ' |')
     lines += _fall_section(out, camp, rows, plots)
+    for base, variant in variants(camp.cases):
+        lines += ['', f'## {variant} against {base} (paired: same terrain, seed and rate; '
+                  'mean [95 % interval] (pairs); falls [Wilson 95 % interval])', '']
+        lines += compare_cases(rows, base, variant)
     lines += [''] + [f'![{p.stem}]({p.name})' for p in plots]
     report = out / 'report.md'
     report.write_text('\n'.join(lines) + '\n')
     return report
+
+
+# the measures a variant of a case is compared on (compare_cases)
+COMPARED = ('roll_rms_deg', 'pitch_rms_deg', 'relative_height_rms_mm', 'height_rms_mm',
+            'slippage_mm', 'progress', 'cost_of_transport')
+
+
+def variants(cases: Sequence[str]) -> List[Tuple[str, str]]:
+    """(base, variant) for every case named after another one of the list plus a suffix
+    (case4_posture, case4_height -> case4)."""
+    return [(b, v) for v in cases for b in cases if v != b and v.startswith(b + '_')]
+
+
+def compare_cases(rows: Sequence[Mapping[str, Any]], base: str, variant: str,
+                  measures: Sequence[str] = COMPARED) -> List[str]:
+    """Markdown: `variant` against `base`, per terrain (and rate, when there are several)
+    and over all runs: falls / finished runs of each with the Wilson 95 % interval, and each
+    measure's mean paired difference variant - base over the runs on the same terrain, seed
+    and rate, with its bootstrap 95 % interval and the number of pairs."""
+    from .stats import paired, wilson
+    ok = [r for r in rows if r.get('ok') and r.get('case') in (base, variant)]
+    rates = sorted({r['rate'] for r in ok})
+    groups = sorted({(r['family'], r['rate'] if len(rates) > 1 else None) for r in ok},
+                    key=lambda g: (str(g[0]), g[1] or 0)) + [('all runs', None)]
+    head = ['terrain', f'{base} falls', f'{variant} falls'] + [
+        f'{LABELS[m]} {variant} - {base}' for m in measures]
+    lines = ['| ' + ' | '.join(head) + ' |', '| --- |' + ' --- |' * (len(head) - 1)]
+    for family, rate in groups:
+        sel = [r for r in ok if family == 'all runs' or (
+            r['family'] == family and (rate is None or r['rate'] == rate))]
+        cells = [family + ('' if rate is None else f' {rate:g} Hz')]
+        for case in (base, variant):
+            runs = [r for r in sel if r['case'] == case]
+            k = sum(1 for r in runs if r.get('fell'))
+            lo, hi = wilson(k, len(runs))
+            cells.append(f'{k}/{len(runs)} [{_fmt(lo)}, {_fmt(hi)}]')
+        for m in measures:
+            cmp = paired(sel, m, variant, base)
+            cells.append(f'{_fmt(cmp.mean)} [{_fmt(cmp.low)}, {_fmt(cmp.high)}] '
+                         f'({cmp.pairs})')
+        lines.append('| ' + ' | '.join(cells) + ' |')
+    return lines
+
+
+def read_table(path: Path) -> List[Dict[str, Any]]:
+    """The rows of a campaign's runs.csv, typed back (numbers, booleans, empty: None)."""
+    def typed(v: str) -> Any:
+        if v == '':
+            return None
+        if v in ('True', 'False'):
+            return v == 'True'
+        try:
+            return int(v) if v.lstrip('-').isdigit() else float(v)
+        except ValueError:
+            return v
+    with open(path, newline='') as f:
+        rows = [{k: typed(v) for k, v in row.items()} for row in csv.DictReader(f)]
+    for row in rows:
+        for key in ('family', 'case', 'name', 'message', 'bag', 'key'):
+            if row.get(key) is not None:
+                row[key] = str(row[key])
+    return rows
 
 
 def _fall_section(out: Path, camp: Campaign, rows: Sequence[Mapping[str, Any]],

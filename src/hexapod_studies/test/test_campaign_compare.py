@@ -1,0 +1,45 @@
+"""A case against its variant over a campaign's runs (campaign.compare_cases), no ROS."""
+import csv
+
+from hexapod_studies.campaign import compare_cases, read_table, variants
+
+
+def _rows():
+    rows = []
+    for seed in range(5):
+        for case, roll, fell in (('case4', 1.0 + 0.1 * seed, seed == 0),
+                                 ('case4_posture', 0.5 + 0.1 * seed, False)):
+            rows.append(dict(family='rough:difficulty=0.5', seed=seed, rate=20.0, case=case,
+                             ok=True, fell=fell, roll_rms_deg=roll))
+    rows.append(dict(family='rough:difficulty=0.5', seed=9, rate=20.0, case='case4',
+                     ok=False, fell=False, roll_rms_deg=9.0))          # failed: not counted
+    return rows
+
+
+def test_variants_are_named_after_their_base():
+    assert variants(['case1', 'case4', 'case4_posture', 'case4_height']) == [
+        ('case4', 'case4_posture'), ('case4', 'case4_height')]
+    assert variants(['case1', 'case4']) == []
+
+
+def test_a_variant_is_compared_pair_by_pair_with_its_falls():
+    lines = compare_cases(_rows(), 'case4', 'case4_posture', measures=('roll_rms_deg',))
+    rough = next(line for line in lines if line.startswith('| rough'))
+    cells = [c.strip() for c in rough.strip('|').split('|')]
+    assert cells[1].startswith('1/5 [') and cells[2].startswith('0/5 [0.00, ')
+    # every pair differs by exactly -0.5: the interval collapses onto it
+    assert cells[3] == '-0.50 [-0.50, -0.50] (5)'
+    assert lines[-1].startswith('| all runs | 1/5')
+
+
+def test_a_runs_table_reads_back_typed(tmp_path):
+    path = tmp_path / 'runs.csv'
+    rows = _rows()
+    with open(path, 'w', newline='') as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    back = read_table(path)
+    assert back[0]['ok'] is True and back[0]['seed'] == 0 and back[0]['rate'] == 20.0
+    assert compare_cases(back, 'case4', 'case4_posture', ('roll_rms_deg',)) == \
+        compare_cases(rows, 'case4', 'case4_posture', ('roll_rms_deg',))
