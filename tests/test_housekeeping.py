@@ -70,3 +70,14 @@ def test_a_run_leaves_nothing_in_the_ros_home_and_no_lock_file(tmp_path):
     assert any((logs / 'ros').rglob('*.log'))          # the nodes' logs are with the run
     now = set(DomainLock.path(d) for d in range(1, 101) if DomainLock.path(d).exists())
     assert now <= locks                                # its domain lock file is gone
+
+
+def test_every_beyond_the_paper_parameter_has_a_line_in_the_readme():
+    """Issue 22: each new parameter has a descriptor (it is a Param) and a line in the
+    README, with its name in backticks."""
+    from pathlib import Path
+    from hexapod_experiment.experiment import SECTIONS
+    readme = (Path(__file__).resolve().parents[1] / 'README.md').read_text()
+    names = [p.name for s in ('posture', 'guard') for p in SECTIONS[s]]
+    names += ['cmd_body_pose_publishers', 'input_timeout', 'gait']
+    assert [n for n in names if f'`{n}`' not in readme] == []
