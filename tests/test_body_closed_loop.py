@@ -11,7 +11,7 @@ import math
 import subprocess
 import sys
 
-from hexapod_description.robot import LEGS
+from hexapod_description.robot import LEGS, load_robot
 from hexapod_description.stamps import stamp_ns
 from hexapod_experiment.experiment import load_experiment, resolve_experiment
 from hexapod_gait_planner.gait import HALT_LOWER_TIME, HALT_SETTLE
@@ -163,3 +163,58 @@ def test_a_live_run_changes_gait_and_takes_body_pose_commands(tmp_path, ros_env,
     last = [s for _, m in diag for s in m.status if s.name == 'gait_planner'][-1]
     values = {kv.key: kv.value for kv in last.values}
     assert values['rejected_body_pose'] == '4'
+
+
+def test_a_robot_lying_stands_up_walks_sits_down_and_stands_again(
+        tmp_path, ros_env, ros_probe):
+    """start_pose: lying, in MuJoCo: the planner stands the robot up (torso from the ground
+    to its standing height), it walks; in a live run /stand_up is refused while walking,
+    /sit_down lays it down, /stand_up raises it again."""
+    from rosgraph_msgs.msg import Clock
+    from std_srvs.srv import Trigger
+    cfg = load_experiment(resolve_experiment('case4')).to_dict()
+    cfg.update(name='lying', scene='flat', duration=22.0, start_pose='lying',
+               live_parameters=True)
+    path = tmp_path / 'lying.yaml'
+    path.write_text(yaml.safe_dump(cfg))
+    bag = tmp_path / 'lying'
+    proc = subprocess.Popen([*CLI, 'run', str(path), '--bag', str(bag)], env=ros_env,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    node = ros_probe.node
+    seen = []
+    node.create_subscription(Clock, '/clock', lambda m: seen.append(
+        m.clock.sec + m.clock.nanosec * 1e-9), 10)
+
+    def at(t):
+        assert ros_probe.spin_until(lambda: seen and seen[-1] > t or proc.poll() is not None,
+                                    120.0), f'the run never got to {t} s'
+        assert proc.poll() is None, proc.communicate()
+
+    def call(name):
+        client = node.create_client(Trigger, name)
+        assert client.wait_for_service(timeout_sec=10.0)
+        for _ in range(5):
+            future = client.call_async(Trigger.Request())
+            ros_probe.executor.spin_until_future_complete(future, timeout_sec=3.0)
+            if future.done():
+                return future.result()
+            client.remove_pending_request(future)
+        raise AssertionError(f'{name} never answered')
+    at(6.0)
+    refused = call('/stand_up')
+    assert not refused.success and 'walking' in refused.message
+    assert call('/sit_down').success
+    at(12.0)
+    assert call('/stand_up').success
+    out, err = proc.communicate(timeout=300)
+    assert proc.returncode == 0, out + err
+    run = load_run(bag)
+    t, z = run.t, run.base_pos[:, 2]
+    lying = ROBOT_LYING + 0.005
+    assert z[0] < lying and z[(t > 4.0) & (t < 6.0)].min() > 0.11      # stood up
+    assert run.base_pos[np.searchsorted(t, 6.0), 0] > 0.02             # and walked
+    assert z[(t > 10.5) & (t < 12.0)].max() < lying                     # sat down
+    assert z[t > 20.0].min() > 0.11                                     # and up again
+
+
+ROBOT_LYING = load_robot().lying_body_height

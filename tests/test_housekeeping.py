@@ -79,5 +79,6 @@ def test_every_beyond_the_paper_parameter_has_a_line_in_the_readme():
     from hexapod_experiment.experiment import SECTIONS
     readme = (Path(__file__).resolve().parents[1] / 'README.md').read_text()
     names = [p.name for s in ('posture', 'guard') for p in SECTIONS[s]]
-    names += ['cmd_body_pose_publishers', 'input_timeout', 'gait']
+    names += ['cmd_body_pose_publishers', 'input_timeout', 'gait', 'start_pose', 'stand_sit',
+              'max_joint_speed']
     assert [n for n in names if f'`{n}`' not in readme] == []

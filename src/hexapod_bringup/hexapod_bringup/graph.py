@@ -163,6 +163,8 @@ def graph_parameters(exp: Experiment, start_paused: bool = True, extra_subscribe
         bridge['wait_for_wrench_subscribers'] += 1
     if exp.body_inputs:         # and to the IMU
         bridge['wait_for_imu_subscribers'] = 1 + x(interface.IMU)
+    if exp.start_pose != 'standing':
+        bridge['start_pose'] = exp.start_pose
     bridge.update(exp.bridge)
     bridge.setdefault('lockstep_timeout', defaults(BRIDGE_PARAMETERS)['lockstep_timeout'])
     if sim_time:
@@ -172,6 +174,8 @@ def graph_parameters(exp: Experiment, start_paused: bool = True, extra_subscribe
     planner.update(exp.gait)
     planner.update(exp.posture)
     planner.update(exp.guard)
+    if exp.start_pose != 'standing':
+        planner['start_pose'] = exp.start_pose
     if exp.posture_control and not exp.live_parameters:
         # an experiment holds its configured pose (a live one is steered: it takes commands)
         planner['cmd_body_pose_publishers'] = 0
@@ -314,7 +318,7 @@ def expected_publishers(exp: Experiment, recorder_barrier: bool) -> Dict[str, in
     if exp.posture_control and not exp.live_parameters:      # and holds its configured pose
         out[interface.CMD_BODY_POSE] = 0
     # the driver and the recorder, and the planner with its body behaviours
-    out[interface.DIAGNOSTICS] = 2 + exp.body_inputs
+    out[interface.DIAGNOSTICS] = 2 + exp.planner_reports
     out[interface.TF_STATIC] = out[interface.ROBOT_DESCRIPTION] = 1     # the state publisher
     out[READY_TOPIC] = len(ready_nodes(exp)) + 1
     out[RECORDED_TICK_TOPIC] = 1 if recorder_barrier else 0

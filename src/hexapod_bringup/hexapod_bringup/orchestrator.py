@@ -184,6 +184,7 @@ class Run:
         self._cpu_start: Dict[str, float] = {}
         self._cpu0 = 0.0
         self.driver_stats: Optional[Dict[str, str]] = None   # its last /diagnostics
+        self.planner_stats: Dict[str, str] = {}              # the planner's, when it has any
         self._cmd_vel: Any = None
         self._running = False
 
@@ -291,8 +292,10 @@ class Run:
                 values = {kv.key: kv.value for kv in status.values}
                 if status.name in DRIVER_STATUS:
                     self.driver_stats = values
-                elif status.name == PLANNER_STATUS and 'halted_at' in values:
-                    self.result.halted = status.message
+                elif status.name == PLANNER_STATUS:
+                    self.planner_stats = values
+                    if 'halted_at' in values:
+                        self.result.halted = status.message
                 watch.diagnostics(status.name, values, time.monotonic())
         node.create_subscription(DiagnosticArray, relative(DIAGNOSTICS), on_diagnostics, 10)
         self._watch_changes()
@@ -503,7 +506,7 @@ class Run:
         lockstep = self.sim and exp.mode == 'lockstep'
         ev = Evidence(exp.duration, exp.control_rate, self.driver_stats,
                       parameter_changes=result.parameter_changes,
-                      live_parameters=exp.live_parameters)
+                      live_parameters=exp.live_parameters, planner_stats=self.planner_stats)
         if self._cmd_vel is not None and self._cmd_vel.foreign:
             ev.foreign = [f'{CMD_VEL}: {self._cmd_vel.total} publishers matched during the '
                           'run, the experiment has none']

@@ -9,7 +9,7 @@ each in words a reader of the run's summary understands.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Dict, List, Mapping, Optional, Sequence
 
 # a driver's statistic (its closing /diagnostics) whose count > 0 makes the run another one
@@ -30,6 +30,14 @@ ALTERING_COUNTS: Dict[str, str] = {
 }
 
 
+# the planner's counts (its /diagnostics) that make the run another one than configured,
+# unless the experiment is a live one (it is steered)
+STEERING_COUNTS: Dict[str, str] = {
+    'stand_up_requests': '/stand_up calls',
+    'sit_down_requests': '/sit_down calls',
+}
+
+
 @dataclass
 class Evidence:
     """What a finished run left: its configured length, what its driver counted at the end
@@ -45,6 +53,7 @@ class Evidence:
     foreign: Sequence[str] = ()
     parameter_changes: Sequence[str] = ()
     live_parameters: bool = False
+    planner_stats: Mapping[str, str] = field(default_factory=dict)
 
     @property
     def expected_ticks(self) -> int:
@@ -79,6 +88,11 @@ def problems(ev: Evidence) -> List[str]:
     if ev.incomplete_ticks:
         out.append(f'{ev.incomplete_ticks} incomplete ticks in the bag')
     out.extend(f'foreign publisher: {f}' for f in ev.foreign)
+    if not ev.live_parameters:
+        for key, meaning in STEERING_COUNTS.items():
+            n = _int(ev.planner_stats.get(key))
+            if n:
+                out.append(f'{n} {meaning}')
     if ev.parameter_changes and not ev.live_parameters:
         out.append('parameters changed during the run: ' + '; '.join(ev.parameter_changes))
     return out

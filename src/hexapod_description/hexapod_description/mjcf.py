@@ -46,14 +46,16 @@ def body_inertial(robot: RobotParams) -> Inertial:
     return Inertial(m, (0.0, 0.0, 0.0), (ixx, ixx, m * r * r / 2))
 
 
-def standing_joint_angles(robot: RobotParams) -> Dict[str, np.ndarray]:
-    """IK of the standing foot positions, per leg."""
+def standing_joint_angles(robot: RobotParams, pose: str = 'standing'
+                          ) -> Dict[str, np.ndarray]:
+    """IK of the standing (or, pose 'lying', the lying) foot positions, per leg."""
     kin = hexapod_kinematics(robot)
     out = {}
     for leg in LEGS:
-        res = kin[leg].ik(robot.standing_foot(leg))
+        foot = robot.standing_foot(leg) if pose == 'standing' else robot.lying_foot(leg)
+        res = kin[leg].ik(foot)
         if not bool(res.reachable):
-            raise ValueError(f'standing posture of leg {leg} is not reachable: {res.reason()}')
+            raise ValueError(f'{pose} posture of leg {leg} is not reachable: {res.reason()}')
         out[leg] = res.angles
     return out
 
@@ -104,6 +106,12 @@ def build_mjcf(robot: Optional[RobotParams] = None, scene: str | Scene = 'flat')
     joints = np.concatenate([stand[leg] for leg in LEGS])
     keyframe = ET.SubElement(root, 'keyframe')
     ET.SubElement(keyframe, 'key', name='stand', qpos=_f(0, 0, h0, 1, 0, 0, 0, *joints),
+                  ctrl=_f(*joints))
+    # lying on its belly on the terrain, each foot on the ground above its standing foothold
+    lie = standing_joint_angles(robot, 'lying')
+    joints = np.concatenate([lie[leg] for leg in LEGS])
+    h = robot.lying_body_height + scene.start_height + 1e-4
+    ET.SubElement(keyframe, 'key', name='lie', qpos=_f(0, 0, h, 1, 0, 0, 0, *joints),
                   ctrl=_f(*joints))
     ET.indent(root)
     return ET.tostring(root, encoding='unicode')

@@ -110,6 +110,17 @@ class RobotParams:
             [self.standing_reach * math.cos(a), self.standing_reach * math.sin(a),
              self.standing_height])
 
+    def lying_foot(self, leg: str) -> np.ndarray:
+        """Foot-tip position in base_link (m) of the robot lying on its belly: above its
+        standing foothold, on the ground the torso rests on."""
+        return np.array([*self.standing_foot(leg)[:2],
+                         -self.body_thickness / 2 + self.foot_radius])
+
+    @property
+    def lying_body_height(self) -> float:
+        """Torso (base_link) height above flat ground when it lies on its belly (m)."""
+        return self.body_thickness / 2
+
     @property
     def standing_body_height(self) -> float:
         """Torso (base_link) height above flat ground in the standing posture (m)."""

@@ -50,7 +50,8 @@ TOP_NUMBERS = (DURATION, CONTROL_RATE, PHYSICS_DT)
 DYNAMIXEL_KEYS = {'port': str, 'sensor_port': str, 'emulate': bool, 'servo_config': str}
 TOP_KEYS = {'name', 'scene', 'duration', 'seed', 'driver', 'mode', 'control_rate',
             'physics_dt', 'gait', 'legs', 'posture', 'guard', 'bridge', 'dynamixel', 'record',
-            'description', 'namespace', 'live_parameters'}
+            'description', 'namespace', 'live_parameters', 'start_pose'}
+START_POSES = ('standing', 'lying')     # lying: the planner stands the robot up, then walks
 DRIVERS = ('sim', 'dynamixel')
 TABLE1 = tuple(f'case{i}' for i in range(1, 6))     # the paper's five configurations
 
@@ -79,6 +80,7 @@ class Experiment:
     description: str = ''
     namespace: str = ''       # the graph's ROS namespace ('' : the root), e.g. /robot1
     live_parameters: bool = False   # true: the nodes' parameters may change during the run
+    start_pose: str = 'standing'    # or lying (START_POSES)
     source: Optional[str] = None
 
     @property
@@ -88,6 +90,11 @@ class Experiment:
     @property
     def tip_over_guard(self) -> bool:
         return bool(self.guard.get('tip_over_guard', False))
+
+    @property
+    def planner_reports(self) -> bool:
+        """The planner publishes its status on /diagnostics."""
+        return self.body_inputs or self.start_pose != 'standing'
 
     @property
     def body_inputs(self) -> bool:
@@ -115,7 +122,9 @@ class Experiment:
                     record=dict(topics=self.record_topics or 'all'),
                     description=self.description,
                     **({'namespace': self.namespace} if self.namespace else {}),
-                    **({'live_parameters': True} if self.live_parameters else {}))
+                    **({'live_parameters': True} if self.live_parameters else {}),
+                    **({'start_pose': self.start_pose} if self.start_pose != 'standing'
+                       else {}))
 
 
 def _typed(where: str, key: str, value: Any, kind: type) -> Any:
@@ -211,9 +220,12 @@ def parse_experiment(data: Any, source: Optional[str] = None) -> Experiment:
     if 'name' not in data:
         raise ConfigError('name: missing')
     exp = Experiment(name=check_name(_typed('', 'name', data['name'], str)), source=source)
-    for key in ('scene', 'driver', 'mode'):
+    for key in ('scene', 'driver', 'mode', 'start_pose'):
         if key in data:
             setattr(exp, key, _typed('', key, data[key], str))
+    if exp.start_pose not in START_POSES:
+        raise ConfigError(f'start_pose: must be one of {", ".join(START_POSES)}, got '
+                          f'{exp.start_pose!r}')
     if 'live_parameters' in data:
         exp.live_parameters = _typed('', 'live_parameters', data['live_parameters'], bool)
     if data.get('description'):
@@ -257,6 +269,9 @@ def parse_experiment(data: Any, source: Optional[str] = None) -> Experiment:
     _check_scene(exp)
     exp.dynamixel = _section(data, 'dynamixel', DYNAMIXEL_KEYS)
     if exp.driver == 'dynamixel':
+        if exp.start_pose != 'standing':
+            raise ConfigError('start_pose: lying is for the sim driver (a robot, and the '
+                              'Dynamixel emulator, start where they are: standing)')
         if exp.mode != 'realtime':
             raise ConfigError('mode: the dynamixel driver runs in real time; set mode: realtime')
         if not exp.dynamixel.get('emulate') and not exp.dynamixel.get('port'):

@@ -180,3 +180,13 @@ def test_record_topics_are_the_graphs(topics, words):
     exp = parse_experiment(dict(name='x', record=dict(topics=['/joint_states', '/clock',
                                                               '/body/pose'])))
     assert exp.record_topics == ['/joint_states', '/clock', '/body/pose']
+
+
+def test_start_pose_is_checked_and_lying_is_for_the_simulator():
+    assert parse_experiment(dict(name='x', start_pose='lying')).start_pose == 'lying'
+    assert 'start_pose' not in parse_experiment(dict(name='x')).to_dict()
+    with pytest.raises(ConfigError, match='^start_pose: must be one of standing, lying'):
+        parse_experiment(dict(name='x', start_pose='sitting'))
+    with pytest.raises(ConfigError, match='^start_pose: lying is for the sim driver'):
+        parse_experiment(dict(name='x', start_pose='lying', driver='dynamixel',
+                              mode='realtime', dynamixel=dict(emulate=True)))

@@ -223,12 +223,24 @@ class GaitPlanner:
         gait, at = self.switch
         self.switch = None
         where = {leg: self.target(leg, at) for leg in self.home}
-        self._index_base = max(t.index for t in where.values()) + 1
-        self.params = self._switched(gait, at)
+        self._begin(self._switched(gait, at), {leg: t.position for leg, t in where.items()},
+                    max(t.index for t in where.values()) + 1)
+
+    def restart(self, t: float, feet: Mapping[str, np.ndarray], index: int) -> None:
+        """Walk again from t (a halt ends; after a stand-up), every foot starting its first
+        stance at `feet`, phase indices from `index` on."""
+        self.halted_at = None
+        p = self.params
+        self._begin(GaitParams(p.gait, p.swing_period, p.stance_period, p.step_height,
+                               p.stroke, t).validate(), feet, index)
+
+    def _begin(self, params: GaitParams, feet: Mapping[str, np.ndarray], index: int) -> None:
+        self._index_base = index
+        self.params = params
         self.reset()
-        for leg, t in where.items():
+        for leg, p in feet.items():
             st = self._legs[leg]
-            st['start'], st['position'] = t.position.copy(), t.position.copy()
+            st['start'], st['position'] = np.array(p, float), np.array(p, float)
 
     def halt(self, t: float) -> None:
         """Stop the walk at t, for good: a foot in the air goes straight down to its foothold's

@@ -35,7 +35,9 @@ from hexapod_description.stamps import stamp_ns, stamp_s
 from hexapod_interface.tick_inputs import TickInputs
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from hexapod_interface.topics import CMD_BODY_POSE, CMD_VEL, DIAGNOSTICS, IMU, JOINT_STATES
-from hexapod_interface.topics import leg_target_topic, relative, wrench_topic
+from hexapod_interface.topics import leg_target_topic, relative, SIT_DOWN, STAND_UP
+from hexapod_interface.topics import wrench_topic
+from std_srvs.srv import Trigger
 from hexapod_msgs.msg import LegTarget
 import numpy as np
 import rclpy
@@ -44,13 +46,14 @@ from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
 from sensor_msgs.msg import Imu, JointState
 
-from .gait import GaitPlanner
+from .gait import FootTarget, GaitPlanner, HALT_SETTLE, STANCE
 from .messages import leg_target
 from .body import BodyController, Senses
 from .guard import TipOverGuard
 from .parameters import GAIT_PARAMETERS, gait_params, GUARD_PARAMETERS, guard_params
 from .parameters import POSTURE_PARAMETERS, posture_params
 from .posture import BodyPose, euler_zyx, PostureController
+from .standup import StandSit
 from .velocity import VelocityCommand, VelocityLimits
 
 
@@ -97,6 +100,15 @@ class GaitPlannerNode(Node):
                                      'guard: wall seconds to wait for a tick\'s wrenches and '
                                      'IMU before answering it without them', (1e-3, 60.0),
                                      **ro)
+        start_pose = declare(self, 'start_pose', 'standing', 'the robot at the start: '
+                             'standing, or lying (it stands up first, then walks); lying also '
+                             'offers the /stand_up and /sit_down services', **ro)
+        stand_sit = declare(self, 'stand_sit', False, 'offer /stand_up and /sit_down '
+                            '(std_srvs/Trigger) while standing too', **ro)
+        max_joint_speed = declare(self, 'max_joint_speed', 1.0, 'stand-up, sit-down: the '
+                                  'fastest joint (rad/s)', (0.05, 20.0), **ro)
+        if start_pose not in ('standing', 'lying'):
+            raise ValueError(f"start_pose must be 'standing' or 'lying', got {start_pose!r}")
         self.add_on_set_parameters_callback(self._on_set_parameters)
         guard_parameters(self)
         robot = load_robot(robot_file or None)
@@ -110,6 +122,19 @@ class GaitPlannerNode(Node):
                                   -float(np.mean([h[2] for h in home.values()])))
                 if posture['posture_control'] else None,
                 TipOverGuard(guard_params(guard)) if guard['tip_over_guard'] else None)
+        self.standsit: Optional[StandSit] = None
+        self.stand_requests = self.sit_requests = 0
+        if start_pose == 'lying' or stand_sit:
+            self.kin = {leg: LegKinematics(robot, leg) for leg in LEGS}
+            self.joint_names = {leg: leg_joint_names(leg) for leg in LEGS}
+            self.standsit = StandSit(self.kin, np.array([home[leg] for leg in LEGS]),
+                                     float(robot.lying_foot(LEGS[0])[2]), max_joint_speed,
+                                     lying=start_pose == 'lying')
+            self._stand_up_at_start = start_pose == 'lying'
+            self.create_service(Trigger, relative(STAND_UP), self._on_stand_up)
+            self.create_service(Trigger, relative(SIT_DOWN), self._on_sit_down)
+        self._feet = None              # FK of the last tick's joint states (stand / sit)
+        self._index = 0                # the newest phase index sent
         self.rejected_pose = 0         # body pose commands refused
         self.inputs_missing = 0        # ticks answered without their body inputs
         self.inputs_invalid = 0
@@ -137,6 +162,9 @@ class GaitPlannerNode(Node):
         first = tuple((pub, self.target_subscribers) for pub in self.pubs.values())
         if self.body is not None:
             first += self._body_inputs()
+        if self.body is not None or self.standsit is not None:
+            self.pub_diagnostics = self.create_publisher(DiagnosticArray,
+                                                         relative(DIAGNOSTICS), 10)
         self.gate = ReadinessGate(self, lambda: first if wait_for_legs else (),
                                   self._subscribe_ticks)
         self.get_logger().info(
@@ -159,8 +187,6 @@ class GaitPlannerNode(Node):
             Imu, relative(IMU), lambda msg: self._store(msg.header.stamp, 'imu', msg), QOS))
         self.create_timer(0.02, self._check_timeouts,
                           clock=Clock(clock_type=ClockType.STEADY_TIME))
-        self.pub_diagnostics = self.create_publisher(DiagnosticArray, relative(DIAGNOSTICS),
-                                                     10)
         return tuple((sub, 1) for sub in subs)
 
     def _subscribe_ticks(self) -> Endpoints:
@@ -232,9 +258,32 @@ class GaitPlannerNode(Node):
         self.get_logger().warning(f'/cmd_body_pose refused: {reason} (count '
                                   f'{self.rejected_pose})', throttle_duration_sec=2.0)
 
+    def _on_stand_up(self, request, response):
+        self.stand_requests += 1
+        try:
+            if self._feet is None:
+                raise ValueError('no joint states yet')
+            end = self.standsit.stand_up(self._last_t, self._feet)
+            response.success, response.message = True, f'standing up, up at {end:.2f} s'
+        except ValueError as e:
+            response.success, response.message = False, f'stand-up refused: {e}'
+        self.get_logger().info(response.message)
+        return response
+
+    def _on_sit_down(self, request, response):
+        self.sit_requests += 1
+        try:
+            self.standsit.sit_down(self._last_t or 0.0, after=HALT_SETTLE)
+            self.planner.halt(self._last_t or 0.0)      # the feet put down, then the torso
+            response.success, response.message = True, 'sitting down'
+        except ValueError as e:
+            response.success, response.message = False, f'sit-down refused: {e}'
+        self.get_logger().info(response.message)
+        return response
+
     def _on_tick(self, msg: JointState) -> None:
         if self.body is None:
-            self._answer(msg.header.stamp)
+            self._answer(msg.header.stamp, joints=msg)
         else:
             self._store(msg.header.stamp, 'joints', msg)
 
@@ -244,7 +293,7 @@ class GaitPlannerNode(Node):
             self.ticks = TickInputs(self.ticks.keys)
         slot = self.ticks.add(ns, key, msg, time.monotonic())
         if slot is not None:
-            self._answer(stamp, slot)
+            self._answer(stamp, slot, slot['joints'])
 
     def _check_timeouts(self) -> None:
         for ns, slot in self.ticks.overdue(time.monotonic(), self.input_timeout):
@@ -255,7 +304,7 @@ class GaitPlannerNode(Node):
                 f'tick {ns * 1e-9:.3f} s: missing {", ".join(self.ticks.missing(slot))}; '
                 f'answered without them (count {self.inputs_missing})',
                 throttle_duration_sec=2.0)
-            self._answer(slot['joints'].header.stamp)
+            self._answer(slot['joints'].header.stamp, joints=slot['joints'])
 
     def _senses(self, slot: Dict[str, Any]) -> Optional[Senses]:
         """The tick's body inputs from its messages (None, counted, when they are unusable)."""
@@ -285,20 +334,24 @@ class GaitPlannerNode(Node):
         if not now and self._reported is not None and t - self._reported < 1.0:
             return
         self._reported = t
-        trip = self.body.trip
+        trip = None if self.body is None else self.body.trip
         status = DiagnosticStatus(name='gait_planner', hardware_id='hexapod')
         status.level = DiagnosticStatus.ERROR if trip else (
             DiagnosticStatus.WARN if self.inputs_missing or self.inputs_invalid
             else DiagnosticStatus.OK)
+        mode = 'walking' if self.standsit is None else self.standsit.mode
         status.message = f'tip-over guard: {trip.describe()}; walk halted' if trip else (
-            'walking' if self.planner.halted_at is None else 'halted')
+            'halted' if mode == 'walking' and self.planner.halted_at is not None else mode)
         values = dict(inputs_missing=self.inputs_missing, inputs_invalid=self.inputs_invalid,
                       rejected_cmd_vel=self.rejected_cmd_vel,
                       rejected_body_pose=self.rejected_pose)
+        if self.standsit is not None:
+            values.update(stand_up_requests=self.stand_requests,
+                          sit_down_requests=self.sit_requests)
         if trip:
             values.update(halted_at=f'{trip.time:.3f}', roll=f'{trip.roll:.4f}',
                           pitch=f'{trip.pitch:.4f}', tilt_rate=f'{trip.tilt_rate:.3f}')
-        posture = self.body.posture
+        posture = None if self.body is None else self.body.posture
         if posture is not None:
             ref = posture.reference
             values['body_pose'] = (f'{ref.height:.4f} {ref.roll:.4f} {ref.pitch:.4f} '
@@ -310,9 +363,11 @@ class GaitPlannerNode(Node):
         msg.header.stamp = rclpy.time.Time(nanoseconds=int(round(t * 1e9))).to_msg()
         self.pub_diagnostics.publish(msg)
 
-    def _answer(self, stamp, slot: Optional[Dict[str, Any]] = None) -> None:
+    def _answer(self, stamp, slot: Optional[Dict[str, Any]] = None,
+                joints: Optional[JointState] = None) -> None:
         """Every leg's target of tick `stamp`; with posture control, the torso's twist from
-        the tick's inputs (`slot`; None: none) applied first."""
+        the tick's inputs (`slot`; None: none) applied first; while lying, standing up or
+        sitting down, the feet of that transition instead."""
         if self.body is not None:
             self.ticks.answer(stamp_ns(stamp))
         t = stamp_s(stamp)
@@ -336,8 +391,48 @@ class GaitPlannerNode(Node):
                 self.get_logger().error(f'tip-over guard: {self.body.trip.describe()}; walk '
                                         'halted, body lowered')
             self._report(t, now=self.body.trip is not tripped)
+        if self.standsit is not None:
+            self._report(t)
+            if self._transition(stamp, t, joints):
+                return
         for leg in LEGS:
-            self.pubs[leg].publish(leg_target(leg, stamp, self.planner.target(leg, t)))
+            target = self.planner.target(leg, t)
+            self._index = max(self._index, target.index)
+            self.pubs[leg].publish(leg_target(leg, stamp, target))
+
+    def _transition(self, stamp, t: float, joints: Optional[JointState]) -> bool:
+        """Stand-up / sit-down: this tick's targets sent when a transition (or lying) has
+        the feet (True); a stand-up that ends here starts the walk."""
+        if joints is not None:
+            index = {name: k for k, name in enumerate(joints.name)}
+            try:
+                self._feet = np.array([self.kin[leg].fk(np.array(
+                    [joints.position[index[j]] for j in self.joint_names[leg]]))
+                    for leg in LEGS])
+            except (KeyError, IndexError):
+                pass
+        if self._feet is None:
+            return False
+        if self._stand_up_at_start:
+            self._stand_up_at_start = False
+            end = self.standsit.stand_up(t, self._feet)
+            self.get_logger().info(f'lying: standing up, up at {end:.2f} s')
+        before = self.standsit.mode
+        pos, vel, done = self.standsit.step(t, self._feet)
+        if pos is None:
+            return False
+        if self.standsit.mode != before or done:
+            self._report(t, now=True)
+        phase = self._index + 1 if before != self.standsit.mode or done else self._index
+        if done:
+            self.planner.restart(t, dict(zip(LEGS, pos)), self._index + 2)
+            self.get_logger().info(f'standing at {t:.2f} s: walking')
+        self._index = phase if not done else self._index
+        for k, leg in enumerate(LEGS):
+            self.pubs[leg].publish(leg_target(leg, stamp, FootTarget(
+                STANCE, 0.0, phase, 0.0, pos[k], pos[k].copy(), vel[k],
+                self.planner.params.step_height, 0.0)))
+        return True
 
     def _follow(self, dt: float) -> None:
         """The walk's velocity one tick closer to the command (VelocityCommand.step); one the

@@ -43,6 +43,8 @@ TF_STATIC = '/tf_static'
 CMD_VEL = '/cmd_vel'            # the walk's velocity command (a user's, not the graph's: no role)
 CMD_BODY_POSE = '/cmd_body_pose'    # a body pose offset, with posture control (a user's too)
 SIM_RESET = '/sim/reset'        # services of the simulator (std_srvs Trigger, SetBool)
+STAND_UP = '/stand_up'          # services of the planner (std_srvs Trigger)
+SIT_DOWN = '/sit_down'
 SIM_PAUSE = '/sim/pause'
 
 

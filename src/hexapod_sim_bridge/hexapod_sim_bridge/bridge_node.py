@@ -104,7 +104,7 @@ class SimBridge(Node):
         if self.mode not in MODES:
             raise ValueError(f'parameter mode must be one of {MODES}, got {self.mode!r}')
         self.sim = make_sim(self.scene, 1.0 / rate, interpolation, physics_dt,
-                            robot_file or None)
+                            robot_file or None, v['start_pose'])
         self.sim.force_threshold = force_threshold
         self.period_ns = int(round(1e9 / rate))
         self.filter = CommandFilter(self.sim.limits)

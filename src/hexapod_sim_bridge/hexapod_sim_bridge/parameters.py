@@ -8,6 +8,8 @@ from hexapod_description.parameters import COMMAND_TIMEOUT, Param
 
 MODES = ('lockstep', 'realtime')         # lockstep: tick by tick; realtime: the wall clock
 INTERPOLATIONS = ('hold', 'linear')    # how a tick's joint target is applied over the tick
+# the robot's pose at the start (and after a reset): its MJCF keyframe
+START_POSES = {'standing': 'stand', 'lying': 'lie'}
 PHYSICS_DT = Param('physics_dt', 0.001, 'MuJoCo time step (s)', (1e-5, 0.01), read_only=True)
 BRIDGE_PARAMETERS: Tuple[Param, ...] = (
     Param('lockstep_timeout', 1.0, "wall seconds to wait for a tick's commands before "
@@ -16,6 +18,9 @@ BRIDGE_PARAMETERS: Tuple[Param, ...] = (
     Param('command_interpolation', 'hold', 'hold: a target applies for the whole tick; '
           'linear: ramps from the previous target', choices=INTERPOLATIONS, read_only=True),
     Param('publish_ground_truth', True, 'publish /sim/feet and /sim/foot_loads',
+          read_only=True),
+    Param('start_pose', 'standing', 'the robot at the start: standing on its feet, or lying '
+          'on its belly (the planner then stands it up)', choices=tuple(START_POSES),
           read_only=True),
     Param('stats_period', 1.0, 'wall seconds between /diagnostics messages', (0.05, 3600.0),
           read_only=True),

@@ -16,7 +16,7 @@ from hexapod_description.robot import RobotParams
 import mujoco
 import numpy as np
 
-from .parameters import INTERPOLATIONS
+from .parameters import INTERPOLATIONS, START_POSES
 
 
 def joint_work(power: np.ndarray, dt: float) -> tuple:
@@ -81,9 +81,11 @@ class SimCore:
     """One MuJoCo model + data, stepped a control period at a time."""
 
     def __init__(self, model: mujoco.MjModel, control_period: float,
-                 interpolation: str = 'hold') -> None:
+                 interpolation: str = 'hold', start_pose: str = 'standing') -> None:
         if interpolation not in INTERPOLATIONS:
             raise ValueError(f'interpolation must be one of {INTERPOLATIONS}')
+        if start_pose not in START_POSES:
+            raise ValueError(f'start_pose must be one of {START_POSES}')
         self.model = model
         self.data = mujoco.MjData(model)
         self.substeps = physics_substeps(control_period, model.opt.timestep)
@@ -120,7 +122,9 @@ class SimCore:
         self.peak_load = np.zeros(len(LEGS))
         self.crossing_time = np.full(len(LEGS), np.nan)
         self._base = m.body('base_link').id
-        self._key = m.key('stand').id if m.nkey else None
+        key = START_POSES[start_pose]
+        self._key = m.key(key).id if m.nkey and any(
+            m.key(k).name == key for k in range(m.nkey)) else None
         self.physics_resets = 0
         self.reset()
 
@@ -139,7 +143,7 @@ class SimCore:
             m.actuator_biasprm[a, :3] = 0.0
 
     def reset(self) -> None:
-        """Back to the standing keyframe (the sim clock keeps running)."""
+        """Back to the start keyframe, standing or lying (the sim clock keeps running)."""
         t = self.data.time
         if self._key is not None:
             mujoco.mj_resetDataKeyframe(self.model, self.data, self._key)
@@ -241,7 +245,9 @@ class SimCore:
 
 def make_sim(scene: str, control_period: float, interpolation: str = 'hold',
              timestep: Optional[float] = None,
-             robot_path: Union[str, Path, None] = None) -> SimCore:
+             robot_path: Union[str, Path, None] = None,
+             start_pose: str = 'standing') -> SimCore:
     """Load a scene and wrap it in a SimCore."""
     robot = load_robot(robot_path) if robot_path else None
-    return SimCore(load_model(scene, robot, timestep), control_period, interpolation)
+    return SimCore(load_model(scene, robot, timestep), control_period, interpolation,
+                   start_pose)
