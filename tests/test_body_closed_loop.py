@@ -87,6 +87,26 @@ def test_the_tip_over_guard_halts_the_walk_and_the_run_says_so(tmp_path, ros_env
     assert not math.isnan(halted)
 
 
+def _start_live(tmp_path, ros_env, probe, cfg):
+    """Start the run of `cfg` and return it with a wait: at(t) spins until its /clock passed
+    t (the run still going)."""
+    from rosgraph_msgs.msg import Clock
+    path = tmp_path / f'{cfg["name"]}.yaml'
+    path.write_text(yaml.safe_dump(cfg))
+    bag = tmp_path / cfg['name']
+    proc = subprocess.Popen([*CLI, 'run', str(path), '--bag', str(bag)], env=ros_env,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    seen = []
+    probe.node.create_subscription(Clock, '/clock', lambda m: seen.append(
+        m.clock.sec + m.clock.nanosec * 1e-9), 10)
+
+    def at(t):
+        assert probe.spin_until(lambda: seen and seen[-1] > t or proc.poll() is not None,
+                                120.0), f'the run never got to {t} s'
+        assert proc.poll() is None, proc.communicate()
+    return proc, bag, at
+
+
 def test_a_live_run_changes_gait_and_takes_body_pose_commands(tmp_path, ros_env, ros_probe):
     """A live experiment (live_parameters) with posture control, steered while it walks: at
     3 s the gait goes tripod -> ripple (switched with every foot down, the legs then swing in
@@ -97,22 +117,12 @@ def test_a_live_run_changes_gait_and_takes_body_pose_commands(tmp_path, ros_env,
     from hexapod_gait_planner.gait import GAITS
     from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
     from rcl_interfaces.srv import SetParameters
-    from rosgraph_msgs.msg import Clock
     cfg = load_experiment(resolve_experiment('case4_posture')).to_dict()
     cfg.update(name='steered', scene='flat', duration=16.0, live_parameters=True,
                gait={**cfg['gait'], 'stance_period': 0.0})
-    path = tmp_path / 'steered.yaml'
-    path.write_text(yaml.safe_dump(cfg))
-    bag = tmp_path / 'steered'
-    proc = subprocess.Popen([*CLI, 'run', str(path), '--bag', str(bag)], env=ros_env,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc, bag, at = _start_live(tmp_path, ros_env, ros_probe, cfg)
     node = ros_probe.node
-    seen = []
-    node.create_subscription(Clock, '/clock', lambda m: seen.append(
-        m.clock.sec + m.clock.nanosec * 1e-9), 10)
-    assert ros_probe.spin_until(lambda: seen and seen[-1] > 3.0 or proc.poll() is not None,
-                                120.0), 'the run never got to 3 s'
-    assert proc.poll() is None, proc.communicate()
+    at(3.0)
     client = node.create_client(SetParameters, '/gait_planner/set_parameters')
     assert client.wait_for_service(timeout_sec=10.0)
     request = SetParameters.Request(parameters=[Parameter(name='gait', value=ParameterValue(
@@ -170,25 +180,12 @@ def test_a_robot_lying_stands_up_walks_sits_down_and_stands_again(
     """start_pose: lying, in MuJoCo: the planner stands the robot up (torso from the ground
     to its standing height), it walks; in a live run /stand_up is refused while walking,
     /sit_down lays it down, /stand_up raises it again."""
-    from rosgraph_msgs.msg import Clock
     from std_srvs.srv import Trigger
     cfg = load_experiment(resolve_experiment('case4')).to_dict()
     cfg.update(name='lying', scene='flat', duration=22.0, start_pose='lying',
                live_parameters=True)
-    path = tmp_path / 'lying.yaml'
-    path.write_text(yaml.safe_dump(cfg))
-    bag = tmp_path / 'lying'
-    proc = subprocess.Popen([*CLI, 'run', str(path), '--bag', str(bag)], env=ros_env,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc, bag, at = _start_live(tmp_path, ros_env, ros_probe, cfg)
     node = ros_probe.node
-    seen = []
-    node.create_subscription(Clock, '/clock', lambda m: seen.append(
-        m.clock.sec + m.clock.nanosec * 1e-9), 10)
-
-    def at(t):
-        assert ros_probe.spin_until(lambda: seen and seen[-1] > t or proc.poll() is not None,
-                                    120.0), f'the run never got to {t} s'
-        assert proc.poll() is None, proc.communicate()
 
     def call(name):
         client = node.create_client(Trigger, name)
