@@ -6,7 +6,7 @@
                                                         Table 1's five cases + the report
     hexapod campaign SPEC [--jobs N] [--out DIR] [--yes]
                                                         terrains x seeds x cases x rates
-    hexapod compare DIR BASE VARIANT                    two cases of a campaign, paired
+    hexapod compare DIR BASE VARIANT [--remeasure]      two cases of a campaign, paired
     hexapod replay BAG [--rate R] [--topics T ...] [--loop] [--wait-ready NODE ...]
     hexapod redrive BAG                                 recorded sensors -> fresh controllers,
                                                         commands compared with the recorded
@@ -258,6 +258,12 @@ def cmd_compare(args) -> int:
               file=sys.stderr)
         return 2
     rows = read_table(table)
+    if args.remeasure:              # the measures of today's code, from the runs' bags
+        from hexapod_studies.report import load_run
+        for row in rows:
+            if row.get('ok') and row.get('bag'):
+                check_bag(row['bag'])
+                row.update(load_run(Path(row['bag'])).metrics.as_dict())
     cases = {r.get('case') for r in rows}
     for case in (args.base, args.variant):
         if case not in cases:
@@ -482,6 +488,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument('directory', help='campaign directory (holds runs.csv)')
     p.add_argument('base', help='the case compared against, e.g. case4')
     p.add_argument('variant', help='the other case, e.g. case4_posture')
+    p.add_argument('--remeasure', action='store_true', help="measure every finished run "
+                   "again from its bag (the measures of this code, e.g. one added since)")
     p.set_defaults(func=cmd_compare)
     p = sub.add_parser('replay', help='publish a bag with its timing')
     p.add_argument('bag', help='bag directory')

@@ -334,7 +334,8 @@ LABELS = {'roll_rms_deg': 'roll RMS (deg)', 'pitch_rms_deg': 'pitch RMS (deg)',
           'early_touchdowns': 'early touchdowns',
           'touchdown_force_n': 'load at detection (N)',
           'detection_latency_ms': 'crossing to detection (ms)',
-          'cost_of_transport': 'cost of transport', 'mean_abs_power_w': 'mean |joint power| (W)'}
+          'cost_of_transport': 'cost of transport', 'mean_abs_power_w': 'mean |joint power| (W)',
+          'mean_roll_deg': 'mean roll (deg)', 'mean_pitch_deg': 'mean pitch (deg)'}
 
 
 def _fmt(v: Any, digits: int = 2) -> str:
@@ -408,8 +409,9 @@ def write_campaign_report(directory: Path, camp: Campaign, plan: Sequence[Planne
 
 
 # the measures a variant of a case is compared on (compare_cases)
-COMPARED = ('roll_rms_deg', 'pitch_rms_deg', 'relative_height_rms_mm', 'height_rms_mm',
-            'slippage_mm', 'progress', 'cost_of_transport')
+COMPARED = ('roll_rms_deg', 'pitch_rms_deg', 'mean_roll_deg', 'mean_pitch_deg',
+            'relative_height_rms_mm', 'height_rms_mm', 'slippage_mm', 'progress',
+            'cost_of_transport')
 
 
 def variants(cases: Sequence[str]) -> List[Tuple[str, str]]:

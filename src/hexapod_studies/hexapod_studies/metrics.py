@@ -212,6 +212,8 @@ class RunMetrics:
     cost_of_transport: float = float('nan')   # W+ / (m g distance), from the settle time
     mean_abs_power_w: float = float('nan')    # the 18 joints' mean |torque x velocity| (W)
     halted_at: float = float('nan')   # s, when the planner's tip-over guard halted the walk
+    mean_roll_deg: float = float('nan')     # the torso's mean attitude (ZYX, unwrapped):
+    mean_pitch_deg: float = float('nan')    # how much it leans, where RMS says how it sways
 
     def as_dict(self) -> Dict[str, float]:
         return dict(self.__dict__)
@@ -286,6 +288,8 @@ def run_metrics(t: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray,
         touchdown_peak_n=_median([d[1] for d in detections]),
         relative_height_rms_mm=rel,
         cost_of_transport=cot, mean_abs_power_w=power,
+        mean_roll_deg=float(rpy[:, 0].mean()) if len(rpy) else float('nan'),
+        mean_pitch_deg=float(rpy[:, 1].mean()) if len(rpy) else float('nan'),
     )
 
 

@@ -183,3 +183,16 @@ def test_run_metrics_take_the_work_of_the_periods_after_the_settle_time():
     periods = int(round(9.0 / 0.05))                      # (1, 10] s
     assert m.cost_of_transport == pytest.approx(0.2 * periods / (2.0 * 9.81 * 0.015 * 9.0))
     assert m.mean_abs_power_w == pytest.approx(0.3 * periods / 9.0)
+
+
+def test_the_mean_attitude_is_the_lean_the_rms_is_the_sway():
+    """A torso pitched nose up by 8 deg on average, swaying +-1 deg: the mean pitch says
+    -8, the RMS about the mean the sway alone."""
+    t = np.linspace(0, 10, 201)
+    pitch = np.radians(-8.0 + np.sin(t))
+    quat = np.stack([np.cos(pitch / 2), 0 * t, np.sin(pitch / 2), 0 * t], axis=1)
+    pos = np.column_stack([0.01 * t, 0 * t, 0.12 + 0 * t])
+    m = run_metrics(t, pos, quat, settle=0.0)
+    assert m.mean_pitch_deg == pytest.approx(np.degrees(pitch).mean(), abs=1e-9)
+    assert -8.6 < m.mean_pitch_deg < -7.4 and abs(m.mean_roll_deg) < 1e-9
+    assert m.pitch_rms_deg == pytest.approx(np.degrees(pitch).std(), abs=1e-6)
