@@ -166,6 +166,8 @@ def graph_parameters(exp: Experiment, start_paused: bool = True, extra_subscribe
     if exp.start_pose != 'standing':
         bridge['start_pose'] = exp.start_pose
     bridge.update(exp.bridge)
+    if exp.realism:             # a less ideal robot, its noise seeded by the run's seed
+        bridge.update(exp.realism, realism_seed=exp.seed)
     bridge.setdefault('lockstep_timeout', defaults(BRIDGE_PARAMETERS)['lockstep_timeout'])
     if sim_time:
         nodes['sim_bridge'] = (NODE_MODULES['sim_bridge'], bridge)

@@ -82,3 +82,14 @@ RUN_DURATION = Param('duration', 0.0, 'exit cleanly after this many seconds of t
 COMMAND_TIMEOUT = Param('command_timeout', 0.5, 'watchdog: wall seconds without a command '
                         'before the driver goes safe (the sim holds posture; a robot turns '
                         'torque off)', (0.01, 5.0), read_only=True)
+
+
+def check_bounds(params: Any, bounds: Mapping[str, Tuple[float, float]]) -> Any:
+    """`params` (a dataclass of a core module), each of whose `bounds` fields is a finite
+    number within its range; ValueError naming the first that is not."""
+    for name, (lo, hi) in bounds.items():
+        v = getattr(params, name)
+        if isinstance(v, bool) or not (isinstance(v, (int, float)) and math.isfinite(v)
+                                       and lo <= v <= hi):
+            raise ValueError(f'{name} must be a finite number in [{lo:g}, {hi:g}], got {v!r}')
+    return params

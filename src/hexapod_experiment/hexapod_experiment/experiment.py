@@ -37,12 +37,15 @@ from hexapod_gait_planner.parameters import POSTURE_PARAMETERS, posture_params
 from hexapod_interface.topics import check_namespace, graph_types as interface_types
 from hexapod_leg_controller.parameters import LEG_PARAMETERS, leg_params
 from hexapod_sim_bridge.parameters import BRIDGE_PARAMETERS, MODES, PHYSICS_DT
+from hexapod_sim_bridge.parameters import REALISM_PARAMETERS
+from hexapod_sim_bridge.realism import Realism
 import yaml
 
 # the node parameters each section sets: the nodes declare exactly these, with these bounds
 SECTIONS: Dict[str, Tuple[Param, ...]] = {'gait': GAIT_PARAMETERS, 'legs': LEG_PARAMETERS,
                                           'posture': POSTURE_PARAMETERS,
                                           'guard': GUARD_PARAMETERS,
+                                          'realism': REALISM_PARAMETERS,
                                           'bridge': BRIDGE_PARAMETERS}
 # top-level numbers: the nodes' own bounds, and a run of at most a day
 DURATION = Param('duration', 30.0, 'sim seconds', (1e-3, MAX_DURATION))
@@ -50,7 +53,7 @@ TOP_NUMBERS = (DURATION, CONTROL_RATE, PHYSICS_DT)
 DYNAMIXEL_KEYS = {'port': str, 'sensor_port': str, 'emulate': bool, 'servo_config': str}
 TOP_KEYS = {'name', 'scene', 'duration', 'seed', 'driver', 'mode', 'control_rate',
             'physics_dt', 'gait', 'legs', 'posture', 'guard', 'bridge', 'dynamixel', 'record',
-            'description', 'namespace', 'live_parameters', 'start_pose'}
+            'description', 'namespace', 'live_parameters', 'start_pose', 'realism'}
 START_POSES = ('standing', 'lying')     # lying: the planner stands the robot up, then walks
 DRIVERS = ('sim', 'dynamixel')
 TABLE1 = tuple(f'case{i}' for i in range(1, 6))     # the paper's five configurations
@@ -74,6 +77,7 @@ class Experiment:
     legs: Dict[str, Any] = field(default_factory=dict)
     posture: Dict[str, Any] = field(default_factory=dict)     # beyond the paper; off if empty
     guard: Dict[str, Any] = field(default_factory=dict)       # beyond the paper; off if empty
+    realism: Dict[str, Any] = field(default_factory=dict)     # a less ideal robot (sim only)
     bridge: Dict[str, Any] = field(default_factory=dict)
     dynamixel: Dict[str, Any] = field(default_factory=dict)
     record_topics: Optional[List[str]] = None     # None: all
@@ -118,6 +122,7 @@ class Experiment:
                     physics_dt=self.physics_dt, gait=dict(self.gait), legs=dict(self.legs),
                     **({'posture': dict(self.posture)} if self.posture else {}),
                     **({'guard': dict(self.guard)} if self.guard else {}),
+                    **({'realism': dict(self.realism)} if self.realism else {}),
                     bridge=dict(self.bridge), dynamixel=dict(self.dynamixel),
                     record=dict(topics=self.record_topics or 'all'),
                     description=self.description,
@@ -166,6 +171,16 @@ def _params_section(data: Mapping[str, Any], name: str) -> Dict[str, Any]:
         return check_values(SECTIONS[name], sec)
     except ValueError as e:
         raise ConfigError(f'{name}.{e}') from None
+
+
+def _check_realism(exp: Experiment) -> None:
+    """The realism section's constraints: the push within the run, the simulator only."""
+    r = Realism(**exp.realism).validate()
+    if exp.realism and exp.driver != 'sim':
+        raise ValueError('the simulator applies it; a robot is as real as it is')
+    if r.push_force_n and r.push_time + r.push_duration > exp.duration:
+        raise ValueError(f'push_time: the push ({r.push_time:g} s + {r.push_duration:g} s) '
+                         f'ends after the run ({exp.duration:g} s)')
 
 
 def _check_scene(exp: Experiment) -> None:
@@ -257,11 +272,13 @@ def parse_experiment(data: Any, source: Optional[str] = None) -> Experiment:
     exp.legs = _params_section(data, 'legs')
     exp.posture = _params_section(data, 'posture')
     exp.guard = _params_section(data, 'guard')
+    exp.realism = _params_section(data, 'realism')
     exp.bridge = _params_section(data, 'bridge')
     for name, check in (('gait', lambda: gait_params(exp.gait)),
                         ('legs', lambda: leg_params(exp.legs, 1.0 / exp.control_rate)),
                         ('posture', lambda: posture_params(exp.posture)),
-                        ('guard', lambda: guard_params(exp.guard))):
+                        ('guard', lambda: guard_params(exp.guard)),
+                        ('realism', lambda: _check_realism(exp))):
         try:               # the constraints between parameters, as the node checks them
             check()
         except ValueError as e:

@@ -94,6 +94,11 @@ NONSENSE = {
     'posture.min_plane_area': [0.0, 1.0],       # a square metre of feet on a 0.4 m robot
     'posture.plane_load': [-1.0, 1000.0],
     'guard.guard_max_tilt': [0.0, 3.0], 'guard.guard_max_tilt_rate': [0.0, 1000.0],
+    'realism.force_noise_n': [-0.1, 1000.0], 'realism.force_bias_n': [-0.1, 1000.0],
+    'realism.gyro_noise': [-0.01, 100.0], 'realism.accel_noise': [-0.1, 1000.0],
+    'realism.encoder_resolution': [-0.001, 1.0],      # a radian per count is no encoder
+    'realism.push_time': [-1.0], 'realism.push_force_n': [-1.0, 1e4],
+    'realism.push_duration': [-0.1, 1000.0], 'realism.push_direction_deg': [1000.0],
     'bridge.lockstep_timeout': [0.0, -1.0],
     'bridge.command_timeout': [0.0, 60.0],      # a watchdog of a minute is no watchdog
     'bridge.stats_period': [0.0, -1.0],
@@ -190,3 +195,14 @@ def test_start_pose_is_checked_and_lying_is_for_the_simulator():
     with pytest.raises(ConfigError, match='^start_pose: lying is for the sim driver'):
         parse_experiment(dict(name='x', start_pose='lying', driver='dynamixel',
                               mode='realtime', dynamixel=dict(emulate=True)))
+
+
+def test_a_push_after_the_run_or_realism_on_a_robot_is_refused():
+    with pytest.raises(ConfigError, match='^realism: push_time: the push .* ends after'):
+        parse_experiment(dict(name='x', duration=10.0, realism=dict(
+            push_time=9.95, push_force_n=5.0, push_duration=0.1)))
+    with pytest.raises(ConfigError, match='^realism: the simulator applies it'):
+        parse_experiment(dict(name='x', driver='dynamixel', mode='realtime',
+                              dynamixel=dict(emulate=True), realism=dict(force_noise_n=0.1)))
+    ok = parse_experiment(dict(name='x', realism=dict(force_noise_n=0.1)))
+    assert ok.to_dict()['realism'] == {'force_noise_n': 0.1}

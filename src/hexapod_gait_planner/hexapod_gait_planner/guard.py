@@ -17,7 +17,9 @@ from dataclasses import dataclass
 import math
 from typing import Optional, Sequence
 
-from .posture import check_bounds, roll_pitch
+from hexapod_description.parameters import check_bounds
+
+from .posture import roll_pitch
 
 
 @dataclass(frozen=True)

@@ -62,8 +62,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 from itertools import combinations
 import math
-from typing import Any, Mapping, Optional, Sequence, Tuple
+from typing import Optional, Sequence, Tuple
 
+from hexapod_description.parameters import check_bounds
 import numpy as np
 
 Plane = Tuple[float, float, float]      # (a, b, c) of z = a x + b y + c, base_link
@@ -87,17 +88,6 @@ class PostureParams:
 
     def validate(self) -> 'PostureParams':
         return check_bounds(self, BOUNDS)
-
-
-def check_bounds(params: Any, bounds: Mapping[str, Tuple[float, float]]) -> Any:
-    """`params`, each of whose `bounds` fields is a finite number within its range;
-    ValueError naming the first that is not."""
-    for name, (lo, hi) in bounds.items():
-        v = getattr(params, name)
-        if isinstance(v, bool) or not (isinstance(v, (int, float)) and math.isfinite(v)
-                                       and lo <= v <= hi):
-            raise ValueError(f'{name} must be a finite number in [{lo:g}, {hi:g}], got {v!r}')
-    return params
 
 
 # the range of each parameter (the node's descriptors and the experiment's `posture:` section)

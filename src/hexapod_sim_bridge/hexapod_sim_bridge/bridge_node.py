@@ -42,7 +42,8 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Header
 from std_srvs.srv import SetBool, Trigger
 
-from .parameters import BRIDGE_PARAMETERS, MODES, PHYSICS_DT
+from .parameters import BRIDGE_PARAMETERS, MODES, PHYSICS_DT, REALISM_PARAMETERS, REALISM_SEED
+from .realism import Realism, SensorModel
 from .sim_core import make_sim
 
 
@@ -68,6 +69,8 @@ class SimBridge(Node):
         rate = declare_param(self, CONTROL_RATE)
         self.mode = declare('mode', 'lockstep', 'lockstep or realtime', **ro)
         v = {p.name: declare_param(self, p) for p in BRIDGE_PARAMETERS}
+        realism = Realism(**{p.name: declare_param(self, p) for p in REALISM_PARAMETERS})
+        self.sensors = SensorModel(realism, declare_param(self, REALISM_SEED))
         self.lockstep_timeout, self.command_timeout = v['lockstep_timeout'], v['command_timeout']
         interpolation = v['command_interpolation']
         self.ground_truth, self.stats_period = v['publish_ground_truth'], v['stats_period']
@@ -104,7 +107,7 @@ class SimBridge(Node):
         if self.mode not in MODES:
             raise ValueError(f'parameter mode must be one of {MODES}, got {self.mode!r}')
         self.sim = make_sim(self.scene, 1.0 / rate, interpolation, physics_dt,
-                            robot_file or None, v['start_pose'])
+                            robot_file or None, v['start_pose'], realism)
         self.sim.force_threshold = force_threshold
         self.period_ns = int(round(1e9 / rate))
         self.filter = CommandFilter(self.sim.limits)
@@ -237,7 +240,7 @@ class SimBridge(Node):
         self._spent['publish'] += time.perf_counter() - t0
 
     def _publish_tick(self) -> None:
-        s = self.sim.snapshot()
+        s = self.sensors.apply(self.sim.snapshot())     # a less ideal robot (realism.py)
         stamp = _stamp(self.tick * self.period_ns)
         self.pub_clock.publish(Clock(clock=stamp))
         self.out.publish_joints(stamp, s.position.tolist(), s.velocity.tolist(),

@@ -6,6 +6,8 @@ from typing import Tuple
 
 from hexapod_description.parameters import COMMAND_TIMEOUT, Param
 
+from .realism import Realism, REALISM_BOUNDS
+
 MODES = ('lockstep', 'realtime')         # lockstep: tick by tick; realtime: the wall clock
 INTERPOLATIONS = ('hold', 'linear')    # how a tick's joint target is applied over the tick
 # the robot's pose at the start (and after a reset): its MJCF keyframe
@@ -25,3 +27,22 @@ BRIDGE_PARAMETERS: Tuple[Param, ...] = (
     Param('stats_period', 1.0, 'wall seconds between /diagnostics messages', (0.05, 3600.0),
           read_only=True),
 )
+
+
+_DOC = {
+    'force_noise_n': 'foot force noise, standard deviation per axis (N)',
+    'force_bias_n': 'foot force bias, standard deviation of each foot\'s (N)',
+    'gyro_noise': 'IMU angular velocity noise, standard deviation (rad/s)',
+    'accel_noise': 'IMU acceleration noise, standard deviation (m/s^2)',
+    'encoder_resolution': 'joint encoder resolution the positions are rounded to (rad; 0 off)',
+    'push_time': 'a push on the torso: its start (s, sim time)',
+    'push_force_n': 'a push on the torso: its horizontal force (N; 0 no push)',
+    'push_duration': 'a push on the torso: how long (s)',
+    'push_direction_deg': 'a push on the torso: its direction (deg, world; 0 +x, 90 +y)',
+}
+# the experiment config's `realism:` section (realism.py); the ideal robot by default
+REALISM_PARAMETERS: Tuple[Param, ...] = tuple(
+    Param(name, getattr(Realism(), name), _DOC[name], REALISM_BOUNDS[name], read_only=True)
+    for name in REALISM_BOUNDS)
+REALISM_SEED = Param('realism_seed', 0, 'seed of the sensor noise and bias (the run\'s seed)',
+                     (0, 2 ** 63 - 1), read_only=True)

@@ -17,6 +17,7 @@ import mujoco
 import numpy as np
 
 from .parameters import INTERPOLATIONS, START_POSES
+from .realism import Realism
 
 
 def joint_work(power: np.ndarray, dt: float) -> tuple:
@@ -81,13 +82,15 @@ class SimCore:
     """One MuJoCo model + data, stepped a control period at a time."""
 
     def __init__(self, model: mujoco.MjModel, control_period: float,
-                 interpolation: str = 'hold', start_pose: str = 'standing') -> None:
+                 interpolation: str = 'hold', start_pose: str = 'standing',
+                 realism: Optional[Realism] = None) -> None:
         if interpolation not in INTERPOLATIONS:
             raise ValueError(f'interpolation must be one of {INTERPOLATIONS}')
         if start_pose not in START_POSES:
             raise ValueError(f'start_pose must be one of {START_POSES}')
         self.model = model
         self.data = mujoco.MjData(model)
+        self.realism = realism if realism is not None and realism.push_force_n else None
         self.substeps = physics_substeps(control_period, model.opt.timestep)
         self.control_period = control_period
         self.interpolation = interpolation
@@ -178,6 +181,8 @@ class SimCore:
             else:
                 d.ctrl[self._act] = self.targets
             times[k - 1] = d.time       # the sensors mj_step computes are of this state
+            if self.realism is not None:          # a push on the torso (realism.py)
+                d.xfrc_applied[self._base, :2] = self.realism.push_force(d.time)
             mujoco.mj_step(m, d)
             loads[k - 1] = sensordata[self._load_index]
             # the servo's torque of this step times the joint's velocity it produced
@@ -246,8 +251,8 @@ class SimCore:
 def make_sim(scene: str, control_period: float, interpolation: str = 'hold',
              timestep: Optional[float] = None,
              robot_path: Union[str, Path, None] = None,
-             start_pose: str = 'standing') -> SimCore:
+             start_pose: str = 'standing', realism: Optional[Realism] = None) -> SimCore:
     """Load a scene and wrap it in a SimCore."""
     robot = load_robot(robot_path) if robot_path else None
     return SimCore(load_model(scene, robot, timestep), control_period, interpolation,
-                   start_pose)
+                   start_pose, realism)
