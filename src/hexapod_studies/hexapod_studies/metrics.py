@@ -214,6 +214,7 @@ class RunMetrics:
     halted_at: float = float('nan')   # s, when the planner's tip-over guard halted the walk
     mean_roll_deg: float = float('nan')     # the torso's mean attitude (ZYX, unwrapped):
     mean_pitch_deg: float = float('nan')    # how much it leans, where RMS says how it sways
+    false_touchdowns: float = float('nan')  # early touchdowns with the foot off the ground
 
     def as_dict(self) -> Dict[str, float]:
         return dict(self.__dict__)

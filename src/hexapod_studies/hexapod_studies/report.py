@@ -82,7 +82,23 @@ def load_run(bag: Path, settle: float = 0.5, ts=None) -> RunData:
         run.metrics = run_metrics(t, pos, quat, touchdowns=touchdowns, settle=settle,
                                   touchdown_forces=forces, detections=detections, **effort)
     run.metrics.halted_at = guard_halt(data.get('/diagnostics', []))
+    run.metrics.false_touchdowns = false_touchdowns(
+        [(ns, k) for ns, k, _ in events], data.get('/sim/feet', []))
     return run
+
+
+def false_touchdowns(events: Sequence[Tuple[int, int]],
+                     feet: Sequence[Tuple[int, Any]]) -> float:
+    """Early touchdowns (tick ns, leg index) detected while the simulator had that foot out
+    of contact on that tick and the one before (a load the foot's sensor reported and the
+    ground did not: noise, or the swing's own acceleration); NaN without ground truth."""
+    if not feet:
+        return float('nan')
+    contact = {stamp_ns(m.header.stamp): list(m.contact) for _, m in feet}
+    ticks = sorted(contact)
+    before = dict(zip(ticks[1:], ticks[:-1]))
+    return float(sum(1 for ns, k in events if ns in contact and not contact[ns][k]
+                     and not contact.get(before.get(ns, ns), [True] * 6)[k]))
 
 
 def guard_halt(diagnostics: Sequence[Tuple[int, Any]]) -> float:

@@ -196,3 +196,19 @@ def test_the_mean_attitude_is_the_lean_the_rms_is_the_sway():
     assert m.mean_pitch_deg == pytest.approx(np.degrees(pitch).mean(), abs=1e-9)
     assert -8.6 < m.mean_pitch_deg < -7.4 and abs(m.mean_roll_deg) < 1e-9
     assert m.pitch_rms_deg == pytest.approx(np.degrees(pitch).std(), abs=1e-6)
+
+
+def test_a_false_touchdown_is_one_the_ground_did_not_see():
+    from types import SimpleNamespace
+    from hexapod_studies.report import false_touchdowns
+
+    def feet(ns, contact):
+        stamp = SimpleNamespace(sec=ns // 10 ** 9, nanosec=ns % 10 ** 9)
+        return ns, SimpleNamespace(header=SimpleNamespace(stamp=stamp), contact=contact)
+    off, lf_on = [False] * 6, [True] + [False] * 5
+    msgs = [feet(0, off), feet(50_000_000, off), feet(100_000_000, lf_on),
+            feet(150_000_000, off)]
+    # lf at 0.05 s (off then and before): false; lf at 0.1 s (touching): real; rf at 0.15 s:
+    # off now but the tick before lf only: false for rf
+    assert false_touchdowns([(50_000_000, 0), (100_000_000, 0), (150_000_000, 3)], msgs) == 2
+    assert math.isnan(false_touchdowns([(0, 0)], []))
