@@ -8,8 +8,6 @@ Tip-over guard: with a guard tighter than the walk's own sway it trips, the run 
 walk halts (no swing after it), the torso comes down and the report has the time.
 """
 import math
-import subprocess
-import sys
 
 from hexapod_description.robot import LEGS, load_robot
 from hexapod_description.stamps import stamp_ns
@@ -19,25 +17,17 @@ from hexapod_recording.bag import decode_topics
 from hexapod_studies.metrics import unwrapped_rpy
 from hexapod_studies.report import load_run
 import numpy as np
+import experiment_runs
 import pytest
-import yaml
 
 pytestmark = pytest.mark.ros
-
-CLI = [sys.executable, '-m', 'hexapod_cli.cli', '-q']
 
 
 def _run(tmp_path, ros_env, case: str, name: str, **over):
     cfg = load_experiment(resolve_experiment(case)).to_dict()
     gait = {**cfg['gait'], **over.pop('gait', {})}
     cfg.update(name=name, record=dict(topics='all'), gait=gait, **over)
-    path = tmp_path / f'{name}.yaml'
-    path.write_text(yaml.safe_dump(cfg))
-    bag = tmp_path / name
-    proc = subprocess.run([*CLI, 'run', str(path), '--bag', str(bag)], env=ros_env,
-                          capture_output=True, text=True, timeout=300)
-    assert proc.returncode == 0, proc.stdout + proc.stderr
-    return bag, proc.stdout + proc.stderr
+    return experiment_runs.run(tmp_path, ros_env, cfg)
 
 
 def _pitch_deg(bag, after: float) -> np.ndarray:
@@ -91,11 +81,7 @@ def _start_live(tmp_path, ros_env, probe, cfg):
     """Start the run of `cfg` and return it with a wait: at(t) spins until its /clock passed
     t (the run still going)."""
     from rosgraph_msgs.msg import Clock
-    path = tmp_path / f'{cfg["name"]}.yaml'
-    path.write_text(yaml.safe_dump(cfg))
-    bag = tmp_path / cfg['name']
-    proc = subprocess.Popen([*CLI, 'run', str(path), '--bag', str(bag)], env=ros_env,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc, bag = experiment_runs.start(tmp_path, ros_env, cfg)
     seen = []
     probe.node.create_subscription(Clock, '/clock', lambda m: seen.append(
         m.clock.sec + m.clock.nanosec * 1e-9), 10)

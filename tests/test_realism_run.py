@@ -1,17 +1,14 @@
 """A less ideal robot closed loop (issue 24, sensor realism and pushes): the bridge applies
 the experiment's `realism:` section; a noisy run repeated is bit-identical (the noise is
 seeded by the run's seed), another seed gives other noise, and the noise is in the bag."""
-import subprocess
-import sys
 
 from hexapod_experiment.experiment import load_experiment, resolve_experiment
 from hexapod_recording.bag import read_messages
+import experiment_runs
 import pytest
-import yaml
 
 pytestmark = pytest.mark.ros
 
-CLI = [sys.executable, '-m', 'hexapod_cli.cli', '-q']
 WRENCH = '/feet/lf/wrench'
 
 
@@ -20,12 +17,7 @@ def _run(tmp_path, ros_env, name, seed):
     cfg.update(name=name, scene='flat', duration=4.0, seed=seed, realism=dict(
         force_noise_n=0.3, force_bias_n=0.1, gyro_noise=0.01, encoder_resolution=0.0015,
         push_time=2.0, push_force_n=20.0, push_duration=0.1, push_direction_deg=90.0))
-    path = tmp_path / f'{name}.yaml'
-    path.write_text(yaml.safe_dump(cfg))
-    bag = tmp_path / name
-    out = subprocess.run([*CLI, 'run', str(path), '--bag', str(bag)], env=ros_env,
-                         capture_output=True, text=True, timeout=300)
-    assert out.returncode == 0, out.stdout + out.stderr
+    bag, _ = experiment_runs.run(tmp_path, ros_env, cfg)
     return {t: [(m.log_time, m.data) for m in read_messages(bag, [t])]
             for t in (WRENCH, '/joint_states', '/imu', '/body/pose')}
 

@@ -15,7 +15,7 @@ import xml.etree.ElementTree as ET
 import numpy as np
 
 from .kinematics import hexapod_kinematics
-from .robot import JOINT_NAMES, LEGS, load_robot, RobotParams, Segment
+from .robot import JOINT_NAMES, LEGS, load_robot, RobotParams, Segment, START_POSES
 from .scenes import make_scene, Scene
 
 
@@ -102,17 +102,14 @@ def build_mjcf(robot: Optional[RobotParams] = None, scene: str | Scene = 'flat')
     for leg in LEGS:
         _mjcf_leg(base, robot, leg)
     _mjcf_actuators_and_sensors(root, robot)
-    stand = standing_joint_angles(robot)
-    joints = np.concatenate([stand[leg] for leg in LEGS])
     keyframe = ET.SubElement(root, 'keyframe')
-    ET.SubElement(keyframe, 'key', name='stand', qpos=_f(0, 0, h0, 1, 0, 0, 0, *joints),
-                  ctrl=_f(*joints))
-    # lying on its belly on the terrain, each foot on the ground above its standing foothold
-    lie = standing_joint_angles(robot, 'lying')
-    joints = np.concatenate([lie[leg] for leg in LEGS])
-    h = robot.lying_body_height + scene.start_height + 1e-4
-    ET.SubElement(keyframe, 'key', name='lie', qpos=_f(0, 0, h, 1, 0, 0, 0, *joints),
-                  ctrl=_f(*joints))
+    # standing on the terrain; lying on its belly, each foot on the ground above its foothold
+    heights = dict(standing=h0, lying=robot.lying_body_height + scene.start_height + 1e-4)
+    for pose, key in START_POSES.items():
+        angles = standing_joint_angles(robot, pose)
+        joints = np.concatenate([angles[leg] for leg in LEGS])
+        ET.SubElement(keyframe, 'key', name=key,
+                      qpos=_f(0, 0, heights[pose], 1, 0, 0, 0, *joints), ctrl=_f(*joints))
     ET.indent(root)
     return ET.tostring(root, encoding='unicode')
 

@@ -20,6 +20,8 @@ SWING, STANCE = 0, 1
 TRIPODS: Tuple[Tuple[str, ...], Tuple[str, ...]] = (('lf', 'rm', 'lr'), ('rf', 'lm', 'rr'))
 JOINT_SUFFIXES: Tuple[str, ...] = ('tc', 'ctr', 'fti')
 JOINT_NAMES: Tuple[str, ...] = tuple(f'{leg}_{j}' for leg in LEGS for j in JOINT_SUFFIXES)
+# the robot's pose at the start of a run -> the name of its MJCF keyframe (mjcf.py)
+START_POSES: Dict[str, str] = {'standing': 'stand', 'lying': 'lie'}
 
 
 def physics_substeps(control_period: float, physics_dt: float) -> int:

@@ -29,7 +29,7 @@ import re
 from typing import Any, Callable, Dict, List, Mapping, Optional, Tuple, TypeVar, Union
 
 from hexapod_description.parameters import check_values, CONTROL_RATE, MAX_DURATION, Param
-from hexapod_description.robot import LEGS, load_robot, physics_substeps
+from hexapod_description.robot import LEGS, load_robot, physics_substeps, START_POSES
 from hexapod_description.scenes import make_scene
 from hexapod_gait_planner.parameters import GAIT_PARAMETERS, gait_params
 from hexapod_gait_planner.parameters import GUARD_PARAMETERS, guard_params
@@ -54,7 +54,6 @@ DYNAMIXEL_KEYS = {'port': str, 'sensor_port': str, 'emulate': bool, 'servo_confi
 TOP_KEYS = {'name', 'scene', 'duration', 'seed', 'driver', 'mode', 'control_rate',
             'physics_dt', 'gait', 'legs', 'posture', 'guard', 'bridge', 'dynamixel', 'record',
             'description', 'namespace', 'live_parameters', 'start_pose', 'realism'}
-START_POSES = ('standing', 'lying')     # lying: the planner stands the robot up, then walks
 DRIVERS = ('sim', 'dynamixel')
 TABLE1 = tuple(f'case{i}' for i in range(1, 6))     # the paper's five configurations
 

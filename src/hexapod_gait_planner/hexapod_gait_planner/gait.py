@@ -8,7 +8,7 @@ eq. (5), p(t) = p0 + (S / T) t, from the foothold to the lift-off point.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 import math
 from typing import Callable, Dict, Mapping, Optional, Sequence, Tuple
 
@@ -102,14 +102,14 @@ def phase_of(params: GaitParams, leg: str, t: float) -> PhaseInfo:
     return PhaseInfo(STANCE, (r - sw) / st, 2 + 2 * k, st)
 
 
-def _smooth(s: float) -> float:
+def smoothstep(s: float) -> float:
     """3 s^2 - 2 s^3 on [0, 1] (0 before, 1 after)."""
     s = min(max(s, 0.0), 1.0)
     return s * s * (3.0 - 2.0 * s)
 
 
-def _smooth_rate(s: float) -> float:
-    """d/ds of _smooth."""
+def smoothstep_rate(s: float) -> float:
+    """d/ds of smoothstep."""
     return 6.0 * s * (1.0 - s) if 0.0 < s < 1.0 else 0.0
 
 
@@ -214,8 +214,7 @@ class GaitPlanner:
         p = self.params
         n = len(GAITS[gait])
         stance = p.stance if p.stance >= (n - 1) * p.swing_period - 1e-9 else 0.0
-        return GaitParams(gait, p.swing_period, stance, p.step_height,
-                          p.stroke, at).validate()
+        return replace(p, gait=gait, stance_period=stance, start_time=at).validate()
 
     def _do_switch(self) -> None:
         """The requested gait from its switch time: every foot starts its new schedule's
@@ -230,9 +229,7 @@ class GaitPlanner:
         """Walk again from t (a halt ends; after a stand-up), every foot starting its first
         stance at `feet`, phase indices from `index` on."""
         self.halted_at = None
-        p = self.params
-        self._begin(GaitParams(p.gait, p.swing_period, p.stance_period, p.step_height,
-                               p.stroke, t).validate(), feet, index)
+        self._begin(replace(self.params, start_time=t), feet, index)
 
     def _begin(self, params: GaitParams, feet: Mapping[str, np.ndarray], index: int) -> None:
         self._index_base = index
@@ -258,11 +255,11 @@ class GaitPlanner:
     def _halted(self, leg: str, t: float) -> FootTarget:
         st = self._legs[leg]
         elapsed = max(0.0, t - self.halted_at)
-        down = _smooth(elapsed / HALT_SETTLE)
-        lower = _smooth((elapsed - HALT_SETTLE) / HALT_LOWER_TIME)
+        down = smoothstep(elapsed / HALT_SETTLE)
+        lower = smoothstep((elapsed - HALT_SETTLE) / HALT_LOWER_TIME)
         pos = st['halt_from'].copy()
         pos[2] += (st['halt_z'] - pos[2]) * down + HALT_LOWER * lower
-        rate = _smooth_rate((elapsed - HALT_SETTLE) / HALT_LOWER_TIME) * HALT_LOWER / \
+        rate = smoothstep_rate((elapsed - HALT_SETTLE) / HALT_LOWER_TIME) * HALT_LOWER / \
             HALT_LOWER_TIME
         duration = HALT_SETTLE + HALT_LOWER_TIME
         return FootTarget(STANCE, min(elapsed / duration, 1.0), self._index_base + st['index'],
@@ -342,21 +339,19 @@ class GaitPlanner:
                 st['end'] = st['start'] + v * p.stance
         stroke = st['stroke']
         v = -stroke / p.stance
+        moving = self._foot_velocity is not None     # the phase's end moved with the torso
+        end = st['end'] + st['shift'] if moving else st['end']
         if ph.phase == STANCE:
             # eq. (5): p(t) = p0 + (S / T) t, here with S pointing backwards in base_link
             elapsed = (max(0.0, t - p.start_time) if ph.index == 0
                        else ph.progress * ph.duration)
             pos = st['start'] + v * elapsed
-            end = st['end']
+            if moving:
+                pos = pos + st['shift']
         else:
-            end = st['end']
-            if self._foot_velocity is not None:
-                end = end + st['shift']
             ctrl = swing_control_points(st['start'], end, p.step_height, v, p.swing_period)
             pos = bezier(ctrl, ph.progress)
-        if self._foot_velocity is not None:
-            if ph.phase == STANCE:
-                pos, end = pos + st['shift'], end + st['shift']
+        if moving:
             v = v + self._foot_velocity(pos)
         st['position'], st['phase'] = pos, ph.phase
         return FootTarget(ph.phase, ph.progress, self._index_base + ph.index, ph.duration, pos,

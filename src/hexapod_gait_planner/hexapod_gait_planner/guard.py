@@ -18,6 +18,7 @@ import math
 from typing import Optional, Sequence
 
 from hexapod_description.parameters import check_bounds
+from hexapod_description.robot_state import tilt
 
 from .posture import roll_pitch
 
@@ -55,8 +56,7 @@ class Trip:
 
 def tilt_of(quat_wxyz: Sequence[float]) -> float:
     """(G1)."""
-    _, x, y, _ = (float(c) for c in quat_wxyz)
-    return math.acos(max(-1.0, min(1.0, 1.0 - 2.0 * (x * x + y * y))))
+    return float(tilt(quat_wxyz))
 
 
 class TipOverGuard:

@@ -30,7 +30,8 @@ from hexapod_interface.ros_interface import declare, declare_param, Endpoints
 from hexapod_interface.ros_interface import INTERFACE_QOS as QOS, guard_parameters
 from hexapod_interface.ros_interface import PublisherWatch, ReadinessGate, reject_non_finite
 from hexapod_interface.ros_interface import run_node
-from hexapod_description.robot import leg_joint_names, LEGS, load_robot
+from hexapod_description.parameters import Param
+from hexapod_description.robot import leg_joint_names, LEGS, load_robot, START_POSES
 from hexapod_description.stamps import stamp_ns, stamp_s
 from hexapod_interface.tick_inputs import TickInputs
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
@@ -100,24 +101,25 @@ class GaitPlannerNode(Node):
                                      'guard: wall seconds to wait for a tick\'s wrenches and '
                                      'IMU before answering it without them', (1e-3, 60.0),
                                      **ro)
-        start_pose = declare(self, 'start_pose', 'standing', 'the robot at the start: '
-                             'standing, or lying (it stands up first, then walks); lying also '
-                             'offers the /stand_up and /sit_down services', **ro)
+        start_pose = declare_param(self, Param(
+            'start_pose', 'standing', 'the robot at the start: standing, or lying (it stands '
+            'up first, then walks); lying also offers the /stand_up and /sit_down services',
+            choices=tuple(START_POSES), read_only=True))
         stand_sit = declare(self, 'stand_sit', False, 'offer /stand_up and /sit_down '
                             '(std_srvs/Trigger) while standing too', **ro)
         max_joint_speed = declare(self, 'max_joint_speed', 1.0, 'stand-up, sit-down: the '
                                   'fastest joint (rad/s)', (0.05, 20.0), **ro)
-        if start_pose not in ('standing', 'lying'):
-            raise ValueError(f"start_pose must be 'standing' or 'lying', got {start_pose!r}")
         self.add_on_set_parameters_callback(self._on_set_parameters)
         guard_parameters(self)
         robot = load_robot(robot_file or None)
         home = {leg: robot.standing_foot(leg) for leg in LEGS}
         self.planner = GaitPlanner(params, home)
+        self.kin = {leg: LegKinematics(robot, leg) for leg in LEGS}
+        self.joint_names = {leg: leg_joint_names(leg) for leg in LEGS}
         self.body: Optional[BodyController] = None
         if posture['posture_control'] or guard['tip_over_guard']:
             self.body = BodyController(
-                self.planner, {leg: LegKinematics(robot, leg) for leg in LEGS},
+                self.planner, self.kin,
                 PostureController(posture_params(posture),
                                   -float(np.mean([h[2] for h in home.values()])))
                 if posture['posture_control'] else None,
@@ -125,8 +127,6 @@ class GaitPlannerNode(Node):
         self.standsit: Optional[StandSit] = None
         self.stand_requests = self.sit_requests = 0
         if start_pose == 'lying' or stand_sit:
-            self.kin = {leg: LegKinematics(robot, leg) for leg in LEGS}
-            self.joint_names = {leg: leg_joint_names(leg) for leg in LEGS}
             self.standsit = StandSit(self.kin, np.array([home[leg] for leg in LEGS]),
                                      float(robot.lying_foot(LEGS[0])[2]), max_joint_speed,
                                      lying=start_pose == 'lying')
@@ -176,7 +176,6 @@ class GaitPlannerNode(Node):
         """The body behaviours' inputs: the IMU and, for posture control, each foot's wrench,
         assembled per tick with the joint states (TickInputs); their subscriptions (one
         publisher each), and the /diagnostics publisher."""
-        self.joint_names = {leg: leg_joint_names(leg) for leg in LEGS}
         wrenches = LEGS if self.body.posture is not None else ()
         self.ticks = TickInputs(('joints', *wrenches, 'imu'))
         subs = [self.create_subscription(
@@ -306,21 +305,24 @@ class GaitPlannerNode(Node):
                 throttle_duration_sec=2.0)
             self._answer(slot['joints'].header.stamp, joints=slot['joints'])
 
-    def _senses(self, slot: Dict[str, Any]) -> Optional[Senses]:
-        """The tick's body inputs from its messages (None, counted, when they are unusable)."""
-        joints = slot['joints']
+    def _leg_joints(self, joints: JointState) -> Optional[Dict[str, np.ndarray]]:
+        """Each leg's three joint positions from /joint_states (None without every one)."""
         index = {name: k for k, name in enumerate(joints.name)}
-        imu = slot['imu']
-        o, w = imu.orientation, imu.angular_velocity
         try:
-            senses = Senses(
-                {leg: np.array([joints.position[index[j]] for j in self.joint_names[leg]])
-                 for leg in LEGS},
-                [slot[leg].wrench.force.z if leg in slot else 0.0 for leg in LEGS],
-                (o.w, o.x, o.y, o.z), (w.x, w.y, w.z))
-            problem = senses.problem()
+            return {leg: np.array([joints.position[index[j]] for j in self.joint_names[leg]])
+                    for leg in LEGS}
         except (KeyError, IndexError):
-            problem = '/joint_states without every leg\'s joints'
+            return None
+
+    def _senses(self, slot: Dict[str, Any], legs: Optional[Dict[str, np.ndarray]]
+                ) -> Optional[Senses]:
+        """The tick's body inputs from its messages (None, counted, when they are unusable)."""
+        o, w = slot['imu'].orientation, slot['imu'].angular_velocity
+        problem = '/joint_states without every leg\'s joints'
+        if legs is not None:
+            senses = Senses(legs, [slot[leg].wrench.force.z if leg in slot else 0.0
+                                   for leg in LEGS], (o.w, o.x, o.y, o.z), (w.x, w.y, w.z))
+            problem = senses.problem()
         if problem:
             self.inputs_invalid += 1
             self.get_logger().warning(f'body inputs refused: {problem} (count '
@@ -384,33 +386,28 @@ class GaitPlannerNode(Node):
             self.get_logger().info('/cmd_vel stale: slowing to step in place')
         if self._commanded and dt > 0:
             self._follow(dt)
+        legs = None if joints is None else self._leg_joints(joints)
         if self.body is not None:
             tripped = self.body.trip
-            self.body.step(t, dt, None if slot is None else self._senses(slot))
+            self.body.step(t, dt, None if slot is None else self._senses(slot, legs))
             if self.body.trip is not tripped:
                 self.get_logger().error(f'tip-over guard: {self.body.trip.describe()}; walk '
                                         'halted, body lowered')
             self._report(t, now=self.body.trip is not tripped)
         if self.standsit is not None:
             self._report(t)
-            if self._transition(stamp, t, joints):
+            if self._transition(stamp, t, legs):
                 return
         for leg in LEGS:
             target = self.planner.target(leg, t)
             self._index = max(self._index, target.index)
             self.pubs[leg].publish(leg_target(leg, stamp, target))
 
-    def _transition(self, stamp, t: float, joints: Optional[JointState]) -> bool:
+    def _transition(self, stamp, t: float, legs: Optional[Dict[str, np.ndarray]]) -> bool:
         """Stand-up / sit-down: this tick's targets sent when a transition (or lying) has
         the feet (True); a stand-up that ends here starts the walk."""
-        if joints is not None:
-            index = {name: k for k, name in enumerate(joints.name)}
-            try:
-                self._feet = np.array([self.kin[leg].fk(np.array(
-                    [joints.position[index[j]] for j in self.joint_names[leg]]))
-                    for leg in LEGS])
-            except (KeyError, IndexError):
-                pass
+        if legs is not None:
+            self._feet = np.array([self.kin[leg].fk(legs[leg]) for leg in LEGS])
         if self._feet is None:
             return False
         if self._stand_up_at_start:
@@ -421,16 +418,15 @@ class GaitPlannerNode(Node):
         pos, vel, done = self.standsit.step(t, self._feet)
         if pos is None:
             return False
-        if self.standsit.mode != before or done:
+        if self.standsit.mode != before or done:     # a new phase for the legs
+            self._index += 1
             self._report(t, now=True)
-        phase = self._index + 1 if before != self.standsit.mode or done else self._index
         if done:
-            self.planner.restart(t, dict(zip(LEGS, pos)), self._index + 2)
+            self.planner.restart(t, dict(zip(LEGS, pos)), self._index + 1)
             self.get_logger().info(f'standing at {t:.2f} s: walking')
-        self._index = phase if not done else self._index
         for k, leg in enumerate(LEGS):
             self.pubs[leg].publish(leg_target(leg, stamp, FootTarget(
-                STANCE, 0.0, phase, 0.0, pos[k], pos[k].copy(), vel[k],
+                STANCE, 0.0, self._index, 0.0, pos[k], pos[k].copy(), vel[k],
                 self.planner.params.step_height, 0.0)))
         return True
 

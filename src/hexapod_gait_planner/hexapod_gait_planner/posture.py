@@ -65,6 +65,7 @@ import math
 from typing import Optional, Sequence, Tuple
 
 from hexapod_description.parameters import check_bounds
+from hexapod_description.robot_state import quat_to_rpy
 import numpy as np
 
 Plane = Tuple[float, float, float]      # (a, b, c) of z = a x + b y + c, base_link
@@ -154,17 +155,14 @@ POSE_BOUNDS = dict(height=0.03, roll=0.25, pitch=0.25, yaw=0.25)
 
 def roll_pitch(quat_wxyz: Sequence[float]) -> Tuple[float, float]:
     """Roll and pitch (rad, ZYX) of a unit quaternion (w, x, y, z), world <- body."""
-    w, x, y, z = (float(c) for c in quat_wxyz)
-    roll = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
-    pitch = math.asin(max(-1.0, min(1.0, 2 * (w * y - z * x))))
+    roll, pitch, _ = euler_zyx(quat_wxyz)
     return roll, pitch
 
 
 def euler_zyx(quat_wxyz: Sequence[float]) -> Tuple[float, float, float]:
     """Roll, pitch and yaw (rad, ZYX) of a unit quaternion (w, x, y, z)."""
-    w, x, y, z = (float(c) for c in quat_wxyz)
-    roll, pitch = roll_pitch(quat_wxyz)
-    return roll, pitch, math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+    roll, pitch, yaw = (float(a) for a in quat_to_rpy(quat_wxyz))
+    return roll, pitch, yaw
 
 
 def largest_triangle(xy: np.ndarray) -> float:

@@ -23,13 +23,9 @@ from hexapod_description.kinematics import LegKinematics
 from hexapod_description.robot import LEGS
 import numpy as np
 
+from .gait import smoothstep, smoothstep_rate
+
 LYING, STANDING_UP, WALKING, SITTING_DOWN = 'lying', 'standing up', 'walking', 'sitting down'
-
-
-def _s(u: float) -> Tuple[float, float]:
-    """smoothstep and its derivative."""
-    u = min(max(u, 0.0), 1.0)
-    return u * u * (3.0 - 2.0 * u), 6.0 * u * (1.0 - u)
 
 
 @dataclass(frozen=True)
@@ -43,10 +39,9 @@ class Move:
         """Feet positions (6, 3) and velocities (6, 3) at t."""
         if self.duration <= 0:
             return self.end.copy(), np.zeros_like(self.end)
-        s, ds = _s((t - self.t0) / self.duration)
-        inside = self.t0 <= t <= self.t0 + self.duration
-        return (self.start + (self.end - self.start) * s,
-                (self.end - self.start) * (ds / self.duration if inside else 0.0))
+        u = (t - self.t0) / self.duration
+        return (self.start + (self.end - self.start) * smoothstep(u),
+                (self.end - self.start) * (smoothstep_rate(u) / self.duration))
 
 
 def move_duration(kin: Mapping[str, LegKinematics], start: np.ndarray, end: np.ndarray,

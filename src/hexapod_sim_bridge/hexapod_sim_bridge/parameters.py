@@ -5,13 +5,12 @@ from __future__ import annotations
 from typing import Tuple
 
 from hexapod_description.parameters import COMMAND_TIMEOUT, Param
+from hexapod_description.robot import START_POSES
 
 from .realism import Realism, REALISM_BOUNDS
 
 MODES = ('lockstep', 'realtime')         # lockstep: tick by tick; realtime: the wall clock
 INTERPOLATIONS = ('hold', 'linear')    # how a tick's joint target is applied over the tick
-# the robot's pose at the start (and after a reset): its MJCF keyframe
-START_POSES = {'standing': 'stand', 'lying': 'lie'}
 PHYSICS_DT = Param('physics_dt', 0.001, 'MuJoCo time step (s)', (1e-5, 0.01), read_only=True)
 BRIDGE_PARAMETERS: Tuple[Param, ...] = (
     Param('lockstep_timeout', 1.0, "wall seconds to wait for a tick's commands before "

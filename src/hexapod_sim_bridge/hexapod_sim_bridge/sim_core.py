@@ -12,11 +12,11 @@ from typing import Dict, Optional, Union
 
 from hexapod_description.mjcf import build_mjcf
 from hexapod_description.robot import JOINT_NAMES, LEGS, load_robot, physics_substeps
-from hexapod_description.robot import RobotParams
+from hexapod_description.robot import RobotParams, START_POSES
 import mujoco
 import numpy as np
 
-from .parameters import INTERPOLATIONS, START_POSES
+from .parameters import INTERPOLATIONS
 from .realism import Realism
 
 
@@ -87,7 +87,7 @@ class SimCore:
         if interpolation not in INTERPOLATIONS:
             raise ValueError(f'interpolation must be one of {INTERPOLATIONS}')
         if start_pose not in START_POSES:
-            raise ValueError(f'start_pose must be one of {START_POSES}')
+            raise ValueError(f'start_pose must be one of {", ".join(START_POSES)}')
         self.model = model
         self.data = mujoco.MjData(model)
         self.realism = realism if realism is not None and realism.push_force_n else None
@@ -125,9 +125,7 @@ class SimCore:
         self.peak_load = np.zeros(len(LEGS))
         self.crossing_time = np.full(len(LEGS), np.nan)
         self._base = m.body('base_link').id
-        key = START_POSES[start_pose]
-        self._key = m.key(key).id if m.nkey and any(
-            m.key(k).name == key for k in range(m.nkey)) else None
+        self._key = m.key(START_POSES[start_pose]).id if m.nkey else None
         self.physics_resets = 0
         self.reset()
 

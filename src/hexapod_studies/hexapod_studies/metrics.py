@@ -9,25 +9,8 @@ from dataclasses import dataclass
 import math
 from typing import Dict, Optional, Sequence, Tuple
 
+from hexapod_description.robot_state import quat_to_rpy, tilt
 import numpy as np
-
-
-def quat_to_rpy(q: np.ndarray) -> np.ndarray:
-    """(..., 4) quaternions w x y z -> (..., 3) roll, pitch, yaw (rad), ZYX convention."""
-    q = np.asarray(q, float)
-    w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
-    roll = np.arctan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
-    pitch = np.arcsin(np.clip(2 * (w * y - z * x), -1.0, 1.0))
-    yaw = np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
-    return np.stack([roll, pitch, yaw], axis=-1)
-
-
-def tilt(q: np.ndarray) -> np.ndarray:
-    """(..., 4) quaternions w x y z -> angle between the body z axis and the world z axis
-    (rad, 0 upright, > pi/2 upside down): arccos of R[2, 2] = 1 - 2 (x^2 + y^2)."""
-    q = np.asarray(q, float)
-    r22 = 1.0 - 2.0 * (q[..., 1] ** 2 + q[..., 2] ** 2) / np.sum(q * q, axis=-1)
-    return np.arccos(np.clip(r22, -1.0, 1.0))
 
 
 def unwrapped_rpy(q: np.ndarray) -> np.ndarray:
