@@ -166,8 +166,8 @@ def graph_parameters(exp: Experiment, start_paused: bool = True, extra_subscribe
     if exp.start_pose != 'standing':
         bridge['start_pose'] = exp.start_pose
     bridge.update(exp.bridge)
-    if exp.realism:             # a less ideal robot, its noise seeded by the run's seed
-        bridge.update(exp.realism, realism_seed=exp.seed)
+    if exp.realism or exp.realism_ranges:   # a less ideal robot (its world and noise drawn
+        bridge.update(exp.realism_values(), realism_seed=exp.seed)     # by the run's seed)
     bridge.setdefault('lockstep_timeout', defaults(BRIDGE_PARAMETERS)['lockstep_timeout'])
     if sim_time:
         nodes['sim_bridge'] = (NODE_MODULES['sim_bridge'], bridge)

@@ -9,7 +9,7 @@ from dataclasses import dataclass, field
 from importlib import resources
 import math
 from pathlib import Path
-from typing import Any, Dict, Mapping, Optional, Tuple, Union
+from typing import Any, Dict, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import yaml
@@ -62,12 +62,31 @@ class JointLimit:
 
 @dataclass(frozen=True)
 class Servo:
-    kp: float
-    kv: float
-    torque_limit: float
-    damping: float
-    armature: float
-    frictionloss: float
+    """A position servo (robot.yaml `servo`, the ideal one, and `servo_models`)."""
+
+    kp: float               # N m/rad
+    kv: float               # N m s/rad
+    torque_limit: float     # N m, at rest
+    damping: float          # N m s/rad, the joint's
+    armature: float         # kg m^2
+    frictionloss: float     # N m
+    no_load_speed: float = 0.0   # rad/s; the torque limit falls to 0 there (0: no limit)
+    resolution: float = 0.0      # rad, the encoder's step (0: exact)
+
+    def torque_range(self, velocity: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+        """(lowest, highest) torque at joint `velocity`: a DC motor's line, the limit falling
+        from torque_limit at rest to 0 at no_load_speed in the direction of motion (braking
+        keeps the whole limit)."""
+        if not self.no_load_speed:
+            full = np.full(np.shape(velocity), self.torque_limit)
+            return -full, full
+        r = np.asarray(velocity) / self.no_load_speed
+        return (-self.torque_limit * np.clip(1.0 + r, 0.0, 1.0),
+                self.torque_limit * np.clip(1.0 - r, 0.0, 1.0))
+
+
+SERVO_KEYS = ('kp', 'kv', 'torque_limit', 'damping', 'armature', 'frictionloss')
+IDEAL_SERVO = 'ideal'       # robot.yaml's `servo`: Table 1's
 
 
 @dataclass(frozen=True)
@@ -89,7 +108,15 @@ class RobotParams:
     standing_reach: float
     standing_height: float
     sim: Dict[str, Any] = field(default_factory=dict)
+    servo_models: Dict[str, Servo] = field(default_factory=dict)   # by name, 'ideal' too
     source: Optional[Path] = None
+
+    def servo_model(self, name: str) -> Servo:
+        """A servo model by name (ValueError naming the known ones)."""
+        if name not in self.servo_models:
+            raise ValueError(f'unknown servo model {name!r}; this robot has '
+                             f'{", ".join(self.servo_models)}')
+        return self.servo_models[name]
 
     @property
     def leg_mass(self) -> float:
@@ -98,6 +125,14 @@ class RobotParams:
     @property
     def total_mass(self) -> float:
         return self.body_mass + len(LEGS) * self.leg_mass
+
+    def payload_limit(self, servo: Servo, mass_scale: float = 1.0) -> float:
+        """The largest payload (kg) on the torso the standing robot holds on a tripod: each
+        of three feet carries a third of the weight, the femur's servo (CTr) holds it at the
+        foot's horizontal distance (standing_reach - coxa length) within its torque limit."""
+        lever = self.standing_reach - self.coxa.length
+        gravity = abs(float(self.sim.get('gravity', -9.81)))
+        return 3.0 * servo.torque_limit / (gravity * lever) - mass_scale * self.total_mass
 
     def mount_position(self, leg: str) -> np.ndarray:
         """TC joint position in base_link (m)."""
@@ -185,13 +220,42 @@ def parse_robot(data: Mapping[str, Any], source: Optional[Path] = None) -> Robot
         foot_radius=_num(foot, 'radius', 'foot'),
         foot_friction=tuple(float(f) for f in friction),
         limits=limits,
-        servo=Servo(*(_num(servo, k, 'servo') for k in
-                      ('kp', 'kv', 'torque_limit', 'damping', 'armature', 'frictionloss'))),
+        servo=_servo(servo, 'servo'),
+        servo_models=_servo_models(data),
         standing_reach=_num(standing, 'foot_reach', 'standing'),
         standing_height=_num(standing, 'foot_height', 'standing', positive=False),
         sim=dict(data.get('simulation') or {}),
         source=source,
     )
+
+
+def _servo(d: Mapping[str, Any], where: str, extra: Sequence[str] = ()) -> Servo:
+    """A servo section: kp, torque_limit > 0, the rest >= 0."""
+    known = set(SERVO_KEYS) | set(extra)
+    unknown = sorted(set(d) - known)
+    if unknown:
+        raise ValueError(f'robot parameters: {where}.{unknown[0]}: unknown key; known: '
+                         f'{", ".join(sorted(known))}')
+    values = {}
+    for k in (*SERVO_KEYS, *extra):
+        v = _num(d, k, where, positive=k in ('kp', 'torque_limit'))
+        if v < 0:
+            raise ValueError(f'robot parameters: {where}.{k} must be >= 0, got {v!r}')
+        values[k] = v
+    return Servo(**values)
+
+
+def _servo_models(data: Mapping[str, Any]) -> Dict[str, Servo]:
+    models = {IDEAL_SERVO: _servo(_section(data, 'servo'), 'servo')}
+    named = data.get('servo_models') or {}
+    if not isinstance(named, Mapping):
+        raise ValueError('robot parameters: servo_models must be a mapping of name: servo')
+    for name, sec in named.items():
+        if name == IDEAL_SERVO or not isinstance(sec, Mapping):
+            raise ValueError(f'robot parameters: servo_models.{name}: must be a servo section '
+                             f'(and not named {IDEAL_SERVO}: that is `servo`)')
+        models[name] = _servo(sec, f'servo_models.{name}', ('no_load_speed', 'resolution'))
+    return models
 
 
 def default_robot_path() -> Path:

@@ -38,7 +38,7 @@ from hexapod_interface.topics import check_namespace, graph_types as interface_t
 from hexapod_leg_controller.parameters import LEG_PARAMETERS, leg_params
 from hexapod_sim_bridge.parameters import BRIDGE_PARAMETERS, MODES, PHYSICS_DT
 from hexapod_sim_bridge.parameters import REALISM_PARAMETERS
-from hexapod_sim_bridge.realism import Realism
+from hexapod_sim_bridge.realism import check_ranges, check_world, draw_world, Realism
 import yaml
 
 # the node parameters each section sets: the nodes declare exactly these, with these bounds
@@ -53,7 +53,8 @@ TOP_NUMBERS = (DURATION, CONTROL_RATE, PHYSICS_DT)
 DYNAMIXEL_KEYS = {'port': str, 'sensor_port': str, 'emulate': bool, 'servo_config': str}
 TOP_KEYS = {'name', 'scene', 'duration', 'seed', 'driver', 'mode', 'control_rate',
             'physics_dt', 'gait', 'legs', 'posture', 'guard', 'bridge', 'dynamixel', 'record',
-            'description', 'namespace', 'live_parameters', 'start_pose', 'realism'}
+            'description', 'namespace', 'live_parameters', 'start_pose', 'realism',
+            'realism_world'}
 DRIVERS = ('sim', 'dynamixel')
 TABLE1 = tuple(f'case{i}' for i in range(1, 6))     # the paper's five configurations
 
@@ -77,6 +78,8 @@ class Experiment:
     posture: Dict[str, Any] = field(default_factory=dict)     # beyond the paper; off if empty
     guard: Dict[str, Any] = field(default_factory=dict)       # beyond the paper; off if empty
     realism: Dict[str, Any] = field(default_factory=dict)     # a less ideal robot (sim only)
+    # a randomised world: realism parameter -> (low, high), drawn per seed (realism_values)
+    realism_ranges: Dict[str, Tuple[float, float]] = field(default_factory=dict)
     bridge: Dict[str, Any] = field(default_factory=dict)
     dynamixel: Dict[str, Any] = field(default_factory=dict)
     record_topics: Optional[List[str]] = None     # None: all
@@ -105,6 +108,11 @@ class Experiment:
         the tip-over guard."""
         return self.posture_control or self.tip_over_guard
 
+    def realism_values(self) -> Dict[str, Any]:
+        """The realism the bridge applies: the fixed values and this seed's draw of the
+        ranges (realism.draw_world: the same seed, the same world)."""
+        return {**self.realism, **draw_world(self.realism_ranges, self.seed, self.physics_dt)}
+
     def scene_spec(self) -> str:
         """The scene with the experiment's seed applied to random scenes."""
         from hexapod_description.scenes import SCENES, scene_parameters
@@ -121,7 +129,13 @@ class Experiment:
                     physics_dt=self.physics_dt, gait=dict(self.gait), legs=dict(self.legs),
                     **({'posture': dict(self.posture)} if self.posture else {}),
                     **({'guard': dict(self.guard)} if self.guard else {}),
-                    **({'realism': dict(self.realism)} if self.realism else {}),
+                    **({'realism': {**self.realism, **{k: list(v) for k, v in
+                                                       self.realism_ranges.items()}}}
+                       if self.realism or self.realism_ranges else {}),
+                    # the world drawn for this seed: the record of what ran (checked on load)
+                    **({'realism_world': draw_world(self.realism_ranges, self.seed,
+                                                    self.physics_dt)}
+                       if self.realism_ranges else {}),
                     bridge=dict(self.bridge), dynamixel=dict(self.dynamixel),
                     record=dict(topics=self.record_topics or 'all'),
                     description=self.description,
@@ -172,14 +186,41 @@ def _params_section(data: Mapping[str, Any], name: str) -> Dict[str, Any]:
         raise ConfigError(f'{name}.{e}') from None
 
 
+def _realism_section(data: Mapping[str, Any], exp: Experiment) -> None:
+    """realism: each key a value, or a range [low, high] drawn per seed (a randomised world);
+    realism_world, when given (a bag's config), must be this seed's draw."""
+    sec = data.get('realism') or {}
+    if not isinstance(sec, Mapping):
+        raise ConfigError(f'realism: must be a mapping, got {type(sec).__name__}')
+    fixed = {k: v for k, v in sec.items() if not isinstance(v, (list, tuple))}
+    try:
+        exp.realism = check_values(REALISM_PARAMETERS, fixed)
+        exp.realism_ranges = check_ranges({k: v for k, v in sec.items() if k not in fixed})
+    except ValueError as e:
+        raise ConfigError(f'realism.{e}') from None
+
+
 def _check_realism(exp: Experiment) -> None:
-    """The realism section's constraints: the push within the run, the simulator only."""
-    r = Realism(**exp.realism).validate()
-    if exp.realism and exp.driver != 'sim':
+    """The realism section's constraints (realism.check_world, at the worst of its ranges),
+    the simulator only."""
+    if (exp.realism or exp.realism_ranges) and exp.driver != 'sim':
         raise ValueError('the simulator applies it; a robot is as real as it is')
-    if r.push_force_n and r.push_time + r.push_duration > exp.duration:
-        raise ValueError(f'push_time: the push ({r.push_time:g} s + {r.push_duration:g} s) '
-                         f'ends after the run ({exp.duration:g} s)')
+    check_world(Realism(**exp.realism), exp.realism_ranges, exp.duration, exp.physics_dt,
+                load_robot(exp.bridge.get('robot_file') or None))
+
+
+def _check_world_record(data: Mapping[str, Any], exp: Experiment) -> None:
+    recorded = data.get('realism_world')
+    if recorded is None:
+        return
+    drawn = draw_world(exp.realism_ranges, exp.seed, exp.physics_dt)
+    if not isinstance(recorded, Mapping) or set(recorded) != set(drawn) or any(
+            not isinstance(recorded[k], (int, float)) or
+            not math.isclose(recorded[k], v, rel_tol=1e-12, abs_tol=1e-12)
+            for k, v in drawn.items()):
+        raise ConfigError(f'realism_world: {recorded!r} is not the world seed {exp.seed} '
+                          f'draws from the realism ranges ({drawn}); drop realism_world to '
+                          'draw it again')
 
 
 def _check_scene(exp: Experiment) -> None:
@@ -271,7 +312,7 @@ def parse_experiment(data: Any, source: Optional[str] = None) -> Experiment:
     exp.legs = _params_section(data, 'legs')
     exp.posture = _params_section(data, 'posture')
     exp.guard = _params_section(data, 'guard')
-    exp.realism = _params_section(data, 'realism')
+    _realism_section(data, exp)
     exp.bridge = _params_section(data, 'bridge')
     for name, check in (('gait', lambda: gait_params(exp.gait)),
                         ('legs', lambda: leg_params(exp.legs, 1.0 / exp.control_rate)),
@@ -282,6 +323,7 @@ def parse_experiment(data: Any, source: Optional[str] = None) -> Experiment:
             check()
         except ValueError as e:
             raise ConfigError(f'{name}: {e}') from None
+    _check_world_record(data, exp)
     _check_scene(exp)
     exp.dynamixel = _section(data, 'dynamixel', DYNAMIXEL_KEYS)
     if exp.driver == 'dynamixel':

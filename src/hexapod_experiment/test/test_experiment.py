@@ -99,6 +99,12 @@ NONSENSE = {
     'realism.encoder_resolution': [-0.001, 1.0],      # a radian per count is no encoder
     'realism.push_time': [-1.0], 'realism.push_force_n': [-1.0, 1e4],
     'realism.push_duration': [-0.1, 1000.0], 'realism.push_direction_deg': [1000.0],
+    'realism.gyro_bias': [-0.01, 100.0], 'realism.accel_bias': [-0.1, 1000.0],
+    'realism.sensor_latency_ms': [-1.0, 1e4],  # ten seconds late is no robot's bus
+    'realism.command_latency_ms': [-1.0, 1e4],
+    'realism.payload_kg': [-1.0, 1000.0],       # a tonne on a 1.3 kg robot
+    'realism.mass_scale': [0.0, -1.0, 100.0], 'realism.ground_friction': [-0.1, 100.0],
+    'realism.failure_time': [-1.0],
     'bridge.lockstep_timeout': [0.0, -1.0],
     'bridge.command_timeout': [0.0, 60.0],      # a watchdog of a minute is no watchdog
     'bridge.stats_period': [0.0, -1.0],
@@ -206,3 +212,39 @@ def test_a_push_after_the_run_or_realism_on_a_robot_is_refused():
                               dynamixel=dict(emulate=True), realism=dict(force_noise_n=0.1)))
     ok = parse_experiment(dict(name='x', realism=dict(force_noise_n=0.1)))
     assert ok.to_dict()['realism'] == {'force_noise_n': 0.1}
+
+
+@pytest.mark.parametrize('realism,words', [
+    (dict(sensor_latency_ms=2.5), 'realism: sensor_latency_ms: 2.5 ms is not a whole'),
+    (dict(command_latency_ms=[1.2, 1.8]), 'realism: command_latency_ms: .* holds no whole'),
+    (dict(payload_kg=5.5), 'realism: payload_kg: 5.5 kg is more than the legs can hold'),
+    (dict(payload_kg=[0.0, 4.0], mass_scale=[1.0, 4.0]), 'realism: payload_kg'),
+    (dict(leg_failure='limp', failure_time=30.0), 'realism: failure_time: 30 s is not'),
+    (dict(leg_failure='sulking'), 'realism.leg_failure: must be one of none, limp, locked'),
+    (dict(failed_leg='lx'), 'realism.failed_leg: must be one of'),
+    (dict(servo='mx64'), 'realism.servo: must be one of ideal'),
+    (dict(push_force_n=20.0, push_duration=0.1, push_time=[5.0, 29.95]),
+     'realism: push_time: the push .* ends after the run'),
+    (dict(force_noise_n=[0.4, 0.1]), 'realism.force_noise_n: the range .* is inverted'),
+    (dict(ground_friction=[0.5, 0.5]), 'realism.ground_friction: the range .* is empty')])
+def test_a_realism_that_cannot_be_is_refused_at_load_naming_the_key(realism, words):
+    with pytest.raises(ConfigError, match=words):
+        parse_experiment(dict(name='x', duration=30.0, realism=realism))
+
+
+def test_a_randomised_world_is_drawn_per_seed_and_recorded_in_the_config():
+    data = dict(name='x', seed=4, realism=dict(force_noise_n=[0.1, 0.5], servo='ax12a',
+                                               sensor_latency_ms=[0.0, 20.0]))
+    exp = parse_experiment(data)
+    world = exp.realism_values()
+    assert world['servo'] == 'ax12a' and 0.1 <= world['force_noise_n'] <= 0.5
+    record = exp.to_dict()
+    assert record['realism'] == data['realism']
+    drawn = ('force_noise_n', 'sensor_latency_ms')
+    assert record['realism_world'] == {k: world[k] for k in drawn}
+    again = parse_experiment(record)          # the bag's config runs the same world
+    assert again.realism_values() == world
+    other = parse_experiment({**data, 'seed': 5}).realism_values()
+    assert other['force_noise_n'] != world['force_noise_n']
+    with pytest.raises(ConfigError, match='^realism_world: .* is not the world seed 5'):
+        parse_experiment({**record, 'seed': 5})

@@ -70,7 +70,7 @@ class SimBridge(Node):
         self.mode = declare('mode', 'lockstep', 'lockstep or realtime', **ro)
         v = {p.name: declare_param(self, p) for p in BRIDGE_PARAMETERS}
         realism = Realism(**{p.name: declare_param(self, p) for p in REALISM_PARAMETERS})
-        self.sensors = SensorModel(realism, declare_param(self, REALISM_SEED))
+        realism_seed = declare_param(self, REALISM_SEED)
         self.lockstep_timeout, self.command_timeout = v['lockstep_timeout'], v['command_timeout']
         interpolation = v['command_interpolation']
         self.ground_truth, self.stats_period = v['publish_ground_truth'], v['stats_period']
@@ -109,6 +109,8 @@ class SimBridge(Node):
         self.sim = make_sim(self.scene, 1.0 / rate, interpolation, physics_dt,
                             robot_file or None, v['start_pose'], realism)
         self.sim.force_threshold = force_threshold
+        self.sensors = SensorModel(realism, realism_seed,
+                                   self.sim.servo.resolution if self.sim.servo else 0.0)
         self.period_ns = int(round(1e9 / rate))
         self.filter = CommandFilter(self.sim.limits)
         self.tick = 0

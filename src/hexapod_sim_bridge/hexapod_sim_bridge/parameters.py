@@ -2,12 +2,13 @@
 bounds; no ROS. bridge_node declares exactly these (and its own wiring parameters)."""
 from __future__ import annotations
 
+from dataclasses import fields
 from typing import Tuple
 
 from hexapod_description.parameters import COMMAND_TIMEOUT, Param
 from hexapod_description.robot import START_POSES
 
-from .realism import Realism, REALISM_BOUNDS
+from .realism import Realism, REALISM_BOUNDS, REALISM_CHOICES
 
 MODES = ('lockstep', 'realtime')         # lockstep: tick by tick; realtime: the wall clock
 INTERPOLATIONS = ('hold', 'linear')    # how a tick's joint target is applied over the tick
@@ -29,19 +30,33 @@ BRIDGE_PARAMETERS: Tuple[Param, ...] = (
 
 
 _DOC = {
+    'servo': 'the servo model (robot.yaml servo_models; ideal: the MJCF\'s, Table 1\'s)',
     'force_noise_n': 'foot force noise, standard deviation per axis (N)',
     'force_bias_n': 'foot force bias, standard deviation of each foot\'s (N)',
     'gyro_noise': 'IMU angular velocity noise, standard deviation (rad/s)',
+    'gyro_bias': 'IMU angular velocity bias, standard deviation of the run\'s (rad/s)',
     'accel_noise': 'IMU acceleration noise, standard deviation (m/s^2)',
-    'encoder_resolution': 'joint encoder resolution the positions are rounded to (rad; 0 off)',
+    'accel_bias': 'IMU acceleration bias, standard deviation of the run\'s (m/s^2)',
+    'encoder_resolution': 'joint encoder resolution the positions are rounded to (rad; 0: '
+                          'the servo model\'s)',
+    'sensor_latency_ms': 'the sensors published at a tick are this much older (ms, whole '
+                         'physics steps)',
+    'command_latency_ms': 'a tick\'s commands reach the servos this much later (ms, whole '
+                          'physics steps)',
     'push_time': 'a push on the torso: its start (s, sim time)',
     'push_force_n': 'a push on the torso: its horizontal force (N; 0 no push)',
     'push_duration': 'a push on the torso: how long (s)',
     'push_direction_deg': 'a push on the torso: its direction (deg, world; 0 +x, 90 +y)',
+    'payload_kg': 'a payload on the torso, at its centre of mass (kg)',
+    'mass_scale': 'every body of the robot, mass and inertia, scaled by this',
+    'ground_friction': 'sliding friction of the feet on the ground (0: the scene\'s)',
+    'leg_failure': 'a leg that fails: none, limp (torque off) or locked (holds where it was)',
+    'failed_leg': 'the leg that fails',
+    'failure_time': 'when the leg fails (s, sim time)',
 }
 # the experiment config's `realism:` section (realism.py); the ideal robot by default
 REALISM_PARAMETERS: Tuple[Param, ...] = tuple(
-    Param(name, getattr(Realism(), name), _DOC[name], REALISM_BOUNDS[name], read_only=True)
-    for name in REALISM_BOUNDS)
+    Param(f.name, getattr(Realism(), f.name), _DOC[f.name], REALISM_BOUNDS.get(f.name),
+          REALISM_CHOICES.get(f.name, ()), read_only=True) for f in fields(Realism))
 REALISM_SEED = Param('realism_seed', 0, 'seed of the sensor noise and bias (the run\'s seed)',
                      (0, 2 ** 63 - 1), read_only=True)

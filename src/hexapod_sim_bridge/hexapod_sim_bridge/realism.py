@@ -1,5 +1,6 @@
-"""A simulated robot less ideal than MuJoCo's (issue 24, first part): sensor noise and bias,
-encoder quantisation, and a push on the torso; no ROS.
+"""A simulated robot less ideal than MuJoCo's (issue 24): servo models, sensor noise and bias,
+encoder quantisation, latency, pushes, a payload, the ground's friction, a failing leg, and
+worlds drawn from ranges; no ROS.
 
 What a real robot's sensors add to the truth, per tick, seeded from the run's seed so that a
 run stays bit-identical when repeated (MuJoCo has no sensor noise since 3.1.4; MuJoCo
@@ -7,51 +8,95 @@ Playground adds it to the observations the same way):
 
     F_meas = F + b_F + n_F,   n_F ~ N(0, force_noise_n^2) per axis, b_F ~ N(0, force_bias_n^2)
                                                           drawn once per foot and axis
-    w_meas = w + n_w,         n_w ~ N(0, gyro_noise^2)
-    a_meas = a + n_a,         n_a ~ N(0, accel_noise^2)
-    q_meas = r round(q / r),  r = encoder_resolution (0: off)
+    w_meas = w + b_w + n_w,   n_w ~ N(0, gyro_noise^2),   b_w ~ N(0, gyro_bias^2) once a run
+    a_meas = a + b_a + n_a,   n_a ~ N(0, accel_noise^2),  b_a ~ N(0, accel_bias^2) once a run
+    q_meas = r round(q / r),  r = encoder_resolution, or the servo model's (0: exact)
 
 The IMU's orientation is left exact (the bridge reports the simulator's; a robot's estimator
-is out of scope here). A push is a horizontal force on the torso, force_n along
-direction_deg (0: +x world, 90: +y), from time for duration seconds. All zero (the default):
-the ideal robot, nothing drawn, the paper's runs unchanged.
+is out of scope here). Latency (sim_core.SimCore): the sensors published at a tick are those of
+sensor_latency_ms earlier, a tick's commands reach the servos command_latency_ms later, both
+whole physics steps (a bus and a sensor board add them; lockstep stays exact). The ground
+truth (/body/pose, /sim/*) is never delayed nor noisy: the measures read it.
+
+A push is a horizontal force on the torso, force_n along direction_deg (0: +x world, 90: +y),
+from time for duration seconds. payload_kg is a point mass at the torso's centre of mass;
+mass_scale scales every body of the robot (mass and inertia); ground_friction is the sliding
+friction of the feet on the ground (0: the scene's own). leg_failure makes failed_leg limp
+(torque off) or locked (holding where it was, deaf to commands) from failure_time on.
+
+Defaults are the ideal robot: nothing drawn, nothing changed, the paper's runs unchanged.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
 import math
-from typing import Tuple
+from typing import Any, Dict, Mapping, Tuple
 
 from hexapod_description.parameters import check_bounds
+from hexapod_description.robot import IDEAL_SERVO, LEGS, load_robot
 import numpy as np
 
-# name: (range) of each parameter, the bridge's and the experiment's `realism:` section
+# name: (range) of each numeric parameter, the bridge's and the experiment's `realism:` section
 REALISM_BOUNDS = dict(force_noise_n=(0.0, 100.0), force_bias_n=(0.0, 100.0),
-                      gyro_noise=(0.0, 10.0), accel_noise=(0.0, 100.0),
-                      encoder_resolution=(0.0, 0.1), push_time=(0.0, 86400.0),
+                      gyro_noise=(0.0, 10.0), gyro_bias=(0.0, 10.0),
+                      accel_noise=(0.0, 100.0), accel_bias=(0.0, 100.0),
+                      encoder_resolution=(0.0, 0.1),
+                      sensor_latency_ms=(0.0, 1000.0), command_latency_ms=(0.0, 1000.0),
+                      push_time=(0.0, 86400.0),
                       push_force_n=(0.0, 500.0), push_duration=(0.0, 60.0),
-                      push_direction_deg=(-360.0, 360.0))
+                      push_direction_deg=(-360.0, 360.0), payload_kg=(0.0, 100.0),
+                      mass_scale=(0.1, 10.0), ground_friction=(0.0, 5.0),
+                      failure_time=(0.0, 86400.0))
+LEG_FAILURES = ('none', 'limp', 'locked')
+# name: choices of each string parameter (the servo models: the packaged robot's)
+REALISM_CHOICES = dict(servo=tuple(load_robot().servo_models), leg_failure=LEG_FAILURES,
+                       failed_leg=LEGS)
+LATENCIES = ('sensor_latency_ms', 'command_latency_ms')
+# the salt of the draw of a randomised world (a run's seed and this): apart from the scene's
+# and the sensor noise's streams
+WORLD_SALT = 0x24
 
 
 @dataclass(frozen=True)
 class Realism:
+    servo: str = IDEAL_SERVO          # robot.yaml servo model
     force_noise_n: float = 0.0         # N, standard deviation
     force_bias_n: float = 0.0          # N, standard deviation of the per-foot bias
     gyro_noise: float = 0.0            # rad/s
+    gyro_bias: float = 0.0             # rad/s, standard deviation of the run's bias
     accel_noise: float = 0.0           # m/s^2
-    encoder_resolution: float = 0.0    # rad
+    accel_bias: float = 0.0            # m/s^2, standard deviation of the run's bias
+    encoder_resolution: float = 0.0    # rad (0: the servo model's)
+    sensor_latency_ms: float = 0.0     # ms, whole physics steps
+    command_latency_ms: float = 0.0    # ms, whole physics steps
     push_time: float = 0.0             # s
     push_force_n: float = 0.0          # N
     push_duration: float = 0.0         # s
     push_direction_deg: float = 0.0    # deg, world
+    payload_kg: float = 0.0            # kg, on the torso
+    mass_scale: float = 1.0            # every body of the robot
+    ground_friction: float = 0.0       # sliding; 0: the scene's
+    leg_failure: str = 'none'          # none, limp, locked
+    failed_leg: str = 'lf'
+    failure_time: float = 0.0          # s, sim time
 
     def validate(self) -> 'Realism':
-        return check_bounds(self, REALISM_BOUNDS)
+        check_bounds(self, REALISM_BOUNDS)
+        for name, choices in REALISM_CHOICES.items():
+            if getattr(self, name) not in choices:
+                raise ValueError(f'{name} must be one of {", ".join(choices)}, got '
+                                 f'{getattr(self, name)!r}')
+        return self
 
     @property
     def sensors(self) -> bool:
-        return any((self.force_noise_n, self.force_bias_n, self.gyro_noise,
-                    self.accel_noise, self.encoder_resolution))
+        """Noise, bias or quantisation on the sensors."""
+        return any((self.force_noise_n, self.force_bias_n, self.gyro_noise, self.gyro_bias,
+                    self.accel_noise, self.accel_bias, self.encoder_resolution))
+
+    @property
+    def ideal(self) -> bool:
+        return self == Realism()
 
     def push_force(self, t: float) -> Tuple[float, float]:
         """The push's world force (x, y) at sim time t (zero outside it)."""
@@ -61,31 +106,119 @@ class Realism:
         a = math.radians(self.push_direction_deg)
         return self.push_force_n * math.cos(a), self.push_force_n * math.sin(a)
 
+    def latency_steps(self, physics_dt: float) -> Tuple[int, int]:
+        """(sensor, command) latency in physics steps; ValueError naming the latency that is
+        not a whole number of them."""
+        return tuple(latency_steps(getattr(self, k), physics_dt, k) for k in LATENCIES)
+
+
+def latency_steps(ms: float, physics_dt: float, name: str) -> int:
+    """`ms` as a whole number of physics steps of physics_dt s (ValueError naming `name`)."""
+    steps = ms * 1e-3 / physics_dt
+    n = int(round(steps))
+    if abs(steps - n) > 1e-6:
+        raise ValueError(f'{name}: {ms:g} ms is not a whole number of physics steps '
+                         f'({physics_dt * 1e3:g} ms each)')
+    return n
+
+
+NUMERIC = tuple(f.name for f in fields(Realism) if f.name in REALISM_BOUNDS)
+
+
+def check_ranges(ranges: Mapping[str, Any]) -> Dict[str, Tuple[float, float]]:
+    """A randomised world's ranges, name -> [low, high] of a numeric realism parameter, each
+    end within its bounds; ValueError naming the key of an unknown, empty or inverted one."""
+    out = {}
+    for name, r in ranges.items():
+        if name not in REALISM_BOUNDS:
+            raise ValueError(f'{name}: not a number to draw; numbers: {", ".join(NUMERIC)}')
+        if not (isinstance(r, (list, tuple)) and len(r) == 2):
+            raise ValueError(f'{name}: a range is [low, high], got {r!r}')
+        lo, hi = r
+        check_bounds(Realism(**{name: lo}), {name: REALISM_BOUNDS[name]})
+        check_bounds(Realism(**{name: hi}), {name: REALISM_BOUNDS[name]})
+        if not lo < hi:
+            raise ValueError(f'{name}: the range [{lo:g}, {hi:g}] is '
+                             f'{"empty" if lo == hi else "inverted"} (low < high; a fixed '
+                             'value is a number)')
+        out[name] = (float(lo), float(hi))
+    return out
+
+
+def draw_world(ranges: Mapping[str, Tuple[float, float]], seed: int,
+               physics_dt: float) -> Dict[str, float]:
+    """One world of the ranges for a run's seed: each value uniform in its range, in the
+    order of the names (a latency: a whole number of physics steps, uniform over those in its
+    range). The same seed, the same world: a run is reproduced from its config."""
+    rng = np.random.default_rng([seed, WORLD_SALT])
+    out = {}
+    for name in sorted(ranges):
+        lo, hi = ranges[name]
+        if name in LATENCIES:
+            first, last = math.ceil(lo * 1e-3 / physics_dt - 1e-9), \
+                math.floor(hi * 1e-3 / physics_dt + 1e-9)
+            if first > last:
+                raise ValueError(f'{name}: [{lo:g}, {hi:g}] ms holds no whole physics step '
+                                 f'({physics_dt * 1e3:g} ms each)')
+            out[name] = int(rng.integers(first, last + 1)) * physics_dt * 1e3
+        else:
+            out[name] = float(rng.uniform(lo, hi))
+    return out
+
+
+def check_world(realism: Realism, ranges: Mapping[str, Tuple[float, float]],
+                duration: float, physics_dt: float, robot: Any = None) -> None:
+    """The constraints between a realism's values, at the worst of its ranges: a push and a
+    failure within the run, latencies of whole physics steps, the servo model on the robot,
+    a payload the legs can hold (robot.payload_limit). ValueError naming the key."""
+    hi = {k: ranges[k][1] if k in ranges else getattr(realism, k) for k in REALISM_BOUNDS}
+    realism.validate().latency_steps(physics_dt)
+    draw_world({k: v for k, v in ranges.items() if k in LATENCIES}, 0, physics_dt)
+    if hi['push_force_n'] and hi['push_time'] + hi['push_duration'] > duration:
+        raise ValueError(f'push_time: the push ({hi["push_time"]:g} s + '
+                         f'{hi["push_duration"]:g} s) ends after the run ({duration:g} s)')
+    if realism.leg_failure != 'none' and hi['failure_time'] >= duration:
+        raise ValueError(f'failure_time: {hi["failure_time"]:g} s is not within the run '
+                         f'({duration:g} s)')
+    robot = robot or load_robot()
+    servo = robot.servo_model(realism.servo)
+    limit = robot.payload_limit(servo, hi['mass_scale'])
+    if hi['payload_kg'] > limit:
+        raise ValueError(f'payload_kg: {hi["payload_kg"]:g} kg is more than the legs can hold '
+                         f'on a tripod with the {realism.servo} servo ({limit:.2f} kg at its '
+                         f'{servo.torque_limit:g} N m)')
+
 
 class SensorModel:
     """The noise, bias and quantisation of Realism on each tick's snapshot."""
 
-    def __init__(self, realism: Realism, seed: int) -> None:
-        self.realism = realism.validate()
+    def __init__(self, realism: Realism, seed: int, encoder_resolution: float = 0.0) -> None:
+        """encoder_resolution: the servo model's, used when the realism sets none."""
+        self.realism = r = realism.validate()
+        self.resolution = r.encoder_resolution or encoder_resolution
         self.rng = np.random.default_rng(seed)
-        self.force_bias = self.rng.normal(0.0, realism.force_bias_n, (6, 3)) \
-            if realism.force_bias_n else np.zeros((6, 3))
+        self.force_bias = self.rng.normal(0.0, r.force_bias_n, (6, 3)) \
+            if r.force_bias_n else np.zeros((6, 3))
+        self.gyro_bias = self.rng.normal(0.0, r.gyro_bias, 3) if r.gyro_bias else np.zeros(3)
+        self.accel_bias = self.rng.normal(0.0, r.accel_bias, 3) if r.accel_bias \
+            else np.zeros(3)
+        self.active = r.sensors or bool(self.resolution)
 
     def apply(self, snapshot):
         """The snapshot as the sensors report it (the same object when all is off)."""
         r = self.realism
-        if not r.sensors:
+        if not self.active:
             return snapshot
         force = snapshot.foot_force + self.force_bias
         if r.force_noise_n:
             force = force + self.rng.normal(0.0, r.force_noise_n, force.shape)
-        gyro, accel = snapshot.imu_gyro, snapshot.imu_accel
+        gyro, accel = snapshot.imu_gyro + self.gyro_bias, snapshot.imu_accel + self.accel_bias
         if r.gyro_noise:
             gyro = gyro + self.rng.normal(0.0, r.gyro_noise, 3)
         if r.accel_noise:
             accel = accel + self.rng.normal(0.0, r.accel_noise, 3)
         position = snapshot.position
-        if r.encoder_resolution:
-            position = np.round(position / r.encoder_resolution) * r.encoder_resolution
+        if self.resolution:
+            position = np.round(position / self.resolution) * self.resolution
         return replace(snapshot, foot_force=force, imu_gyro=gyro, imu_accel=accel,
                        position=position)

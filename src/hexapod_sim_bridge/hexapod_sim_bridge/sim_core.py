@@ -2,22 +2,27 @@
 
 Owns the model and data, applies position targets to the servos over one control period
 (held or linearly interpolated) and reads every sensor of the robot interface in SI units and
-the interface's sign conventions (docs/robot_interface.md).
+the interface's sign conventions (docs/robot_interface.md). A Realism (realism.py) makes the
+robot less ideal: its servo model, masses, payload, the ground's friction, a push, latency and
+a failing leg are applied here; the sensor noise by the bridge on each snapshot.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections import deque
+from dataclasses import dataclass, fields
+import math
 from pathlib import Path
 from typing import Dict, Optional, Union
 
 from hexapod_description.mjcf import build_mjcf
 from hexapod_description.robot import JOINT_NAMES, LEGS, load_robot, physics_substeps
-from hexapod_description.robot import RobotParams, START_POSES
+from hexapod_description.robot import IDEAL_SERVO, leg_joint_names, RobotParams, Servo
+from hexapod_description.robot import START_POSES
 import mujoco
 import numpy as np
 
 from .parameters import INTERPOLATIONS
-from .realism import Realism
+from .realism import check_world, Realism
 
 
 def joint_work(power: np.ndarray, dt: float) -> tuple:
@@ -53,6 +58,12 @@ class Snapshot:
     foot_contact_force: np.ndarray  # (6,) N, solver normal force
 
 
+# what the robot's sensors read (delayed by the sensor latency); the rest is ground truth
+SENSOR_FIELDS = ('position', 'velocity', 'effort', 'foot_force', 'foot_torque', 'imu_quat',
+                 'imu_gyro', 'imu_accel')
+assert set(SENSOR_FIELDS) < {f.name for f in fields(Snapshot)}
+
+
 def load_model(scene: str, robot: Optional[RobotParams] = None,
                timestep: Optional[float] = None) -> mujoco.MjModel:
     """Compile a scene spec (see hexapod_description.scenes) or an MJCF file path.
@@ -83,14 +94,19 @@ class SimCore:
 
     def __init__(self, model: mujoco.MjModel, control_period: float,
                  interpolation: str = 'hold', start_pose: str = 'standing',
-                 realism: Optional[Realism] = None) -> None:
+                 realism: Optional[Realism] = None, servo: Optional[Servo] = None) -> None:
+        """servo: the model realism.servo names (robot.yaml servo_models), applied to every
+        joint unless it is the ideal one (the MJCF's)."""
         if interpolation not in INTERPOLATIONS:
             raise ValueError(f'interpolation must be one of {INTERPOLATIONS}')
         if start_pose not in START_POSES:
             raise ValueError(f'start_pose must be one of {", ".join(START_POSES)}')
         self.model = model
         self.data = mujoco.MjData(model)
-        self.realism = realism if realism is not None and realism.push_force_n else None
+        self.realism = realism = (realism or Realism()).validate()
+        self.servo = servo if realism.servo != IDEAL_SERVO else None
+        if realism.servo != IDEAL_SERVO and servo is None:
+            raise ValueError(f'servo: the model of {realism.servo!r} is not given')
         self.substeps = physics_substeps(control_period, model.opt.timestep)
         self.control_period = control_period
         self.interpolation = interpolation
@@ -127,7 +143,39 @@ class SimCore:
         self._base = m.body('base_link').id
         self._key = m.key(START_POSES[start_pose]).id if m.nkey else None
         self.physics_resets = 0
+        self.sensor_delay, self.command_delay = realism.latency_steps(m.opt.timestep)
+        self.steps = 0              # physics steps since the start
+        self._apply_world()
         self.reset()
+
+    # ------------------------------------------------------------------ a less ideal robot
+    def _apply_world(self) -> None:
+        """The realism's changes to the model: servo model, masses, payload, friction."""
+        m, r = self.model, self.realism
+        robot = m.body_rootid == self._base           # the robot's bodies
+        if self.servo is not None:
+            s, a, dof = self.servo, self._act, self._vadr
+            m.dof_armature[dof], m.dof_damping[dof] = s.armature, s.damping
+            m.dof_frictionloss[dof] = s.frictionloss
+            m.actuator_gainprm[a, 0] = s.kp
+            m.actuator_biasprm[a, 1], m.actuator_biasprm[a, 2] = -s.kp, -s.kv
+            m.actuator_forcerange[a] = (-s.torque_limit, s.torque_limit)
+        if r.mass_scale != 1.0:
+            m.body_mass[robot] *= r.mass_scale
+            m.body_inertia[robot] *= r.mass_scale
+        if r.payload_kg:            # a point mass at the torso's centre of mass
+            m.body_mass[self._base] += r.payload_kg
+        if r.ground_friction:       # the feet on the ground: both sides of the contact
+            feet = list(self._foot_geom)
+            ground = np.flatnonzero(~robot[m.geom_bodyid])
+            m.geom_friction[feet, 0] = r.ground_friction
+            m.geom_friction[ground, 0] = r.ground_friction
+        if self.servo is not None or r.mass_scale != 1.0 or r.payload_kg:
+            mujoco.mj_setConst(m, self.data)
+        self._failed = np.array([JOINT_NAMES.index(j) for j in leg_joint_names(r.failed_leg)]) \
+            if r.leg_failure != 'none' else None
+        self.leg_failed = False
+        self._locked_at: Optional[np.ndarray] = None
 
     def set_torque(self, joint: int, enabled: bool) -> None:
         """Servo torque on/off (index in JOINT_NAMES): off zeroes the actuator's gains, so
@@ -155,6 +203,12 @@ class SimCore:
         self.data.ctrl[self._act] = self.targets
         mujoco.mj_forward(self.model, self.data)
         self._last_load = -self.data.sensordata[self._load_index]
+        # latency: the commands on their way (apply step, targets), the sensors read for the
+        # ticks to come (tick -> readings), those before the start (the state now)
+        self._commands: deque = deque()
+        self._ramp = (0, self.targets.copy(), self.targets.copy())   # (from step, start, end)
+        self._read: Dict[int, dict] = {}
+        self._first_read = self._sensors()
 
     @property
     def time(self) -> float:
@@ -169,19 +223,34 @@ class SimCore:
     def advance(self) -> bool:
         """Step one control period. Returns False when the physics diverged (the state is
         then reset to the keyframe and counted in physics_resets)."""
-        m, d = self.model, self.data
+        m, d, r = self.model, self.data, self.realism
         start = d.ctrl[self._act].copy()
         loads, times, sensordata, power = self._loads, self._load_time, d.sensordata, \
             self._power
+        late = bool(self.command_delay)
+        if late:                    # this tick's targets reach the servos that much later
+            self._commands.append((self.steps + self.command_delay, self.targets.copy()))
         for k in range(1, self.substeps + 1):
-            if self.interpolation == 'linear':
+            if late:
+                d.ctrl[self._act] = self._delayed_ctrl()
+            elif self.interpolation == 'linear':
                 d.ctrl[self._act] = start + (self.targets - start) * (k / self.substeps)
             else:
                 d.ctrl[self._act] = self.targets
+            if self._failed is not None:
+                self._fail_leg()
+            if self.servo is not None and self.servo.no_load_speed:
+                # the servo's torque-speed line (robot.Servo.torque_range)
+                lo, hi = self.servo.torque_range(d.qvel[self._vadr])
+                m.actuator_forcerange[self._act, 0], m.actuator_forcerange[self._act, 1] = lo, hi
             times[k - 1] = d.time       # the sensors mj_step computes are of this state
-            if self.realism is not None:          # a push on the torso (realism.py)
-                d.xfrc_applied[self._base, :2] = self.realism.push_force(d.time)
+            if r.push_force_n:          # a push on the torso (realism.py)
+                d.xfrc_applied[self._base, :2] = r.push_force(d.time)
             mujoco.mj_step(m, d)
+            self.steps += 1
+            if self.sensor_delay and (self.steps + self.sensor_delay) % self.substeps == 0:
+                self._read[(self.steps + self.sensor_delay) // self.substeps] = \
+                    self._sensors()
             loads[k - 1] = sensordata[self._load_index]
             # the servo's torque of this step times the joint's velocity it produced
             power[k - 1] = d.actuator_force[self._act] * d.qvel[self._vadr]
@@ -196,6 +265,31 @@ class SimCore:
             return False
         return True
 
+    def _delayed_ctrl(self) -> np.ndarray:
+        """The servos' targets at this physics step under the command latency: the latest
+        command that has arrived, held or ramped over a period from its arrival."""
+        while self._commands and self._commands[0][0] <= self.steps:
+            _, targets = self._commands.popleft()
+            self._ramp = (self.steps, self.data.ctrl[self._act].copy(), targets)
+        since, start, end = self._ramp
+        if self.interpolation == 'linear':
+            return start + (end - start) * min(1.0, (self.steps - since + 1) / self.substeps)
+        return end
+
+    def _fail_leg(self) -> None:
+        """From failure_time on: the failed leg's servos off (limp) or holding where they
+        were, deaf to commands (locked)."""
+        d = self.data
+        if not self.leg_failed and d.time >= self.realism.failure_time:
+            self.leg_failed = True
+            if self.realism.leg_failure == 'limp':
+                for j in self._failed:
+                    self.set_torque(int(j), False)
+            else:
+                self._locked_at = d.qpos[self._qadr[self._failed]].copy()
+        if self._locked_at is not None:
+            d.ctrl[self._act[self._failed]] = self._locked_at
+
     def _foot_loads(self) -> None:
         """peak_load and crossing_time of the period just stepped (see FootLoads.msg)."""
         load = -self._loads
@@ -207,7 +301,8 @@ class SimCore:
         self.crossing_time = np.where(rose.any(axis=0), self._load_time[first], np.nan)
         self._last_load = load[-1].copy()
 
-    def snapshot(self) -> Snapshot:
+    def _sensors(self) -> dict:
+        """What the robot's sensors read now (SENSOR_FIELDS, copies)."""
         d = self.data
         sd = d.sensordata
 
@@ -215,6 +310,28 @@ class SimCore:
             a, b = self._sensor[key]
             return sd[a:b]
 
+        return dict(
+            position=d.qpos[self._qadr].copy(),
+            velocity=d.qvel[self._vadr].copy(),
+            effort=d.actuator_force[self._act].copy(),
+            # MuJoCo reports the force of the parent (tibia) on the foot body; the load cell
+            # reads the foot's load on the leg, the opposite.
+            foot_force=-np.array([sens((leg, 'force')) for leg in LEGS]),
+            foot_torque=-np.array([sens((leg, 'torque')) for leg in LEGS]),
+            imu_quat=sens('imu_quat').copy(),
+            imu_gyro=sens('imu_gyro').copy(),
+            imu_accel=sens('imu_accel').copy())
+
+    def snapshot(self) -> Snapshot:
+        """The tick's ground truth, and its sensors as read sensor_latency_ms earlier."""
+        d = self.data
+        if self.sensor_delay:
+            tick = self.steps // self.substeps
+            read = self._read.pop(tick, None) or self._first_read
+            for old in [k for k in self._read if k < tick]:
+                del self._read[old]
+        else:
+            read = self._sensors()
         contact = np.zeros(len(LEGS), bool)
         cforce = np.zeros(len(LEGS))
         f6 = np.zeros(6)
@@ -228,29 +345,25 @@ class SimCore:
                     cforce[leg] += f6[0]
         return Snapshot(
             time=float(d.time),
-            position=d.qpos[self._qadr].copy(),
-            velocity=d.qvel[self._vadr].copy(),
-            effort=d.actuator_force[self._act].copy(),
-            # MuJoCo reports the force of the parent (tibia) on the foot body; the load cell
-            # reads the foot's load on the leg, the opposite.
-            foot_force=-np.array([sens((leg, 'force')) for leg in LEGS]),
-            foot_torque=-np.array([sens((leg, 'torque')) for leg in LEGS]),
             base_position=d.xpos[self._base].copy(),
             base_quat=d.xquat[self._base].copy(),
-            imu_quat=sens('imu_quat').copy(),
-            imu_gyro=sens('imu_gyro').copy(),
-            imu_accel=sens('imu_accel').copy(),
             foot_world=d.site_xpos[self._foot_site].copy(),
             foot_contact=contact,
             foot_contact_force=cforce,
-        )
+            **read)
 
 
 def make_sim(scene: str, control_period: float, interpolation: str = 'hold',
              timestep: Optional[float] = None,
              robot_path: Union[str, Path, None] = None,
              start_pose: str = 'standing', realism: Optional[Realism] = None) -> SimCore:
-    """Load a scene and wrap it in a SimCore."""
-    robot = load_robot(robot_path) if robot_path else None
-    return SimCore(load_model(scene, robot, timestep), control_period, interpolation,
-                   start_pose, realism)
+    """Load a scene and wrap it in a SimCore (with the realism's servo model, from the
+    robot's robot.yaml; its values checked as an experiment's are: realism.check_world)."""
+    robot = load_robot(robot_path) if robot_path else load_robot()
+    model = load_model(scene, robot, timestep)
+    servo = None
+    if realism is not None:
+        check_world(realism, {}, math.inf, model.opt.timestep, robot)
+        if realism.servo != IDEAL_SERVO:
+            servo = robot.servo_model(realism.servo)
+    return SimCore(model, control_period, interpolation, start_pose, realism, servo)

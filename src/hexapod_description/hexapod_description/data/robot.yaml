@@ -57,6 +57,35 @@ servo:
   damping: 0.02           # [assumption: gear-train viscous friction] (N m s / rad)
   armature: 0.002         # [assumption: reflected rotor inertia through ~254:1 gears] (kg m^2)
   frictionloss: 0.01      # [assumption: gear-train Coulomb friction] (N m)
+  # (no speed limit and an exact encoder: the ideal servo of Table 1)
+
+servo_models:
+  # Servos from published data, chosen per experiment (the sim bridge's `realism.servo`;
+  # `ideal` is the servo above). The same keys, and: no_load_speed, the servo's speed at no
+  # load (rad/s; its torque falls linearly from torque_limit at rest to 0 there, a DC motor's
+  # line); resolution, its encoder's step (rad; the joint positions it reports are rounded).
+  xm430_w350:
+    # Dynamixel XM430-W350 (the Dynamixel driver's servo, hexapod_dynamixel).
+    # [Menagerie op3]: MuJoCo Menagerie robotis_op3/op3.xml, the XM430-W350 servos of the
+    # ROBOTIS OP3 identified (kp, damping, armature, frictionloss)
+    kp: 21.1              # [Menagerie op3] (N m/rad)
+    kv: 0.0               # [Menagerie op3: no derivative term; the damping below is it]
+    torque_limit: 4.1     # [ROBOTIS e-Manual XM430-W350: stall torque 4.1 N m at 12 V]
+    no_load_speed: 4.817  # [e-Manual: no-load speed 46 rpm at 12 V] (rad/s)
+    damping: 1.084        # [Menagerie op3] (N m s/rad)
+    armature: 0.045       # [Menagerie op3: reflected rotor inertia, 353.5:1 gears] (kg m^2)
+    frictionloss: 0.03    # [Menagerie op3] (N m)
+    resolution: 0.0015340 # [e-Manual: 4096 pulses a turn, 0.088 deg] (rad)
+  ax12a:
+    # Dynamixel AX-12A (the class of servo robot.yaml's masses assume).
+    kp: 30.0              # [assumption: the ideal servo's; no published gain (a compliance slope)]
+    kv: 0.40              # [assumption: the ideal servo's]
+    torque_limit: 1.5     # [ROBOTIS e-Manual AX-12A: stall torque 1.5 N m at 12 V]
+    no_load_speed: 6.178  # [e-Manual: no-load speed 59 rpm at 12 V] (rad/s)
+    damping: 0.02         # [assumption: the ideal servo's]
+    armature: 0.023       # [assumption: the XM430's x (254 / 353.5)^2, its gear ratio's]
+    frictionloss: 0.03    # [assumption: as the XM430, Menagerie op3]
+    resolution: 0.0051132 # [e-Manual: 1024 steps over 300 deg, 0.29 deg] (rad)
 
 standing:
   # Nominal foot-tip position relative to the TC joint of each leg, in the leg's mount frame
