@@ -173,3 +173,64 @@ def test_a_million_run_spec_is_refused_at_once_from_its_counts(tmp_path):
     assert out.returncode == 2 and '1000000 runs' in out.stderr and '--yes' in out.stderr
     assert time.monotonic() - t0 < 60          # no run was planned (it took minutes)
     assert not (tmp_path / 'huge').exists()
+
+
+CONDITIONS = {'ideal': {}, 'noise_0.3': {'realism': {'force_noise_n': 0.3}},
+              'noisy_world': {'realism': {'force_noise_n': [0.1, 0.5]},
+                              'legs': {'force_threshold': 2.0}}}
+
+
+def test_conditions_are_an_axis_merged_into_every_case():
+    camp = parse_campaign({**SPEC, 'conditions': CONDITIONS}, resolve_experiment)
+    plan = camp.plan('rev1')
+    assert len(plan) == 2 * 2 * 2 * 3 and len({r.key for r in plan}) == 24
+    assert len({r.name for r in plan}) == 24
+    by = {(r.family, r.seed, r.condition, r.case): r.experiment for r in plan}
+    fam = SPEC['families'][0]
+    assert by[(fam, 0, 'ideal', 'case4')].realism == {}
+    assert by[(fam, 0, 'noise_0.3', 'case1')].realism == {'force_noise_n': 0.3}
+    assert by[(fam, 0, 'noise_0.3', 'case1')].legs['adaptive'] is False   # the case's own
+    world = [by[(fam, s, 'noisy_world', 'case4')] for s in (0, 1)]
+    assert world[0].legs['force_threshold'] == 2.0
+    drawn = [w.realism_values()['force_noise_n'] for w in world]
+    assert drawn[0] != drawn[1] and all(0.1 <= d <= 0.5 for d in drawn)
+    # the two cases of a seed run the same world (their pairs compare like with like)
+    assert by[(fam, 1, 'noisy_world', 'case1')].realism_values()['force_noise_n'] == drawn[1]
+    # no conditions: the runs (and their keys) of the campaign as before
+    plain = parse_campaign(SPEC, resolve_experiment).plan('rev1')
+    assert all(r.condition == '' for r in plain)
+    assert {r.key for r in plain} == {r.key for r in plan if r.condition == 'ideal'}
+
+
+@pytest.mark.parametrize('conditions,words', [
+    ({'a b': {}}, "conditions: 'a b' is not a label"),
+    ({'x': {'scene': 'flat'}}, 'conditions.x.scene: not a section'),
+    ({'x': {'realism': {'force_noise_n': -1.0}}}, 'conditions.x: case1: realism.force_noise_n'),
+    ({'x': {'legs': {'omega': 3.0}}}, 'conditions.x: case1: legs.omega: unknown'),
+    ({'x': {'realism': {'payload_kg': 9.0}}}, 'conditions.x: case1: realism: payload_kg'),
+    ({'x': []}, 'conditions.x: must be a mapping'), ([], 'conditions: must be')])
+def test_a_bad_condition_is_refused_naming_it(conditions, words):
+    with pytest.raises(ConfigError, match=words):
+        parse_campaign({**SPEC, 'conditions': conditions}, resolve_experiment)
+
+
+def test_the_report_gives_claims_and_falls_per_condition(tmp_path):
+    from hexapod_studies.campaign import result_row, write_campaign_report
+    camp = parse_campaign({**SPEC, 'seeds': 4, 'conditions': CONDITIONS}, resolve_experiment)
+    plan = camp.plan('x')
+    results = {}
+    for r in plan:        # case 1 worse in roll everywhere; falls under noise on seed 0
+        fell = r.condition == 'noise_0.3' and r.seed == 0
+        roll = (2.0 if r.case == 'case1' else 1.0) + 0.1 * r.seed
+        results[r.key] = result_row(r, True, '', '', '', dict(
+            fell=fell, roll_rms_deg=roll, false_touchdowns=3 if r.condition != 'ideal' else 0))
+    report = write_campaign_report(tmp_path, camp, plan, results).read_text()
+    assert '| noise_0.3 | case 1 (non-adaptive) has the worst roll (RMS) | **holds**' in report
+    assert '2 terrains x 4 seeds x 1 rates x 2 cases x 3 conditions' in report
+    assert '| noise_0.3 / rough:difficulty=0.5 | case 1 (non-adaptive) has the worst roll' \
+        in report
+    assert '## Falls per condition' in report
+    assert '| noise_0.3 | 2/8 [0.07, 0.59]; 3.0 | 2/8 [0.07, 0.59]; 3.0 |' in report
+    assert '| ideal | 0/8 [0.00, 0.32]; 0.0 | 0/8 [0.00, 0.32]; 0.0 |' in report
+    with open(tmp_path / 'report' / 'falls_by_condition.csv') as f:
+        assert len(list(csv.DictReader(f))) == 6

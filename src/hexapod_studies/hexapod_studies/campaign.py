@@ -9,14 +9,18 @@ resumable; no ROS in the planning and bookkeeping (the runs go through the orche
       - stairs:direction=0,difficulty=0.5
     cases: [case1, case2, case3, case4, case5]   # shipped experiment names or YAML files
     rates: [20.0]                  # control rates (Hz)
+    conditions:                    # optional: the same runs under other conditions, each
+      ideal: {}                    # a label and the experiment sections it changes in
+      noise_0.3: {realism: {force_noise_n: 0.3}}           # every case (merged into the
+      threshold_2: {legs: {force_threshold: 2.0}}          # case's own)
     description: what it asks      # free text, in its report
 
-Each run is the case's experiment with the family's scene, the seed, the rate and the
-duration. Its key is a hash of that experiment and of the code revision: results.jsonl in the
-campaign directory holds one line per finished run (ok or failed: a node that died, a robot
-that fell are outcomes, not errors of the campaign), so a campaign killed at any point goes on
-where it stopped, and a code change re-runs what it may change. runs.csv is the table of
-every finished run.
+Each run is the case's experiment with the family's scene, the seed, the rate, the duration
+and its condition's sections. Its key is a hash of that experiment and of the code revision:
+results.jsonl in the campaign directory holds one line per finished run (ok or failed: a
+node that died, a robot that fell are outcomes, not errors of the campaign), so a campaign
+killed at any point goes on where it stopped, and a code change re-runs what it may change.
+runs.csv is the table of every finished run.
 """
 from __future__ import annotations
 
@@ -35,7 +39,10 @@ from hexapod_experiment.experiment import ConfigError, Experiment, load_config, 
 from hexapod_experiment.experiment import parse_experiment, resolve_experiment, share_directory
 from hexapod_experiment.experiment import check_name, shipped_file
 
-SPEC_KEYS = {'name', 'duration', 'seeds', 'families', 'cases', 'rates', 'description'}
+SPEC_KEYS = {'name', 'duration', 'seeds', 'families', 'cases', 'rates', 'description',
+             'conditions'}
+# the experiment sections a condition may change (merged into each case's)
+CONDITION_SECTIONS = ('gait', 'legs', 'posture', 'guard', 'realism', 'bridge')
 RESULTS = 'results.jsonl'
 TABLE = 'runs.csv'
 
@@ -59,6 +66,7 @@ class PlannedRun:
     case: str
     rate: float
     experiment: Experiment = field(compare=False, hash=False)
+    condition: str = ''             # its label ('': the campaign has no conditions)
 
 
 @dataclass
@@ -71,19 +79,23 @@ class Campaign:
     rates: List[float]
     description: str = ''
     case_experiments: Dict[str, Experiment] = field(default_factory=dict)
+    # label -> the sections it changes; empty: one condition, the cases as they are
+    conditions: Dict[str, Dict[str, Dict[str, Any]]] = field(default_factory=dict)
 
     def plan(self, revision: str) -> List[PlannedRun]:
-        """Every run of the campaign, in a stable order: rate, seed, family, case (the cases
-        of one terrain and seed next to each other; a campaign stopped early has whole
-        seeds of every terrain, the first rate first)."""
+        """Every run of the campaign, in a stable order: rate, seed, family, condition, case
+        (the cases of one terrain and seed next to each other; a campaign stopped early has
+        whole seeds of every terrain, the first rate first)."""
         runs = []
         for rate in self.rates:
             for seed in self.seeds:
                 for family in self.families:
-                    for case in self.cases:
-                        exp = self._experiment(case, family, seed, rate)
-                        key = run_key(exp, revision, case)
-                        runs.append(PlannedRun(key, exp.name, family, seed, case, rate, exp))
+                    for cond in self.conditions or ['']:
+                        for case in self.cases:
+                            exp = self._experiment(case, family, seed, rate, cond)
+                            key = run_key(exp, revision, case)
+                            runs.append(PlannedRun(key, exp.name, family, seed, case, rate,
+                                                   exp, cond))
         return runs
 
     def case_label(self, case: str) -> str:
@@ -95,10 +107,15 @@ class Campaign:
         label = labels[k]
         return label if labels.count(label) == 1 else f'{label}-{labels[:k + 1].count(label)}'
 
-    def _experiment(self, case: str, family: str, seed: int, rate: float) -> Experiment:
+    def _experiment(self, case: str, family: str, seed: int, rate: float,
+                    condition: str = '') -> Experiment:
         base = self.case_experiments[case]
         d = base.to_dict()
-        d.update(name=f'{_slug(family)}_s{seed}_{rate:g}hz_{self.case_label(case)}',
+        d.pop('realism_world', None)          # drawn again for this run's seed
+        for section, values in self.conditions.get(condition, {}).items():
+            d[section] = {**d.get(section, {}), **values}
+        label = f'_{_slug(condition)}' if condition else ''
+        d.update(name=f'{_slug(family)}_s{seed}_{rate:g}hz{label}_{self.case_label(case)}',
                  scene=family, seed=seed, control_rate=rate, duration=self.duration)
         return parse_experiment(d, base.source)
 
@@ -195,11 +212,48 @@ def parse_campaign(spec: Any, resolve_case: Callable[[str], Path]) -> Campaign:
             experiments[case] = load_experiment(resolve_case(case))
         except ConfigError as e:
             raise ConfigError(f'cases: {case}: {e}') from None
+    conditions = _conditions(spec.get('conditions'))
     camp = Campaign(name, float(duration), list(seeds), families, cases, rates,
-                    description, experiments)
+                    description, experiments, conditions)
     for rate in rates:          # every run's experiment must be valid, e.g. the period
         camp._experiment(cases[0], families[0], seeds[0], rate)
+    for cond in conditions:     # and every condition on every case
+        for case in cases:
+            try:
+                camp._experiment(case, families[0], seeds[0], rates[0], cond)
+            except ConfigError as e:
+                raise ConfigError(f'conditions.{cond}: {case}: {e}') from None
     return camp
+
+
+def _conditions(spec: Any) -> Dict[str, Dict[str, Dict[str, Any]]]:
+    """conditions: label -> {section: {key: value}}, the sections those of an experiment a
+    condition may change (ConfigError naming the label or the section)."""
+    if spec is None:
+        return {}
+    if not isinstance(spec, Mapping) or not spec:
+        raise ConfigError('conditions: must be a non-empty mapping of label: sections')
+    out: Dict[str, Dict[str, Dict[str, Any]]] = {}
+    slugs: Dict[str, str] = {}
+    for label, sections in spec.items():
+        if not isinstance(label, str) or not re.fullmatch(r'[A-Za-z0-9][A-Za-z0-9._+-]*',
+                                                          label):
+            raise ConfigError(f'conditions: {label!r} is not a label (letters, digits and '
+                              '. _ + -: it names its runs)')
+        if _slug(label) in slugs:
+            raise ConfigError(f'conditions: {label!r} names its runs like {slugs[_slug(label)]!r}')
+        slugs[_slug(label)] = label
+        sections = {} if sections is None else sections
+        if not isinstance(sections, Mapping):
+            raise ConfigError(f'conditions.{label}: must be a mapping of sections')
+        for sec, values in sections.items():
+            if sec not in CONDITION_SECTIONS:
+                raise ConfigError(f'conditions.{label}.{sec}: not a section a condition may '
+                                  f'change; those: {", ".join(CONDITION_SECTIONS)}')
+            if not isinstance(values, Mapping):
+                raise ConfigError(f'conditions.{label}.{sec}: must be a mapping')
+        out[label] = {sec: dict(v) for sec, v in sections.items()}
+    return out
 
 
 def load_campaign(path: Path, resolve_case: Callable[[str], Path] = resolve_experiment
@@ -246,6 +300,8 @@ def result_row(run: PlannedRun, ok: bool, message: str, culprit: str, bag: str,
     row: Dict[str, Any] = dict(key=run.key, name=run.name, family=run.family, seed=run.seed,
                                case=run.case, rate=run.rate, ok=ok, message=message,
                                culprit=culprit, bag=bag)
+    if run.condition:
+        row['condition'] = run.condition
     for k, v in (metrics or {}).items():
         row[k] = None if isinstance(v, float) and not math.isfinite(v) else v
     return row
@@ -325,13 +381,14 @@ def execute(run: PlannedRun, bag: Path, composed: bool = True,
 # the measures the campaign summarises (RunMetrics fields)
 MEASURES = ('roll_rms_deg', 'pitch_rms_deg', 'height_rms_mm', 'relative_height_rms_mm',
             'slippage_mm', 'progress',
-            'min_stability_margin_mm', 'early_touchdowns', 'touchdown_force_n',
+            'min_stability_margin_mm', 'early_touchdowns', 'false_touchdowns',
+            'touchdown_force_n',
             'detection_latency_ms', 'cost_of_transport', 'mean_abs_power_w')
 LABELS = {'roll_rms_deg': 'roll RMS (deg)', 'pitch_rms_deg': 'pitch RMS (deg)',
           'height_rms_mm': 'height RMS (mm)',
           'relative_height_rms_mm': 'height above feet RMS (mm)', 'slippage_mm': 'slippage (mm)',
           'progress': 'progress (m)', 'min_stability_margin_mm': 'min margin (mm)',
-          'early_touchdowns': 'early touchdowns',
+          'early_touchdowns': 'early touchdowns', 'false_touchdowns': 'false touchdowns',
           'touchdown_force_n': 'load at detection (N)',
           'detection_latency_ms': 'crossing to detection (ms)',
           'cost_of_transport': 'cost of transport', 'mean_abs_power_w': 'mean |joint power| (W)',
@@ -355,6 +412,10 @@ def write_campaign_report(directory: Path, camp: Campaign, plan: Sequence[Planne
     summ = summary(rows, MEASURES)
     _csv(out / 'summary.csv', summ)
     claims = [('all', None)] + [(g, g) for g in ('rate', 'family')]
+    if camp.conditions:         # the claims under each condition, and per terrain under it
+        claims += [('condition', 'condition'), ('condition / terrain', 'condition_family')]
+        rows = [dict(r, condition_family=f'{r.get("condition")} / {r["family"]}')
+                for r in rows]
     claim_rows, md = [], []
     for title, group in claims:
         for value, claim, verdict, comps in evaluate_claims(rows, group):
@@ -373,8 +434,10 @@ def write_campaign_report(directory: Path, camp: Campaign, plan: Sequence[Planne
     lines = [f'# Campaign {camp.name}', '', camp.description, '',
              f'{done} of {len(plan)} runs finished ({failed} failed, {fell} fell): '
              f'{len(camp.families)} terrains x {len(camp.seeds)} seeds x '
-             f'{len(camp.rates)} rates x {len(camp.cases)} cases, {camp.duration:g} s each. '
-             'A claim is tested on pairs of runs on the same terrain, seed and rate: it '
+             f'{len(camp.rates)} rates x {len(camp.cases)} cases'
+             f'{f" x {len(camp.conditions)} conditions" if camp.conditions else ""}, '
+             f'{camp.duration:g} s each. A claim is tested on pairs of runs on the same '
+             f'terrain, seed{", condition" if camp.conditions else ""} and rate: it '
              '*holds* when the bootstrap 95 % interval of the mean paired difference is above '
              '0 for every comparison it makes, *does not hold* when one is below 0, and is '
              '*undecided* otherwise (so always with fewer than '
@@ -388,16 +451,22 @@ def write_campaign_report(directory: Path, camp: Campaign, plan: Sequence[Planne
         detail = '; '.join(f'{c.worse[-1]}-{c.better[-1]}: {_fmt(c.mean)} [{_fmt(c.low)}, '
                            f'{_fmt(c.high)}], d_z {_fmt(c.dz, 1)}' for c in comps)
         lines.append(f'| {over} | {claim.text} | **{verdict}** | {detail} |')
-    lines += ['', '## Per terrain, rate and case (mean [95 % interval])', '',
-              '| terrain | rate | case | runs | failed | fell | ' +
-              ' | '.join(LABELS[m] for m in MEASURES) + ' |',
-              '| --- | ---: | --- | ---: | ---: | ---: |' + ' ---: |' * len(MEASURES)]
+    cond = camp.conditions
+    lines += ['', f'## Per terrain, rate{", condition" if cond else ""} and case (mean [95 % '
+              'interval])', '',
+              f'| terrain | rate |{" condition |" if cond else ""} case | runs | failed | '
+              'fell | ' + ' | '.join(LABELS[m] for m in MEASURES) + ' |',
+              f'| --- | ---: |{" --- |" if cond else ""} --- | ---: | ---: | ---: |' +
+              ' ---: |' * len(MEASURES)]
     for s in summ:
         cells = [f'{_fmt(s[m])} [{_fmt(s[m + "_low"])}, {_fmt(s[m + "_high"])}]'
                  for m in MEASURES]
-        lines.append(f'| {s["family"]} | {s["rate"]:g} | {s["case"]} | {s["runs"]} | '
+        where = f' {s["condition"]} |' if cond else ''
+        lines.append(f'| {s["family"]} | {s["rate"]:g} |{where} {s["case"]} | {s["runs"]} | '
                      f'{s["failed"]} | {s["fell"]} | ' + ' | '.join(cells) + ' |')
     lines += _fall_section(out, camp, rows, plots)
+    if cond:
+        lines += _condition_falls(out, camp, rows)
     for base, variant in variants(camp.cases):
         lines += ['', f'## {variant} against {base} (paired: same terrain, seed and rate; '
                   'mean [95 % interval] (pairs); falls [Wilson 95 % interval])', '']
@@ -406,6 +475,33 @@ def write_campaign_report(directory: Path, camp: Campaign, plan: Sequence[Planne
     report = out / 'report.md'
     report.write_text('\n'.join(lines) + '\n')
     return report
+
+
+def _condition_falls(out: Path, camp: Campaign, rows: Sequence[Mapping[str, Any]]
+                     ) -> List[str]:
+    """Falls / finished runs of each case under each condition, with the Wilson 95 %
+    interval, and the false touchdowns per run (falls_by_condition.csv)."""
+    from .stats import wilson
+    table, lines = [], ['', '## Falls per condition (falls / finished runs [Wilson 95 % '
+                        'interval]; false touchdowns per run, mean)', '',
+                        '| condition | ' + ' | '.join(camp.cases) + ' |',
+                        '| --- |' + ' --- |' * len(camp.cases)]
+    for cond in camp.conditions:
+        cells = []
+        for case in camp.cases:
+            runs = [r for r in rows if r.get('ok') and r.get('condition') == cond and
+                    r['case'] == case]
+            k = sum(1 for r in runs if r.get('fell'))
+            lo, hi = wilson(k, len(runs))
+            false = [r['false_touchdowns'] for r in runs
+                     if r.get('false_touchdowns') is not None]
+            mean_false = float(np.mean(false)) if false else float('nan')
+            table.append(dict(condition=cond, case=case, runs=len(runs), falls=k, low=lo,
+                              high=hi, false_touchdowns=mean_false))
+            cells.append(f'{k}/{len(runs)} [{_fmt(lo)}, {_fmt(hi)}]; {_fmt(mean_false, 1)}')
+        lines.append(f'| {cond} | ' + ' | '.join(cells) + ' |')
+    _csv(out / 'falls_by_condition.csv', table)
+    return lines
 
 
 # the measures a variant of a case is compared on (compare_cases)
@@ -579,6 +675,7 @@ def _plots(out: Path, camp: Campaign, rows: Sequence[Mapping[str, Any]]) -> List
     ok = [r for r in rows if r.get('ok')]
     paths = []
     n = len(camp.families)
+    columns = [(case, cond) for cond in camp.conditions or [''] for case in camp.cases]
     for measure in ('roll_rms_deg', 'height_rms_mm', 'slippage_mm', 'cost_of_transport'):
         if not any(r.get(measure) is not None for r in ok):
             continue                        # (runs recorded before the measure existed)
@@ -592,18 +689,21 @@ def _plots(out: Path, camp: Campaign, rows: Sequence[Mapping[str, Any]]) -> List
         for ax, family in zip(axes, camp.families):
             for j, rate in enumerate(camp.rates):
                 means, errs = [], []
-                for case in camp.cases:
+                for case, cond in columns:
                     m, lo, hi = bootstrap_ci([r[measure] for r in ok if r['family'] ==
                                               family and r['rate'] == rate and
                                               r['case'] == case and
+                                              r.get('condition', '') == cond and
                                               r.get(measure) is not None])
                     means.append(m)
                     errs.append([m - lo if math.isfinite(lo) else 0.0,
                                  hi - m if math.isfinite(hi) else 0.0])
-                x = np.arange(len(camp.cases)) + (j - (len(camp.rates) - 1) / 2) * 0.15
+                x = np.arange(len(columns)) + (j - (len(camp.rates) - 1) / 2) * 0.15
                 ax.errorbar(x, means, yerr=np.array(errs).T, fmt='o', capsize=3,
                             label=f'{rate:g} Hz')
-            ax.set_xticks(range(len(camp.cases)), camp.cases, rotation=45, fontsize=8)
+            ax.set_xticks(range(len(columns)), [f'{c} {k}'.strip() for c, k in columns],
+                          rotation=45 if len(columns) < 8 else 90, fontsize=8 if len(
+                              columns) < 8 else 6)
             ax.set_title(short_label(family), fontsize=8)
             ax.grid(True, alpha=0.3)
         for row in grid:
@@ -622,7 +722,8 @@ def _plots(out: Path, camp: Campaign, rows: Sequence[Mapping[str, Any]]) -> List
                     for r in ok:
                         if r['family'] == family and r['rate'] == rate and \
                                 r.get(measure) is not None:
-                            pair.setdefault(r['seed'], {})[r['case']] = r[measure]
+                            pair.setdefault((r['seed'], r.get('condition')), {})[
+                                r['case']] = r[measure]
                     d = [p['case1'] - p['case4'] for p in pair.values()
                          if 'case1' in p and 'case4' in p]
                     if not d:

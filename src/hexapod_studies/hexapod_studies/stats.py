@@ -50,15 +50,15 @@ class Comparison:
 
 
 def paired(rows: Sequence[Mapping], measure: str, worse: str, better: str,
-           keys: Sequence[str] = ('family', 'seed', 'rate')) -> Comparison:
+           keys: Sequence[str] = ('family', 'seed', 'rate', 'condition')) -> Comparison:
     """Compare two cases on `measure` over the rows (one per run: case, the pairing keys and
-    the measure), pairing runs with equal keys."""
+    the measure), pairing runs with equal keys (a key a row lacks: None)."""
     by: Dict[Tuple, Dict[str, float]] = {}
     for r in rows:
         v = r.get(measure)
         if v is None or not isinstance(v, (int, float)) or not math.isfinite(v):
             continue
-        by.setdefault(tuple(r[k] for k in keys), {})[r['case']] = float(v)
+        by.setdefault(tuple(r.get(k) for k in keys), {})[r['case']] = float(v)
     d = [p[worse] - p[better] for p in by.values() if worse in p and better in p]
     mean, lo, hi = bootstrap_ci(d)
     sd = float(np.std(d, ddof=1)) if len(d) > 1 else float('nan')
@@ -128,12 +128,12 @@ def evaluate_claims(rows: Sequence[Mapping], group: Optional[str] = None
 
 
 def summary(rows: Sequence[Mapping], measures: Sequence[str],
-            by: Sequence[str] = ('family', 'rate', 'case')) -> List[Dict]:
+            by: Sequence[str] = ('family', 'rate', 'condition', 'case')) -> List[Dict]:
     """Mean and bootstrap 95 % interval of each measure per group, with the group's runs,
-    failed runs and falls."""
+    failed runs and falls (a key a row lacks: None)."""
     groups: Dict[Tuple, List[Mapping]] = {}
     for r in rows:
-        groups.setdefault(tuple(r[k] for k in by), []).append(r)
+        groups.setdefault(tuple(r.get(k) for k in by), []).append(r)
     out = []
     for key in sorted(groups, key=lambda k: tuple(str(v) for v in k)):
         g = groups[key]
