@@ -234,3 +234,23 @@ def test_the_report_gives_claims_and_falls_per_condition(tmp_path):
     assert '| ideal | 0/8 [0.00, 0.32]; 0.0 | 0/8 [0.00, 0.32]; 0.0 |' in report
     with open(tmp_path / 'report' / 'falls_by_condition.csv') as f:
         assert len(list(csv.DictReader(f))) == 6
+
+
+def test_report_only_reports_earlier_runs_by_name_and_runs_nothing(tmp_path):
+    from hexapod_studies.campaign import append_result, result_row
+    spec = tmp_path / 'tiny.yaml'
+    spec.write_text(yaml.safe_dump({**SPEC, 'conditions': CONDITIONS}))
+    camp = parse_campaign({**SPEC, 'conditions': CONDITIONS}, resolve_experiment)
+    out = tmp_path / 'out'
+    out.mkdir()
+    for r in camp.plan('an-earlier-revision')[:5]:
+        append_result(out, result_row(r, True, '', '', '', dict(fell=False, roll_rms_deg=1.0)))
+    done = subprocess.run([*CLI, str(spec), '--out', str(out), '--report-only'],
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert '5 of 24 runs reported' in done.stdout
+    assert '5 of 24 runs finished' in (out / 'report' / 'report.md').read_text()
+    assert not (out / 'runs').exists()
+    empty = subprocess.run([*CLI, str(spec), '--out', str(tmp_path / 'none'), '--report-only'],
+                           capture_output=True, text=True, timeout=120)
+    assert empty.returncode == 2 and 'holds no run of tiny' in empty.stderr

@@ -115,7 +115,11 @@ def cmd_campaign(args) -> int:
     from hexapod_bringup.orchestrator import code_revision
     from hexapod_bringup.pool import run_many
     camp = load_campaign(resolve_campaign(args.spec))
-    runs = len(camp.families) * len(camp.seeds) * len(camp.rates) * len(camp.cases)
+    conditions = max(len(camp.conditions), 1)
+    runs = len(camp.families) * len(camp.seeds) * len(camp.rates) * len(camp.cases) * \
+        conditions
+    if args.report_only:
+        return _campaign_report(args, camp)
     whole = campaign_seconds(camp, args.jobs)       # from the counts: no run planned yet
     if whole > 3600 and not args.yes:
         print(f'campaign {camp.name}: {runs} runs, about {_minutes(whole)} {args.jobs} at a '
@@ -127,7 +131,8 @@ def cmd_campaign(args) -> int:
     todo = pending(plan, read_results(root))
     estimate = estimate_seconds(todo, args.jobs)
     print(f'campaign {camp.name}: {len(plan)} runs ({len(camp.families)} terrains x '
-          f'{len(camp.seeds)} seeds x {len(camp.rates)} rates x {len(camp.cases)} cases), '
+          f'{len(camp.seeds)} seeds x {len(camp.rates)} rates x {len(camp.cases)} cases'
+          f'{f" x {conditions} conditions" if camp.conditions else ""}), '
           f'{len(plan) - len(todo)} done, {len(todo)} to run: about {_minutes(estimate)} '
           f'{args.jobs} at a time; results in {root}', flush=True)
     root.mkdir(parents=True, exist_ok=True)
@@ -163,6 +168,24 @@ def cmd_campaign(args) -> int:
     report = write_campaign_report(root, camp, plan, results)
     print(f'campaign {camp.name}: {len(todo)} runs in {time.monotonic() - t0:.0f} s, '
           f'{len(failed)} failed; table {table}; report {report}')
+    return 0
+
+
+def _campaign_report(args, camp) -> int:
+    """--report-only: the table and the report of the runs the directory holds, matched to
+    the spec's runs by name (whatever revision ran them); nothing is run."""
+    from hexapod_studies.campaign import read_results, results_by_name
+    from hexapod_studies.campaign import write_campaign_report, write_table
+    root = Path(args.out) if args.out else _bags_root(args) / f'campaign_{camp.name}'
+    plan = camp.plan('report')
+    results = results_by_name(plan, read_results(root))
+    if not results:
+        print(f'campaign: {root} holds no run of {camp.name}', file=sys.stderr)
+        return 2
+    table = write_table(root, plan, results)
+    report = write_campaign_report(root, camp, plan, results)
+    print(f'campaign {camp.name}: {len(results)} of {len(plan)} runs reported; table {table}; '
+          f'report {report}')
     return 0
 
 
@@ -479,6 +502,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument('--processes', action='store_true',
                    help='one process per node (default: composed, the same bags)')
     p.add_argument('--yes', action='store_true', help='start even if it takes over an hour')
+    p.add_argument('--report-only', action='store_true',
+                   help="write the table and report of the runs in the directory (matched by "
+                   "name, whatever revision ran them) with today's statistics; run nothing")
     p.set_defaults(func=cmd_campaign)
     p = sub.add_parser('compare', help="two cases of a campaign's runs, paired per terrain",
                        description='Falls (Wilson 95 % intervals) and the mean paired '

@@ -323,6 +323,14 @@ def write_table(directory: Path, plan: Sequence[PlannedRun],
     return path
 
 
+def results_by_name(plan: Iterable[PlannedRun], results: Mapping[str, dict]
+                    ) -> Dict[str, dict]:
+    """The results of the plan's runs matched by their names, whatever revision ran them
+    (key -> result, the plan's keys): what a report of an earlier revision's runs reads."""
+    named = {row['name']: row for row in results.values()}
+    return {r.key: named[r.name] for r in plan if r.name in named}
+
+
 def pending(plan: Iterable[PlannedRun], results: Mapping[str, dict]) -> List[PlannedRun]:
     return [r for r in plan if r.key not in results]
 
@@ -345,7 +353,8 @@ def _run_seconds(duration: float, rate: float) -> float:
 def campaign_seconds(camp: 'Campaign', jobs: int) -> float:
     """estimate_seconds of every run of `camp`, from its counts (no run planned: a spec of a
     million runs is estimated at once)."""
-    per_rate = len(camp.families) * len(camp.seeds) * len(camp.cases)
+    per_rate = len(camp.families) * len(camp.seeds) * len(camp.cases) * \
+        max(len(camp.conditions), 1)
     return sum(per_rate * _run_seconds(camp.duration, r) for r in camp.rates) / max(jobs, 1)
 
 

@@ -114,9 +114,12 @@ def guard_halt(diagnostics: Sequence[Tuple[int, Any]]) -> float:
 
 
 def _robot_mass(config: Dict[str, Any]) -> float:
-    """The mass (kg) of the robot a run simulated (its robot file, else the packaged one)."""
+    """The mass (kg) of the robot a run simulated (its robot file, else the packaged one),
+    scaled and with the payload of its realism (the world it drew: realism_world)."""
     from hexapod_description.robot import load_robot
-    return load_robot((config.get('bridge') or {}).get('robot_file') or None).total_mass
+    realism = {**(config.get('realism') or {}), **(config.get('realism_world') or {})}
+    mass = load_robot((config.get('bridge') or {}).get('robot_file') or None).total_mass
+    return mass * float(realism.get('mass_scale', 1.0)) + float(realism.get('payload_kg', 0.0))
 
 
 def _case_label(run: RunData) -> str:

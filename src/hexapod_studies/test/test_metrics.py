@@ -212,3 +212,13 @@ def test_a_false_touchdown_is_one_the_ground_did_not_see():
     # off now but the tick before lf only: false for rf
     assert false_touchdowns([(50_000_000, 0), (100_000_000, 0), (150_000_000, 3)], msgs) == 2
     assert math.isnan(false_touchdowns([(0, 0)], []))
+
+
+def test_the_mass_of_transport_is_the_mass_the_run_simulated():
+    from hexapod_description.robot import load_robot
+    from hexapod_studies.report import _robot_mass
+    m = load_robot().total_mass
+    assert _robot_mass({}) == m
+    config = {'realism': {'payload_kg': 0.5, 'mass_scale': [0.9, 1.1]},
+              'realism_world': {'mass_scale': 1.05}}
+    assert _robot_mass(config) == pytest.approx(1.05 * m + 0.5)
