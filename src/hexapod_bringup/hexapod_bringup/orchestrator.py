@@ -451,10 +451,12 @@ class Run:
         result.message = (f'{exp.name}: {exp.duration:g} s sim in {result.wall_time:.1f} s '
                           f'wall (real-time factor {result.real_time_factor:.2f})')
 
-    def _await_closing_stats(self, timeout: float = 2.0) -> None:
+    def _await_closing_stats(self, timeout: float = 10.0) -> None:
         """The driver ended its run: its closing /diagnostics (it waited until they were
         acknowledged) are in our reader's queue; take them (a driver whose statistics keep
-        no sim time closes with the last ones)."""
+        no sim time closes with the last ones). The wait ends when they are taken; its bound
+        is long because on a loaded machine taking them took over 2 s (a whole run of a
+        campaign was then reported cut short at its last periodic statistics)."""
         end = self.exp.duration - 0.5 / self.exp.control_rate
 
         def closing() -> bool:

@@ -174,15 +174,19 @@ def cmd_campaign(args) -> int:
 def _campaign_report(args, camp) -> int:
     """--report-only: the table and the report of the runs the directory holds, matched to
     the spec's runs by name (whatever revision ran them); nothing is run."""
-    from hexapod_studies.campaign import read_results, results_by_name
+    from hexapod_studies.campaign import read_results, read_table, results_by_name, TABLE
     from hexapod_studies.campaign import write_campaign_report, write_table
     root = Path(args.out) if args.out else _bags_root(args) / f'campaign_{camp.name}'
     plan = camp.plan('report')
-    results = results_by_name(plan, read_results(root))
+    found = read_results(root)
+    from_table = not found and (root / TABLE).is_file()
+    if from_table:              # a published campaign keeps its runs.csv (docs/campaigns)
+        found = {row['key']: row for row in read_table(root / TABLE)}
+    results = results_by_name(plan, found)
     if not results:
         print(f'campaign: {root} holds no run of {camp.name}', file=sys.stderr)
         return 2
-    table = write_table(root, plan, results)
+    table = root / TABLE if from_table else write_table(root, plan, results)
     report = write_campaign_report(root, camp, plan, results)
     print(f'campaign {camp.name}: {len(results)} of {len(plan)} runs reported; table {table}; '
           f'report {report}')
@@ -509,8 +513,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser('compare', help="two cases of a campaign's runs, paired per terrain",
                        description='Falls (Wilson 95 % intervals) and the mean paired '
                        'difference VARIANT - BASE of each measure over the runs on the same '
-                       'terrain, seed and rate (bootstrap 95 % intervals), per terrain and '
-                       'over all runs, from DIR/runs.csv.')
+                       'terrain, seed and rate (t 95 % intervals; * Holm-adjusted signed-rank '
+                       'p < 0.05), per terrain and over all runs, from DIR/runs.csv.')
     p.add_argument('directory', help='campaign directory (holds runs.csv)')
     p.add_argument('base', help='the case compared against, e.g. case4')
     p.add_argument('variant', help='the other case, e.g. case4_posture')

@@ -404,6 +404,13 @@ LABELS = {'roll_rms_deg': 'roll RMS (deg)', 'pitch_rms_deg': 'pitch RMS (deg)',
           'mean_roll_deg': 'mean roll (deg)', 'mean_pitch_deg': 'mean pitch (deg)'}
 
 
+def _p(p: float) -> str:
+    """A p value as a reader takes it in."""
+    if p is None or not math.isfinite(p):
+        return '-'
+    return f'{p:.2g}' if p >= 0.001 else '<0.001'
+
+
 def _fmt(v: Any, digits: int = 2) -> str:
     return '-' if v is None or (isinstance(v, float) and not math.isfinite(v)) else \
         f'{v:.{digits}f}'
@@ -412,9 +419,9 @@ def _fmt(v: Any, digits: int = 2) -> str:
 def write_campaign_report(directory: Path, camp: Campaign, plan: Sequence[PlannedRun],
                           results: Mapping[str, dict]) -> Path:
     """report/: summary.csv (every family x rate x case: runs, failures, falls, each measure's
-    mean and bootstrap 95 % interval), claims.csv and report.md (the paper's claims over all
-    runs and per family and rate), and the plots. Returns report.md."""
-    from .stats import evaluate_claims, MIN_PAIRS, summary
+    mean and t 95 % interval), claims.csv and report.md (the paper's claims over all runs and
+    per family and rate, stats.py), and the plots. Returns report.md."""
+    from .stats import ALPHA, evaluate_claims, MIN_PAIRS, smallest_p, summary
     out = Path(directory) / 'report'
     out.mkdir(parents=True, exist_ok=True)
     rows = [results[r.key] for r in plan if r.key in results]
@@ -433,6 +440,7 @@ def write_campaign_report(directory: Path, camp: Campaign, plan: Sequence[Planne
                                        claim=claim.text, verdict=verdict, worse=c.worse,
                                        better=c.better, measure=c.measure, pairs=c.pairs,
                                        mean=c.mean, low=c.low, high=c.high, dz=c.dz,
+                                       p=c.p, p_holm=c.p_holm, detectable=c.detectable,
                                        comparison=c.verdict))
             md.append((title, value, claim, verdict, comps))
     _csv(out / 'claims.csv', claim_rows)
@@ -446,19 +454,27 @@ def write_campaign_report(directory: Path, camp: Campaign, plan: Sequence[Planne
              f'{len(camp.rates)} rates x {len(camp.cases)} cases'
              f'{f" x {len(camp.conditions)} conditions" if camp.conditions else ""}, '
              f'{camp.duration:g} s each. A claim is tested on pairs of runs on the same '
-             f'terrain, seed{", condition" if camp.conditions else ""} and rate: it '
-             '*holds* when the bootstrap 95 % interval of the mean paired difference is above '
-             '0 for every comparison it makes, *does not hold* when one is below 0, and is '
-             '*undecided* otherwise (so always with fewer than '
-             f'{MIN_PAIRS} pairs: a row over {len(camp.seeds)} seeds has at most that many pairs '
-             'per terrain and rate). Effect: mean difference [95 % interval], d_z.', '',
+             f'terrain, seed{", condition" if camp.conditions else ""} and rate, each '
+             'comparison by the two-sided Wilcoxon signed-rank test, its p Holm-adjusted over '
+             'the comparisons of its grouping (all runs; per rate; per terrain'
+             f'{"; per condition; per condition and terrain" if camp.conditions else ""}): a '
+             f'comparison holds when p_holm < {ALPHA:g} and the mean difference is > 0, does '
+             f'not hold when p_holm < {ALPHA:g} and it is < 0, and is undecided otherwise; a '
+             'claim *holds* when every comparison it makes holds, *does not hold* when one does '
+             f'not, and is *undecided* otherwise (always with fewer than {MIN_PAIRS} pairs; with '
+             f'n pairs the test cannot give p below 2 / 2^n: {smallest_p(5):.4f} at 5, so a '
+             f'row of {len(camp.seeds)} seeds per terrain can decide nothing when that is '
+             f'{ALPHA:g} or more). Each comparison: mean difference [t 95 % interval, not '
+             'adjusted], n pairs, p_holm, and the smallest mean difference the design detects '
+             'with 80 % power (det.).', '',
              '| over | claim | verdict | comparisons (worse - better) |',
              '| --- | --- | --- | --- |']
     for title, value, claim, verdict, comps in md:
         over = 'all runs' if value is None else f'{title} {value:g}' if isinstance(
             value, float) else f'{value}'
         detail = '; '.join(f'{c.worse[-1]}-{c.better[-1]}: {_fmt(c.mean)} [{_fmt(c.low)}, '
-                           f'{_fmt(c.high)}], d_z {_fmt(c.dz, 1)}' for c in comps)
+                           f'{_fmt(c.high)}], n {c.pairs}, p_holm {_p(c.p_holm)}, det. '
+                           f'{_fmt(c.detectable)}' for c in comps)
         lines.append(f'| {over} | {claim.text} | **{verdict}** | {detail} |')
     cond = camp.conditions
     lines += ['', f'## Per terrain, rate{", condition" if cond else ""} and case (mean [95 % '
@@ -478,7 +494,8 @@ def write_campaign_report(directory: Path, camp: Campaign, plan: Sequence[Planne
         lines += _condition_falls(out, camp, rows)
     for base, variant in variants(camp.cases):
         lines += ['', f'## {variant} against {base} (paired: same terrain, seed and rate; '
-                  'mean [95 % interval] (pairs); falls [Wilson 95 % interval])', '']
+                  'mean [t 95 % interval] (pairs), * p_holm < 0.05 by the signed-rank test '
+                  'over the table; falls [Wilson 95 % interval])', '']
         lines += compare_cases(rows, base, variant)
     lines += [''] + [f'![{p.stem}]({p.name})' for p in plots]
     report = out / 'report.md'
@@ -530,8 +547,9 @@ def compare_cases(rows: Sequence[Mapping[str, Any]], base: str, variant: str,
     """Markdown: `variant` against `base`, per terrain (and rate, when there are several)
     and over all runs: falls / finished runs of each with the Wilson 95 % interval, and each
     measure's mean paired difference variant - base over the runs on the same terrain, seed
-    and rate, with its bootstrap 95 % interval and the number of pairs."""
-    from .stats import paired, wilson
+    and rate, with its t 95 % interval and the number of pairs; * where the signed-rank test,
+    Holm-adjusted over the table's comparisons, gives p < 0.05 (stats.py)."""
+    from .stats import adjust_table, ALPHA, paired, wilson
     ok = [r for r in rows if r.get('ok') and r.get('case') in (base, variant)]
     rates = sorted({r['rate'] for r in ok})
     groups = sorted({(r['family'], r['rate'] if len(rates) > 1 else None) for r in ok},
@@ -539,6 +557,7 @@ def compare_cases(rows: Sequence[Mapping[str, Any]], base: str, variant: str,
     head = ['terrain', f'{base} falls', f'{variant} falls'] + [
         f'{LABELS[m]} {variant} - {base}' for m in measures]
     lines = ['| ' + ' | '.join(head) + ' |', '| --- |' + ' --- |' * (len(head) - 1)]
+    table, falls = [], []
     for family, rate in groups:
         sel = [r for r in ok if family == 'all runs' or (
             r['family'] == family and (rate is None or r['rate'] == rate))]
@@ -548,10 +567,14 @@ def compare_cases(rows: Sequence[Mapping[str, Any]], base: str, variant: str,
             k = sum(1 for r in runs if r.get('fell'))
             lo, hi = wilson(k, len(runs))
             cells.append(f'{k}/{len(runs)} [{_fmt(lo)}, {_fmt(hi)}]')
-        for m in measures:
-            cmp = paired(sel, m, variant, base)
-            cells.append(f'{_fmt(cmp.mean)} [{_fmt(cmp.low)}, {_fmt(cmp.high)}] '
-                         f'({cmp.pairs})')
+        falls.append(cells)
+        table.append([paired(sel, m, variant, base) for m in measures])
+    adjusted = iter(adjust_table([c for row in table for c in row]))
+    for cells, row in zip(falls, table):
+        for _ in row:
+            c = next(adjusted)
+            mark = '*' if math.isfinite(c.p_holm) and c.p_holm < ALPHA else ''
+            cells.append(f'{_fmt(c.mean)} [{_fmt(c.low)}, {_fmt(c.high)}] ({c.pairs}){mark}')
         lines.append('| ' + ' | '.join(cells) + ' |')
     return lines
 
@@ -680,7 +703,7 @@ def _plots(out: Path, camp: Campaign, rows: Sequence[Mapping[str, Any]]) -> List
     import matplotlib
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
-    from .stats import bootstrap_ci
+    from .stats import mean_ci
     ok = [r for r in rows if r.get('ok')]
     paths = []
     n = len(camp.families)
@@ -699,11 +722,11 @@ def _plots(out: Path, camp: Campaign, rows: Sequence[Mapping[str, Any]]) -> List
             for j, rate in enumerate(camp.rates):
                 means, errs = [], []
                 for case, cond in columns:
-                    m, lo, hi = bootstrap_ci([r[measure] for r in ok if r['family'] ==
-                                              family and r['rate'] == rate and
-                                              r['case'] == case and
-                                              r.get('condition', '') == cond and
-                                              r.get(measure) is not None])
+                    m, lo, hi = mean_ci([r[measure] for r in ok if r['family'] ==
+                                         family and r['rate'] == rate and
+                                         r['case'] == case and
+                                         r.get('condition', '') == cond and
+                                         r.get(measure) is not None])
                     means.append(m)
                     errs.append([m - lo if math.isfinite(lo) else 0.0,
                                  hi - m if math.isfinite(hi) else 0.0])
@@ -742,7 +765,7 @@ def _plots(out: Path, camp: Campaign, rows: Sequence[Mapping[str, Any]]) -> List
                     spread = np.linspace(-0.06, 0.06, len(d)) if len(d) > 1 else [0.0]
                     ax.plot(x + np.asarray(spread), d, 'o', ms=3, alpha=0.45,
                             color=f'C{j}', label=f'{rate:g} Hz, a seed' if i == 0 else None)
-                    m, lo, hi = bootstrap_ci(d)
+                    m, lo, hi = mean_ci(d)
                     if math.isfinite(lo):
                         ax.errorbar([x], [m], yerr=[[m - lo], [hi - m]], fmt='_', ms=14,
                                     mew=2, color=f'C{j}', capsize=4, elinewidth=1.5,

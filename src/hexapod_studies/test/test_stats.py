@@ -1,29 +1,68 @@
 """Campaign statistics on known distributions (hexapod_studies.stats)."""
 import math
 
-from hexapod_studies.stats import bootstrap_ci, CLAIMS, evaluate_claims, FAILS, HOLDS
-from hexapod_studies.stats import paired, summary, UNDECIDED
+from hexapod_studies.stats import adjust_table, CLAIMS, detectable, evaluate_claims, FAILS
+from hexapod_studies.stats import holm, HOLDS, mean_ci, paired, signed_rank_p, smallest_p
+from hexapod_studies.stats import summary, UNDECIDED
 import numpy as np
 import pytest
+from scipy import stats as st
 
 
-def test_bootstrap_interval_covers_the_true_mean_about_95_percent_of_the_time():
-    rng = np.random.default_rng(1)
-    hits = 0
-    for k in range(200):
-        lo, hi = bootstrap_ci(rng.normal(2.0, 1.0, 30), n=1000, seed=k)[1:]
-        hits += lo <= 2.0 <= hi
-    assert 0.88 <= hits / 200 <= 0.99
+# the pair counts of the shipped campaigns' cells: a terrain of table1 / difficulty (3, 5),
+# realism_claims (6), beyond_paper and realism_pushes (10), and pooled rows (20, 40)
+PAIR_COUNTS = (3, 5, 6, 10, 20, 40)
 
 
-def test_bootstrap_is_reproducible_and_shrinks_with_more_data():
-    x = np.random.default_rng(2).normal(0, 1, 100)
-    assert bootstrap_ci(x) == bootstrap_ci(list(x))
-    wide = np.subtract(*bootstrap_ci(x[:10])[2:0:-1])
-    narrow = np.subtract(*bootstrap_ci(x)[2:0:-1])
-    assert narrow < wide
-    assert all(math.isnan(v) for v in bootstrap_ci([]))
-    assert bootstrap_ci([float('nan'), 1.0])[0] == 1.0
+@pytest.mark.parametrize('n', PAIR_COUNTS)
+def test_the_t_interval_covers_the_true_mean_95_percent_of_the_time(n):
+    """Simulated: 4000 designs of n normal paired differences; the interval's coverage within
+    its Monte Carlo error (+-0.7 %) of 95 %. (The percentile bootstrap used before covers 83 %
+    at 5 pairs and 90 % at 10: benchmarks/coverage.py.)"""
+    rng = np.random.default_rng(n)
+    d = rng.normal(0.7, 2.0, (4000, n))
+    half = st.t.ppf(0.975, n - 1) * d.std(axis=1, ddof=1) / math.sqrt(n)
+    covered = np.abs(d.mean(axis=1) - 0.7) <= half
+    assert abs(covered.mean() - 0.95) < 0.012
+    lo, hi = mean_ci(d[0])[1:]          # the function itself is the same interval
+    assert lo == pytest.approx(d[0].mean() - half[0]) and hi == pytest.approx(
+        d[0].mean() + half[0])
+
+
+@pytest.mark.parametrize('n', (5, 10, 20))
+def test_the_signed_rank_test_keeps_its_level_and_finds_a_real_effect(n):
+    rng = np.random.default_rng(100 + n)
+    null = [signed_rank_p(rng.normal(0.0, 1.0, n)) for _ in range(2000)]
+    assert np.mean(np.array(null) < 0.05) <= 0.05 + 0.012
+    strong = np.array([signed_rank_p(rng.normal(1.5, 1.0, n)) for _ in range(300)])
+    if n == 5:           # never: 2 / 2^5 is its smallest p
+        assert strong.min() == pytest.approx(0.0625)
+    else:
+        assert np.mean(strong < 0.05) > 0.8
+
+
+def test_five_pairs_cannot_reach_five_percent():
+    assert smallest_p(5) == 0.0625 and smallest_p(6) == 0.03125
+    assert signed_rank_p([1.0, 2.0, 3.0, 4.0, 5.0]) == pytest.approx(0.0625)
+    assert signed_rank_p([0.0, 0.0, 0.0]) == 1.0
+
+
+def test_holm_adjusts_in_order_and_keeps_nan():
+    assert holm([0.01, 0.04, 0.03, float('nan')]) == pytest.approx(
+        [0.03, 0.06, 0.06, float('nan')], nan_ok=True)
+    assert holm([0.5, 0.2]) == pytest.approx([0.5, 0.4])
+
+
+def test_the_detectable_effect_shrinks_with_pairs():
+    assert detectable(1.0, 5) > detectable(1.0, 10) > detectable(1.0, 40)
+    # n = 10, sd 1: (t_.975,9 + t_.8,9) / sqrt(10) = (2.262 + 0.883) / 3.162
+    assert detectable(1.0, 10) == pytest.approx(0.9946, abs=1e-3)
+    assert math.isnan(detectable(1.0, 1))
+
+
+def test_mean_ci_is_nan_without_data_and_drops_nan():
+    assert all(math.isnan(v) for v in mean_ci([]))
+    assert mean_ci([float('nan'), 1.0])[0] == 1.0 and math.isnan(mean_ci([1.0])[1])
 
 
 def _rows(effect, n=10, noise=0.1, seed=0):
@@ -44,8 +83,34 @@ def test_paired_comparison_verdicts():
     assert paired(_rows(0.0, noise=0.3), 'roll_rms_deg', 'case1', 'case4').verdict == \
         UNDECIDED
     assert paired(_rows(0.5, n=2), 'roll_rms_deg', 'case1', 'case4').verdict == UNDECIDED
+    # five pairs all one way: p = 0.0625, no verdict, however large the effect
+    assert paired(_rows(5.0, n=5), 'roll_rms_deg', 'case1', 'case4').verdict == UNDECIDED
     c = paired(_rows(0.5), 'roll_rms_deg', 'case1', 'case4')
-    assert c.pairs == 10 and c.low < 0.5 < c.high and c.dz > 2
+    assert c.pairs == 10 and c.low < 0.5 < c.high and c.dz > 2 and c.p < 0.01
+    assert c.p_holm == c.p and 0 < c.detectable < 0.5
+
+
+def test_a_negligible_difference_decides_nothing():
+    rows = _rows(0.0, n=20, noise=0.0)
+    for r in rows:           # case 1 consistently worse by 1e-5 mm: significant, meaningless
+        r['height_rms_mm'] = r['roll_rms_deg'] + (1e-5 if r['case'] == 'case1' else 0.0)
+    c = paired(rows, 'height_rms_mm', 'case1', 'case4')
+    assert c.p < 1e-4 and c.verdict == UNDECIDED
+    rows = _rows(0.05, n=20, noise=0.001)
+    assert paired(rows, 'roll_rms_deg', 'case1', 'case4').verdict == HOLDS
+
+
+def test_a_table_is_corrected_together():
+    """Twenty comparisons of one table, each p = 0.02 alone: none survives Holm."""
+    rng = np.random.default_rng(3)
+    comps = []
+    while len(comps) < 20:
+        c = paired(_rows(0.25, n=10, noise=0.3, seed=int(rng.integers(1 << 30))),
+                   'roll_rms_deg', 'case1', 'case4')
+        if 0.01 < c.p < 0.05:
+            comps.append(c)
+    assert all(c.verdict == HOLDS for c in comps)
+    assert all(c.verdict == UNDECIDED and c.p_holm >= 0.05 for c in adjust_table(comps))
 
 
 def test_pairing_removes_the_terrains_own_spread():
@@ -56,14 +121,15 @@ def test_pairing_removes_the_terrains_own_spread():
 
 def test_claims_need_all_their_cases_and_combine_their_comparisons():
     rows = []
-    for s in range(8):
+    for s in range(20):      # (a table of 32 comparisons, Holm-adjusted: 20 pairs decide)
         for k, case in enumerate(('case1', 'case2', 'case3', 'case4', 'case5')):
             rows.append(dict(family='f', seed=s, rate=20.0, case=case, ok=True, fell=False,
                              roll_rms_deg=5.0 - k * 0.5 + 0.01 * s, pitch_rms_deg=1.0,
                              height_rms_mm=3.0 + (k == 0) - 0.5 * (k == 3),
                              slippage_mm=10.0 + 5 * (k == 0)))
     verdicts = {claim.text: v for _, claim, v, _ in evaluate_claims(rows)}
-    assert len(verdicts) == len(CLAIMS)
+    # every claim but that of the measure the rows lack (relative_height_rms_mm)
+    assert len(verdicts) == len(CLAIMS) - 1
     assert verdicts['case 1 (non-adaptive) has the worst roll (RMS)'] == HOLDS
     assert verdicts['case 1 (non-adaptive) has the worst pitch (RMS)'] == UNDECIDED
     assert verdicts['case 4 has the lowest height variation (RMS)'] == HOLDS
