@@ -551,6 +551,8 @@ def compare_cases(rows: Sequence[Mapping[str, Any]], base: str, variant: str,
     Holm-adjusted over the table's comparisons, gives p < 0.05 (stats.py)."""
     from .stats import adjust_table, ALPHA, paired, wilson
     ok = [r for r in rows if r.get('ok') and r.get('case') in (base, variant)]
+    # (a measure no run has, e.g. one added after the campaign ran: left out)
+    measures = [m for m in measures if any(r.get(m) is not None for r in ok)]
     rates = sorted({r['rate'] for r in ok})
     groups = sorted({(r['family'], r['rate'] if len(rates) > 1 else None) for r in ok},
                     key=lambda g: (str(g[0]), g[1] or 0)) + [('all runs', None)]
