@@ -13,6 +13,8 @@
   <exec_depend>hexapod_recording</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
+  <!-- optuna (hexapod tune) has no rosdep key: requirements/python.txt installs it -->
   <exec_depend>python3-yaml</exec_depend>
 
   <test_depend>python3-pytest</test_depend>

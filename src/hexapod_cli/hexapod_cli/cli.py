@@ -7,6 +7,8 @@
     hexapod campaign SPEC [--jobs N] [--out DIR] [--yes]
                                                         terrains x seeds x cases x rates
     hexapod compare DIR BASE VARIANT [--remeasure]      two cases of a campaign, paired
+    hexapod tune SPEC [--jobs N] [--out DIR] [--trials N] [--storage URL]
+                                                        an Optuna study, validated held out
     hexapod replay BAG [--rate R] [--topics T ...] [--loop] [--wait-ready NODE ...]
     hexapod redrive BAG                                 recorded sensors -> fresh controllers,
                                                         commands compared with the recorded
@@ -277,6 +279,36 @@ def cmd_redrive(args) -> int:
     return 0 if res.ok else 1
 
 
+def cmd_tune(args) -> int:
+    from hexapod_studies.tune import load_tune, resolve_tune, Tuner
+    from hexapod_studies.campaign import _run_seconds
+    spec = load_tune(resolve_tune(args.spec))
+    trials = args.trials or spec.trials
+    runs = trials * len(spec.training_seeds) + 2 * len(spec.held_out_seeds)
+    whole = runs * _run_seconds(spec.duration, spec.rate) / args.jobs
+    if whole > 3600 and not args.yes:
+        print(f'tune {spec.name}: {runs} runs, about {_minutes(whole)} {args.jobs} at a time: '
+              'over an hour; run again with --yes to start it', file=sys.stderr)
+        return 2
+    out = Path(args.out) if args.out else _bags_root(args) / f'tune_{spec.name}'
+    tuner = Tuner(spec, out, jobs=args.jobs, composed=not args.processes,
+                  storage=args.storage)
+    tuner.open()
+    try:
+        print(f'tune {spec.name}: {tuner.completed()} of {trials} trials done; about '
+              f'{_minutes(whole)} in all; study in {tuner.storage}', flush=True)
+        tuner.optimize(trials)
+        best = tuner.best_experiment()
+        print(f'tune {spec.name}: best trial {tuner.study.best_trial.number} '
+              f'({tuner.study.best_value:.4g}) -> {best}; validating on the held-out seeds '
+              f'{spec.held_out_seeds}', flush=True)
+        rows = tuner.validate(best)
+        print(f'tune {spec.name}: report {tuner.report(rows)}')
+    finally:
+        tuner.close()
+    return 0
+
+
 def cmd_compare(args) -> int:
     from hexapod_studies.campaign import compare_cases, read_table, TABLE
     table = Path(args.directory) / TABLE
@@ -510,6 +542,25 @@ def build_parser() -> argparse.ArgumentParser:
                    help="write the table and report of the runs in the directory (matched by "
                    "name, whatever revision ran them) with today's statistics; run nothing")
     p.set_defaults(func=cmd_campaign)
+    from hexapod_studies import tune as tune_module
+    from hexapod_studies.tune import tunes_dir
+    p = sub.add_parser('tune', help='tune a case on a terrain family with Optuna, validated '
+                       'on held-out seeds', description='An Optuna study (resumable: its '
+                       'storage keeps every trial), the best validated against the base case '
+                       'on held-out seeds.', epilog='The spec (every key):\n' + _indented(
+                           tune_module.__doc__))
+    p.add_argument('spec', help='tune YAML, or a shipped one: '
+                   f'{", ".join(shipped_names(tunes_dir()))}')
+    p.add_argument('--out', help='study directory (default: <bags>/tune_<name>)')
+    p.add_argument('--jobs', type=_positive_int, default=os.cpu_count() or 1,
+                   help="a trial's runs at a time (default: %(default)s)")
+    p.add_argument('--trials', type=_positive_int, help="finished trials wanted (default: "
+                   "the spec's; a resumed study runs only the missing ones)")
+    p.add_argument('--storage', help='an Optuna RDB URL shared by workers (default: '
+                   "the spec's, else DIR/study.db)")
+    p.add_argument('--processes', action='store_true', help='one process per node')
+    p.add_argument('--yes', action='store_true', help='start even if it takes over an hour')
+    p.set_defaults(func=cmd_tune)
     p = sub.add_parser('compare', help="two cases of a campaign's runs, paired per terrain",
                        description='Falls (Wilson 95 % intervals) and the mean paired '
                        'difference VARIANT - BASE of each measure over the runs on the same '

@@ -34,14 +34,17 @@ class RunData:
     metrics: Optional[RunMetrics] = None
 
 
+# what a run's measures read: a bag of these alone gives them all (a tuning trial records it)
+MEASURED_TOPICS = ('/body/pose', '/sim/feet', '/sim/foot_loads', '/sim/joint_work',
+                   '/diagnostics') + tuple(f'/legs/{leg}/state' for leg in LEGS)
+
+
 def load_run(bag: Path, settle: float = 0.5, ts=None) -> RunData:
     """Arrays of one run from its bag (ground-truth pose and feet, leg states)."""
     ts = ts or typestore()
     info = bag_info(bag)
     config = yaml.safe_load((info['custom_data'] or {}).get('config') or '{}') or {}
-    topics = ['/body/pose', '/sim/feet', '/sim/foot_loads', '/sim/joint_work',
-              '/diagnostics'] + [f'/legs/{leg}/state' for leg in LEGS]
-    data = decode_topics(bag, [t for t in topics if t in info['topics']], ts)
+    data = decode_topics(bag, [t for t in MEASURED_TOPICS if t in info['topics']], ts)
     poses = data.get('/body/pose', [])
     if not poses:
         raise ValueError(f'{bag}: no /body/pose messages')

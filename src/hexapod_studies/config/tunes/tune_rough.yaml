@@ -1,0 +1,26 @@
+# Tune case 4's impedance, touchdown detection and step height on one terrain family (issue
+# 23.2, 23.6): 20 trials of TPE on 3 training seeds, the best validated against case 4 on 10
+# held-out seeds. Objective: roll and pitch RMS (deg), slippage (1 per 100 mm) and cost of
+# transport (1 per 20), summed: about equal shares for case 4.
+name: tune_rough
+description: "Case 4 tuned on rough:difficulty=0.5: omega_n 2-300 rad/s (log), zeta 0.3-1.5, force threshold 0.5-3 N, min swing progress 0-0.8, step height 0.03-0.08 m; 20 s at 20 Hz."
+base: case4
+family: rough:difficulty=0.5
+duration: 20.0
+rate: 20.0
+training_seeds: [0, 1, 2]
+held_out_seeds: [100, 101, 102, 103, 104, 105, 106, 107, 108, 109]
+trials: 20
+sampler: tpe
+sampler_seed: 0
+parameters:
+  legs.omega_n: {low: 2.0, high: 300.0, log: true}
+  legs.zeta: {low: 0.3, high: 1.5}
+  legs.force_threshold: {low: 0.5, high: 3.0}
+  legs.min_swing_progress: {low: 0.0, high: 0.8}
+  gait.step_height: {low: 0.03, high: 0.08}
+objective:
+  roll_rms_deg: 1.0
+  pitch_rms_deg: 1.0
+  slippage_mm: 0.01
+  cost_of_transport: 0.05

@@ -1,0 +1,475 @@
+"""Tuning the controller per terrain (issue 23.2): an Optuna study of the parameters a spec
+names, each trial the case's experiment with the trial's values on a terrain family's training
+seeds, the best validated on held-out seeds against the untuned case; no ROS here (the runs go
+through the orchestrator, as a campaign's do).
+
+    name: tune_rough
+    description: what it asks
+    base: case4                      # the experiment tuned (a shipped name or a YAML file)
+    family: rough:difficulty=0.5     # the terrain family (a scene spec)
+    duration: 20.0                   # sim s per run
+    rate: 20.0                       # control rate (Hz)
+    training_seeds: [0, 1, 2]        # a trial's score: the mean over these
+    held_out_seeds: [10, 11, 12, 13, 14, 15, 16, 17, 18, 19]   # the validation's pairs
+    trials: 40
+    sampler: tpe                     # tpe (seeded) or cmaes
+    sampler_seed: 0
+    parameters:                      # section.key: range, within the key's own bounds
+      legs.omega_n: {low: 2.0, high: 300.0, log: true}
+      legs.zeta: {low: 0.3, high: 1.5}
+    objective:                       # minimised: the weighted sum of these measures
+      roll_rms_deg: 1.0
+      pitch_rms_deg: 1.0
+      slippage_mm: 0.01
+      cost_of_transport: 0.1
+
+A trial's score is the mean over the training seeds of sum_m w_m x measure_m; a run that
+fell, failed its outcome check or whose node died scores WORST, and the trial records why
+(its user attributes). A trial whose code raised is recorded as failed with its reason and the
+study goes on. The study lives in Optuna's storage: a SQLite file in the output directory by
+default (or an RDB URL), so a killed study resumes where it stopped and two workers share it.
+A trial's runs record only what the measures read (MEASURED_TOPICS): the same measures as the
+full bag (lockstep is deterministic), a third of its size.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+import json
+import math
+from pathlib import Path
+from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple
+
+from hexapod_experiment.experiment import ConfigError, Experiment, load_config, load_experiment
+from hexapod_experiment.experiment import check_name, parse_experiment, resolve_experiment
+from hexapod_experiment.experiment import SECTIONS, shipped_file, share_directory
+
+SPEC_KEYS = {'name', 'description', 'base', 'family', 'duration', 'rate', 'training_seeds',
+             'held_out_seeds', 'trials', 'sampler', 'sampler_seed', 'parameters',
+             'objective', 'storage'}
+SAMPLERS = ('tpe', 'cmaes')
+# the sections a study may tune (the controller's, not the simulated robot's)
+TUNABLE = ('gait', 'legs', 'posture')
+WORST = 1e6       # the score of a trial whose run fell, failed or died
+VALIDATION = 'validation'
+
+
+def tunes_dir() -> Path:
+    return share_directory('hexapod_studies', 'config/tunes', __file__)
+
+
+def resolve_tune(name: str) -> Path:
+    """A tune spec YAML, or a shipped one's name."""
+    return shipped_file(name, tunes_dir())
+
+
+@dataclass(frozen=True)
+class Range:
+    """One tuned parameter: section.key over [low, high] (log-uniform when log)."""
+
+    section: str
+    key: str
+    low: float
+    high: float
+    log: bool = False
+    integer: bool = False
+
+    @property
+    def name(self) -> str:
+        return f'{self.section}.{self.key}'
+
+
+@dataclass
+class TuneSpec:
+    name: str
+    base: str
+    family: str
+    duration: float
+    rate: float
+    training_seeds: List[int]
+    held_out_seeds: List[int]
+    trials: int
+    parameters: List[Range]
+    objective: Dict[str, float]
+    sampler: str = 'tpe'
+    sampler_seed: int = 0
+    storage: Optional[str] = None
+    description: str = ''
+    base_experiment: Optional[Experiment] = field(default=None, repr=False)
+
+    def experiment(self, values: Mapping[str, Any], seed: int, name: str) -> Experiment:
+        """The base case with `values` (section.key -> value) on the family, at the seed."""
+        from .report import MEASURED_TOPICS
+        d = self.base_experiment.to_dict()
+        d.pop('realism_world', None)
+        for k, v in values.items():
+            section, _, key = k.partition('.')
+            d[section] = {**d.get(section, {}), key: v}
+        d.update(name=name, scene=self.family, seed=seed, control_rate=self.rate,
+                 duration=self.duration, record=dict(topics=list(MEASURED_TOPICS)))
+        return parse_experiment(d, self.base_experiment.source)
+
+
+def _number(spec: Mapping[str, Any], key: str, default: Any, kind: type = float,
+            positive: bool = True) -> Any:
+    v = spec.get(key, default)
+    ok = not isinstance(v, bool) and isinstance(v, (int, float) if kind is float else int)
+    if not ok or (kind is float and not math.isfinite(v)) or (positive and v <= 0):
+        raise ConfigError(f'{key}: must be {"a finite number" if kind is float else "an integer"}'
+                          f'{" > 0" if positive else ""}, got {v!r}')
+    return float(v) if kind is float else v
+
+
+def _seeds(spec: Mapping[str, Any], key: str) -> List[int]:
+    v = spec.get(key)
+    if not (isinstance(v, list) and v and all(isinstance(s, int) and not isinstance(s, bool)
+                                              and s >= 0 for s in v)):
+        raise ConfigError(f'{key}: must be a non-empty list of integers >= 0, got {v!r}')
+    if len(set(v)) != len(v):
+        raise ConfigError(f'{key}: a seed is listed twice')
+    return list(v)
+
+
+def _range(name: str, r: Any) -> Range:
+    from hexapod_description.parameters import check_values
+    section, _, key = name.partition('.')
+    if section not in TUNABLE or not key:
+        raise ConfigError(f'parameters.{name}: not a tunable parameter (section.key of '
+                          f'{", ".join(TUNABLE)})')
+    known = {p.name: p for p in SECTIONS[section]}
+    if key not in known:
+        raise ConfigError(f'parameters.{name}: unknown parameter; {section} has '
+                          f'{", ".join(sorted(known))}')
+    param = known[key]
+    if isinstance(param.default, bool) or not isinstance(param.default, (int, float)):
+        raise ConfigError(f'parameters.{name}: not a number (a study tunes numbers)')
+    if not isinstance(r, Mapping) or set(r) - {'low', 'high', 'log'} or \
+            not {'low', 'high'} <= set(r):
+        raise ConfigError(f'parameters.{name}: must be {{low: L, high: H[, log: true]}}')
+    try:
+        low, high = (check_values(SECTIONS[section], {key: r[k]})[key] for k in ('low', 'high'))
+    except ValueError as e:
+        raise ConfigError(f'parameters.{name}: {e}') from None
+    log = r.get('log', False)
+    if not isinstance(log, bool):
+        raise ConfigError(f'parameters.{name}.log: must be true or false')
+    if not low < high:
+        raise ConfigError(f'parameters.{name}: the range [{low:g}, {high:g}] is '
+                          f'{"empty" if low == high else "inverted"} (low < high)')
+    if log and low <= 0:
+        raise ConfigError(f'parameters.{name}: a log range must be above 0, got low {low:g}')
+    return Range(section, key, float(low), float(high), log, isinstance(param.default, int))
+
+
+def parse_tune(spec: Any, resolve_case: Callable[[str], Path] = resolve_experiment
+               ) -> TuneSpec:
+    """A tune spec, every refusal before any trial, naming the key (ConfigError)."""
+    from hexapod_description.scenes import parse_scene_spec
+    from .campaign import MEASURES
+    if not isinstance(spec, Mapping):
+        raise ConfigError('the tune spec must be a YAML mapping')
+    for k in spec:
+        if k not in SPEC_KEYS:
+            raise ConfigError(f'{k}: unknown key; known keys: {", ".join(sorted(SPEC_KEYS))}')
+    name = spec.get('name')
+    if not isinstance(name, str) or not name:
+        raise ConfigError('name: must be a non-empty string')
+    check_name(name)
+    description = spec.get('description', '')
+    if not isinstance(description, str):
+        raise ConfigError('description: must be a string')
+    base = spec.get('base', 'case4')
+    if not isinstance(base, str) or not base:
+        raise ConfigError('base: must be a case name or an experiment YAML')
+    try:
+        base_exp = load_experiment(resolve_case(base))
+    except (ConfigError, FileNotFoundError, ValueError) as e:
+        raise ConfigError(f'base: {base}: {e}') from None
+    family = spec.get('family')
+    if not isinstance(family, str) or not family:
+        raise ConfigError('family: must be a scene spec')
+    try:
+        parse_scene_spec(family)
+    except ValueError as e:
+        raise ConfigError(f'family: {e}') from None
+    training, held_out = _seeds(spec, 'training_seeds'), _seeds(spec, 'held_out_seeds')
+    both = sorted(set(training) & set(held_out))
+    if both:
+        raise ConfigError(f'held_out_seeds: {both} are training seeds too: a held-out result '
+                          'must come from seeds the study never saw')
+    sampler = spec.get('sampler', 'tpe')
+    if sampler not in SAMPLERS:
+        raise ConfigError(f'sampler: must be one of {", ".join(SAMPLERS)}, got {sampler!r}')
+    params = spec.get('parameters')
+    if not isinstance(params, Mapping) or not params:
+        raise ConfigError('parameters: must be a non-empty mapping of section.key: range')
+    ranges = [_range(k, v) for k, v in params.items()]
+    objective = spec.get('objective')
+    if not isinstance(objective, Mapping) or not objective:
+        raise ConfigError('objective: must be a non-empty mapping of measure: weight')
+    known = set(MEASURES) | {'mean_roll_deg', 'mean_pitch_deg'}
+    weights = {}
+    for m, w in objective.items():
+        if m not in known:
+            raise ConfigError(f'objective.{m}: not a measure; measures: '
+                              f'{", ".join(sorted(known))}')
+        if isinstance(w, bool) or not isinstance(w, (int, float)) or not math.isfinite(w) \
+                or w == 0:
+            raise ConfigError(f'objective.{m}: a weight is a finite number other than 0, '
+                              f'got {w!r}')
+        weights[m] = float(w)
+    storage = spec.get('storage')
+    if storage is not None and (not isinstance(storage, str) or '://' not in storage):
+        raise ConfigError(f'storage: an RDB URL (sqlite:///path, postgresql://...), got '
+                          f'{storage!r}')
+    tune = TuneSpec(name, base, family, _number(spec, 'duration', 20.0),
+                    _number(spec, 'rate', 20.0), training, held_out,
+                    _number(spec, 'trials', 30, int), ranges, weights, sampler,
+                    _number(spec, 'sampler_seed', 0, int, positive=False), storage,
+                    description, base_exp)
+    # every value of every range makes a valid run: its ends, together (the constraints
+    # between parameters, e.g. the legs' with the period)
+    for end in ('low', 'high'):
+        try:
+            tune.experiment({r.name: getattr(r, end) for r in ranges}, training[0], 'check')
+        except ConfigError as e:
+            raise ConfigError(f'parameters: at their {end} ends: {e}') from None
+    return tune
+
+
+def load_tune(path: Path) -> TuneSpec:
+    return load_config(path, parse_tune, 'tune spec')
+
+
+def score(rows: Sequence[Mapping[str, Any]], weights: Mapping[str, float]
+          ) -> Tuple[float, str]:
+    """(score, why it is WORST or ''): the mean over the runs of sum_m w_m x measure_m."""
+    values = []
+    for r in rows:
+        if not r.get('ok'):
+            return WORST, f'{r.get("name")}: failed ({r.get("culprit")}: ' \
+                f'{str(r.get("message"))[:200]})'
+        if r.get('fell'):
+            return WORST, f'{r.get("name")}: fell'
+        missing = [m for m in weights if not isinstance(r.get(m), (int, float)) or
+                   not math.isfinite(r[m])]
+        if missing:
+            return WORST, f'{r.get("name")}: no {", ".join(missing)}'
+        values.append(sum(w * float(r[m]) for m, w in weights.items()))
+    return float(sum(values) / len(values)), ''
+
+
+class Tuner:
+    """One study, read top-down: open (the directory's lock, the study in its storage), run
+    the trials the study still lacks, validate its best on the held-out seeds, report, close.
+    """
+
+    def __init__(self, spec: TuneSpec, out: Path, jobs: int = 1, composed: bool = True,
+                 storage: Optional[str] = None, log: Callable[[str], None] = print) -> None:
+        self.spec, self.out, self.jobs, self.composed = spec, Path(out), jobs, composed
+        self.storage = storage or spec.storage or f'sqlite:///{(self.out / "study.db").resolve()}'
+        self.log = log
+        self.study = None
+
+    # -- open ----------------------------------------------------------------------------
+    def open(self) -> None:
+        import optuna
+        self.out.mkdir(parents=True, exist_ok=True)
+        (self.out / 'spec.json').write_text(json.dumps(self._spec_record(), indent=1))
+        optuna.logging.set_verbosity(optuna.logging.WARNING)
+        self.study = optuna.create_study(study_name=self.spec.name, storage=self.storage,
+                                         direction='minimize', load_if_exists=True)
+        # seeded, and on a resume seeded on from the trials the study has: a resumed study
+        # does not draw its first values again
+        seed = self.spec.sampler_seed + len(self.study.trials)
+        self.study.sampler = optuna.samplers.TPESampler(seed=seed) \
+            if self.spec.sampler == 'tpe' else optuna.samplers.CmaEsSampler(seed=seed)
+        recorded = self.study.user_attrs.get('spec')
+        if recorded is None:
+            self.study.set_user_attr('spec', self._spec_record())
+        elif recorded != self._spec_record():
+            raise ConfigError(f'the study {self.spec.name!r} in {self.storage} was made by '
+                              'another spec (its parameters, objective or seeds differ); give '
+                              'another name or --out')
+
+    def _spec_record(self) -> Dict[str, Any]:
+        s = self.spec
+        return dict(base=s.base, family=s.family, duration=s.duration, rate=s.rate,
+                    training_seeds=s.training_seeds, held_out_seeds=s.held_out_seeds,
+                    sampler=s.sampler, sampler_seed=s.sampler_seed,
+                    parameters={r.name: [r.low, r.high, r.log] for r in s.parameters},
+                    objective=s.objective)
+
+    # -- trials --------------------------------------------------------------------------
+    def completed(self) -> int:
+        from optuna.trial import TrialState
+        return sum(1 for t in self.study.trials
+                   if t.state in (TrialState.COMPLETE, TrialState.FAIL))
+
+    def optimize(self, trials: Optional[int] = None) -> None:
+        """Run trials until the study has `trials` (the spec's by default) finished ones."""
+        todo = (trials or self.spec.trials) - self.completed()
+        if todo > 0:
+            self.study.optimize(self._objective, n_trials=todo, catch=(Exception,))
+
+    def _sample(self, trial) -> Dict[str, Any]:
+        return {r.name: (trial.suggest_int(r.name, int(r.low), int(r.high), log=r.log)
+                         if r.integer else trial.suggest_float(r.name, r.low, r.high, log=r.log))
+                for r in self.spec.parameters}
+
+    def _objective(self, trial) -> float:
+        values = self._sample(trial)
+        rows = self.run(values, self.spec.training_seeds, f'trials/trial_{trial.number:04d}')
+        value, why = score(rows, self.spec.objective)
+        trial.set_user_attr('runs', [{k: r.get(k) for k in ('name', 'ok', 'fell', *self.spec
+                                                            .objective)} for r in rows])
+        if why:
+            trial.set_user_attr('worst', why)
+        self.log(f'trial {trial.number}: {value:.4g}' + (f' ({why})' if why else '') + ' ' +
+                 ', '.join(f'{k} {v:.4g}' for k, v in values.items()))
+        return value
+
+    def run(self, values: Mapping[str, Any], seeds: Sequence[int], where: str
+            ) -> List[Dict[str, Any]]:
+        """The base case with `values` on the family at each seed: their result rows."""
+        from hexapod_bringup.pool import run_many
+        from .campaign import execute, PlannedRun
+        runs = []
+        for seed in seeds:
+            exp = self.spec.experiment(values, seed, f's{seed}')
+            run = PlannedRun('', exp.name, self.spec.family, seed, 'trial', self.spec.rate, exp)
+            runs.append((run, self._fresh(self.out / where / exp.name)))
+        rows = run_many(runs, self.jobs, composed=self.composed, progress=False, fn=execute,
+                        on_done=lambda k, row: None)
+        if any(r is None for r in rows):
+            raise KeyboardInterrupt('a run was interrupted')
+        return rows
+
+    @staticmethod
+    def _fresh(bag: Path) -> Path:
+        """`bag`, or beside it when a killed study left one there (never overwritten)."""
+        k, path = 1, bag
+        while path.exists() or path.with_name(path.name + '.logs').exists():
+            path, k = bag.with_name(f'{bag.name}.{k}'), k + 1
+        return path
+
+    # -- validation ----------------------------------------------------------------------
+    def best_experiment(self) -> Path:
+        """The best trial's values as a ready experiment YAML (out/best.yaml)."""
+        import yaml
+        best = self.study.best_trial
+        exp = self.spec.experiment(best.params, self.spec.held_out_seeds[0],
+                                   f'{self.spec.name}_best')
+        d = exp.to_dict()
+        d.pop('record', None)            # a full bag when it is run for itself
+        d.update(scene=self.spec.family, description=(
+            f'{self.spec.base} tuned by the study {self.spec.name} on {self.spec.family} '
+            f'(trial {best.number}, score {best.value:.4g} over seeds '
+            f'{self.spec.training_seeds}): ' + ', '.join(f'{k} {v:.6g}' for k, v in
+                                                         best.params.items())))
+        path = self.out / 'best.yaml'
+        path.write_text(yaml.safe_dump(d, sort_keys=False))
+        load_experiment(path)            # it loads as it is written
+        return path
+
+    def validate(self, best: Path) -> List[Dict[str, Any]]:
+        """The base case and the best on the held-out seeds, a campaign of two cases (its
+        directory out/validation, resumable like any campaign's)."""
+        from hexapod_bringup.orchestrator import code_revision
+        from hexapod_bringup.pool import run_many
+        from .campaign import append_result, Campaign, execute, pending, read_results
+        from .campaign import write_table
+        s = self.spec
+        camp = Campaign(f'{s.name}_{VALIDATION}', s.duration, list(s.held_out_seeds),
+                        [s.family], [s.base, str(best)], [s.rate], '',
+                        {s.base: s.base_experiment, str(best): load_experiment(best)})
+        root = self.out / VALIDATION
+        root.mkdir(parents=True, exist_ok=True)
+        plan = camp.plan(code_revision())
+        todo = pending(plan, read_results(root))
+
+        def done(k: int, row: Optional[Dict[str, Any]]) -> None:
+            if row is not None:
+                append_result(root, row)
+                self.log(f'validation {row["name"]}: {"ok" if row["ok"] else "FAILED"}'
+                         f'{" (fell)" if row.get("fell") else ""}')
+        run_many([(r, root / 'runs' / r.name) for r in todo], self.jobs,
+                 composed=self.composed, progress=False, fn=execute, on_done=done)
+        results = read_results(root)
+        write_table(root, plan, results)
+        rows = [dict(results[r.key], case='best' if r.case == str(best) else r.case)
+                for r in plan if r.key in results]
+        return rows
+
+    # -- report --------------------------------------------------------------------------
+    def report(self, rows: Sequence[Mapping[str, Any]]) -> Path:
+        """out/report.md: the study, its best, the importances, the history plot and the
+        held-out comparison (paired, intervals, Holm)."""
+        import optuna
+        from optuna.trial import TrialState
+        from .campaign import compare_cases, COMPARED
+        study, s = self.study, self.spec
+        trials = study.trials
+        done = [t for t in trials if t.state == TrialState.COMPLETE]
+        failed = [t for t in trials if t.state == TrialState.FAIL]
+        worst = [t for t in done if t.value >= WORST]
+        plot = self._history_plot(done)
+        try:
+            importances = optuna.importance.get_param_importances(study) if len(
+                [t for t in done if t.value < WORST]) >= 2 else {}
+        except (RuntimeError, ValueError) as e:
+            importances = {f'(not computed: {e})': float('nan')}
+        best = study.best_trial
+        lines = [f'# Tuning study {s.name}', '', s.description, '',
+                 f'`{s.base}` on `{s.family}`, {s.duration:g} s at {s.rate:g} Hz; sampler '
+                 f'{s.sampler} (seed {s.sampler_seed}); {len(trials)} trials ({len(done)} '
+                 f'complete, {len(worst)} of them scored worst: a run fell or failed; '
+                 f'{len(failed)} failed); storage `{self.storage}`. Objective (minimised, the '
+                 'mean over the training seeds ' + f'{s.training_seeds}): ' + ' + '.join(
+                     f'{w:g} x {m}' for m, w in s.objective.items()) + '.', '',
+                 f'## Best: trial {best.number}, score {best.value:.4g}', '',
+                 '| parameter | range | best |', '| --- | --- | ---: |']
+        lines += [f'| {r.name} | [{r.low:g}, {r.high:g}]{" log" if r.log else ""} | '
+                  f'{best.params[r.name]:.5g} |' for r in s.parameters]
+        lines += ['', f'Ready to run: [best.yaml](best.yaml) (`scripts/hexapod run '
+                  f'{self.out / "best.yaml"}`).', '', '## Parameter importances (fANOVA)', '',
+                  '| parameter | importance |', '| --- | ---: |']
+        lines += [f'| {k} | {v:.3f} |' for k, v in importances.items()] or ['| - | - |']
+        lines += ['', f'![history]({plot.name})', '',
+                  f'## Held out: best against {s.base} on seeds {s.held_out_seeds}', '',
+                  '(paired on the seed: best - base, mean [t 95 % interval] (pairs), * p_holm '
+                  '< 0.05 by the signed-rank test over the table; falls [Wilson 95 %])', '']
+        lines += compare_cases(rows, s.base, 'best', COMPARED + tuple(
+            m for m in s.objective if m not in COMPARED)) if rows else ['(not run)']
+        path = self.out / 'report.md'
+        path.write_text('\n'.join(lines) + '\n')
+        return path
+
+    def _history_plot(self, done) -> Path:
+        import matplotlib
+        matplotlib.use('Agg')
+        import matplotlib.pyplot as plt
+        import numpy as np
+        fig, ax = plt.subplots(figsize=(6.4, 3.4))
+        ok = [(t.number, t.value) for t in done if t.value < WORST]
+        bad = [t.number for t in done if t.value >= WORST]
+        if ok:
+            n, v = np.array(ok).T
+            ax.plot(n, v, 'o', ms=4, label='trial')
+            ax.step(n, np.minimum.accumulate(v), where='post', label='best so far')
+        for k, x in enumerate(bad):
+            ax.axvline(x, color='C3', alpha=0.3, lw=1,
+                       label='fell / failed' if k == 0 else None)
+        ax.set_xlabel('trial')
+        ax.set_ylabel('score (lower is better)')
+        ax.set_title(f'{self.spec.name}: optimisation history', fontsize=9)
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7)
+        fig.tight_layout()
+        path = self.out / 'history.png'
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        return path
+
+    # -- close ---------------------------------------------------------------------------
+    def close(self) -> None:
+        self.study = None

@@ -1,0 +1,105 @@
+"""The tuning study's logic (hexapod_studies.tune) without ROS: the spec's refusals, the score,
+and a whole study (trials, a crash, a fall, resume, best.yaml, report) on a stand-in for the
+runs. The runs themselves are the orchestrator's, tested closed loop (tests/test_tune_run.py).
+"""
+import math
+
+from hexapod_experiment.experiment import ConfigError, load_experiment
+from hexapod_studies.tune import parse_tune, score, Tuner, WORST
+import pytest
+
+SPEC = dict(name='t', base='case4', family='rough:difficulty=0.5', duration=2.0,
+            training_seeds=[0, 1], held_out_seeds=[5, 6, 7], trials=6,
+            parameters={'legs.omega_n': {'low': 2.0, 'high': 300.0, 'log': True},
+                        'legs.zeta': {'low': 0.3, 'high': 1.5}},
+            objective={'roll_rms_deg': 1.0, 'slippage_mm': 0.01})
+
+
+@pytest.mark.parametrize('change,words', [
+    ({'parameters': {'legs.omega': {'low': 1, 'high': 2}}}, 'parameters.legs.omega: unknown'),
+    ({'parameters': {'realism.force_noise_n': {'low': 0, 'high': 1}}},
+     'parameters.realism.force_noise_n: not a tunable parameter'),
+    ({'parameters': {'legs.zeta': {'low': 1.0, 'high': 1.0}}}, 'legs.zeta: the range .* empty'),
+    ({'parameters': {'legs.zeta': {'low': 1.0, 'high': 0.5}}},
+     'legs.zeta: the range .* inverted'),
+    ({'parameters': {'legs.min_swing_progress': {'low': 0.0, 'high': 0.5, 'log': True}}},
+     'legs.min_swing_progress: a log range must be above 0'),
+    ({'parameters': {'legs.zeta': {'low': -1.0, 'high': 0.5}}}, 'parameters.legs.zeta: zeta'),
+    ({'parameters': {'legs.adaptive': {'low': 0, 'high': 1}}}, 'legs.adaptive: not a number'),
+    ({'objective': {'wobble': 1.0}}, 'objective.wobble: not a measure'),
+    ({'objective': {'roll_rms_deg': math.nan}}, 'objective.roll_rms_deg: a weight'),
+    ({'held_out_seeds': [1, 9]}, r'held_out_seeds: \[1\] are training seeds too'),
+    ({'sampler': 'grid'}, 'sampler: must be one of tpe, cmaes'),
+    ({'base': 'case9'}, 'base: case9'), ({'family': 'moon'}, 'family: '),
+    ({'storage': 'study.db'}, 'storage: an RDB URL'), ({'trails': 3}, 'trails: unknown key'),
+])
+def test_a_bad_spec_is_refused_before_any_trial_naming_the_key(change, words):
+    with pytest.raises(ConfigError, match=words):
+        parse_tune({**SPEC, **change})
+
+
+def test_the_score_is_the_mean_weighted_sum_and_a_fall_scores_worst():
+    w = {'roll_rms_deg': 1.0, 'slippage_mm': 0.01}
+    rows = [dict(name='a', ok=True, fell=False, roll_rms_deg=1.0, slippage_mm=100.0),
+            dict(name='b', ok=True, fell=False, roll_rms_deg=3.0, slippage_mm=0.0)]
+    assert score(rows, w) == (pytest.approx(2.5), '')
+    assert score(rows + [dict(name='c', ok=True, fell=True)], w) == (WORST, 'c: fell')
+    value, why = score([dict(name='d', ok=False, culprit='leg_lf', message='died')], w)
+    assert value == WORST and 'd: failed (leg_lf: died)' in why
+
+
+class StandIn(Tuner):
+    """The study with its runs replaced: roll grows away from omega_n 30 and zeta 1; a trial
+    whose omega_n is above 200 crashes, one whose zeta is below 0.4 falls."""
+
+    calls = 0
+
+    def run(self, values, seeds, where):
+        StandIn.calls += 1
+        if values['legs.omega_n'] > 200.0:
+            raise RuntimeError('a node died in a way the test makes up')
+        fell = values['legs.zeta'] < 0.4
+        return [dict(name=f'{where}/s{s}', ok=True, fell=fell, slippage_mm=10.0 + s,
+                     roll_rms_deg=abs(math.log(values['legs.omega_n'] / 30.0)) +
+                     abs(values['legs.zeta'] - 1.0)) for s in seeds]
+
+
+def test_a_study_runs_resumes_records_failures_and_writes_its_best(tmp_path):
+    from optuna.trial import TrialState
+    spec = parse_tune(SPEC)
+    t = StandIn(spec, tmp_path, log=lambda s: None)
+    t.open()
+    t.optimize(4)
+    assert t.completed() == 4
+    first = [tr.params for tr in t.study.trials]
+    # killed here; a new process opens the same storage and runs only what is missing
+    again = StandIn(spec, tmp_path, log=lambda s: None)
+    again.open()
+    assert again.completed() == 4
+    again.optimize()
+    trials = again.study.trials
+    assert len(trials) == 6 and [tr.params for tr in trials[:4]] == first
+    assert trials[4].params != trials[0].params      # the resumed sampler draws on
+    for tr in trials:
+        if tr.params['legs.omega_n'] > 200.0:
+            assert tr.state == TrialState.FAIL
+        elif tr.params['legs.zeta'] < 0.4:
+            assert tr.value == WORST and 'fell' in tr.user_attrs['worst']
+    best = again.best_experiment()
+    exp = load_experiment(best)
+    assert exp.legs['omega_n'] == pytest.approx(again.study.best_params['legs.omega_n'])
+    assert exp.record_topics is None           # a full bag when it is run for itself
+    report = again.report([]).read_text()
+    assert f'score {again.study.best_value:.4g}' in report and 'legs.zeta' in report
+    assert (tmp_path / 'history.png').stat().st_size > 5000
+    # a study made by another spec is not silently continued
+    other = parse_tune({**SPEC, 'objective': {'pitch_rms_deg': 1.0}})
+    with pytest.raises(ConfigError, match='made by another spec'):
+        StandIn(other, tmp_path, log=lambda s: None).open()
+
+
+def test_a_trial_records_only_what_the_measures_read():
+    from hexapod_studies.report import MEASURED_TOPICS
+    exp = parse_tune(SPEC).experiment({'legs.zeta': 0.9}, 3, 'x')
+    assert exp.record_topics == list(MEASURED_TOPICS) and exp.legs['zeta'] == 0.9
+    assert exp.seed == 3 and exp.scene_spec() == 'rough:difficulty=0.5,seed=3'
