@@ -280,19 +280,21 @@ def cmd_redrive(args) -> int:
 
 
 def cmd_tune(args) -> int:
-    from hexapod_studies.tune import load_tune, resolve_tune, Tuner
+    from hexapod_studies.tune import FAST_SPEEDUP, load_tune, resolve_tune, Tuner
     from hexapod_studies.campaign import _run_seconds
     spec = load_tune(resolve_tune(args.spec))
     trials = args.trials or spec.trials
     runs = trials * len(spec.training_seeds) + 2 * len(spec.held_out_seeds)
-    whole = runs * _run_seconds(spec.duration, spec.rate) / args.jobs
+    one = _run_seconds(spec.duration, spec.rate)
+    whole = (trials * len(spec.training_seeds) * one / (FAST_SPEEDUP if args.fast else 1.0)
+             + 2 * len(spec.held_out_seeds) * one) / args.jobs
     if whole > 3600 and not args.yes:
         print(f'tune {spec.name}: {runs} runs, about {_minutes(whole)} {args.jobs} at a time: '
               'over an hour; run again with --yes to start it', file=sys.stderr)
         return 2
     out = Path(args.out) if args.out else _bags_root(args) / f'tune_{spec.name}'
     tuner = Tuner(spec, out, jobs=args.jobs, composed=not args.processes,
-                  storage=args.storage)
+                  storage=args.storage, fast=args.fast)
     tuner.open()
     try:
         print(f'tune {spec.name}: {tuner.completed()} of {trials} trials done; about '
@@ -559,6 +561,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument('--storage', help='an Optuna RDB URL shared by workers (default: '
                    "the spec's, else DIR/study.db)")
     p.add_argument('--processes', action='store_true', help='one process per node')
+    p.add_argument('--fast', action='store_true', help="step the trials' runs in one process "
+                   "without DDS (the graph's measures exactly, no bags; the validation runs "
+                   'the graph)')
     p.add_argument('--yes', action='store_true', help='start even if it takes over an hour')
     p.set_defaults(func=cmd_tune)
     p = sub.add_parser('compare', help="two cases of a campaign's runs, paired per terrain",

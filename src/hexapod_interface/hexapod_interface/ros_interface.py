@@ -355,8 +355,7 @@ class InterfacePublishers:
         from diagnostic_msgs.msg import DiagnosticArray
         from geometry_msgs.msg import PoseStamped, WrenchStamped
         from sensor_msgs.msg import Imu, JointState
-        self._types = dict(joint_state=JointState, wrench=WrenchStamped, imu=Imu,
-                           pose=PoseStamped)
+        self._types = dict(joint_state=JointState, wrench=WrenchStamped, imu=Imu)
         self.legs, self.joint_names = tuple(legs), list(joint_names)
         q = INTERFACE_QOS
         self.joint_states = node.create_publisher(JointState, relative(JOINT_STATES), q)
@@ -393,12 +392,18 @@ class InterfacePublishers:
         self.imu.publish(imu)
 
     def publish_pose(self, stamp: Any, position, quat_wxyz) -> None:
-        pose = self._types['pose']()
-        pose.header.stamp, pose.header.frame_id = stamp, 'world'
-        p, r = pose.pose.position, pose.pose.orientation
-        p.x, p.y, p.z = (float(v) for v in position)
-        r.w, r.x, r.y, r.z = (float(v) for v in quat_wxyz)
-        self.pose.publish(pose)
+        self.pose.publish(pose_message(stamp, position, quat_wxyz))
+
+
+def pose_message(stamp: Any, position, quat_wxyz) -> Any:
+    """/body/pose of a tick: the torso in the world (PoseStamped, frame world)."""
+    from geometry_msgs.msg import PoseStamped
+    pose = PoseStamped()
+    pose.header.stamp, pose.header.frame_id = stamp, 'world'
+    p, r = pose.pose.position, pose.pose.orientation
+    p.x, p.y, p.z = (float(v) for v in position)
+    r.w, r.x, r.y, r.z = (float(v) for v in quat_wxyz)
+    return pose
 
 
 def import_message(type_name: str) -> type:

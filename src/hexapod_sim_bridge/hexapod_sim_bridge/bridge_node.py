@@ -17,7 +17,6 @@ from typing import Dict, Optional
 
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import Point
 from hexapod_interface.ros_interface import declare as declare_parameter, declare_param
 from hexapod_interface.ros_interface import COMMAND_READER_QOS, INTERFACE_QOS
 from hexapod_interface.ros_interface import InterfacePublishers, guard_parameters
@@ -44,7 +43,7 @@ from std_srvs.srv import SetBool, Trigger
 
 from .parameters import BRIDGE_PARAMETERS, MODES, PHYSICS_DT, REALISM_PARAMETERS, REALISM_SEED
 from .realism import Realism, SensorModel
-from .sim_core import make_sim
+from .sim_core import ground_truth_messages, make_sim
 
 
 def _stamp(ns: int) -> Time:
@@ -251,21 +250,9 @@ class SimBridge(Node):
         self.out.publish_pose(stamp, s.base_position, s.base_quat)
         self.out.publish_imu(stamp, s.imu_quat, s.imu_gyro, s.imu_accel)
         if self.ground_truth:
-            f = FeetGroundTruth()
-            f.header.stamp, f.header.frame_id = stamp, 'world'
-            f.legs = list(LEGS)
-            f.positions = [Point(x=x, y=y, z=z) for x, y, z in s.foot_world.tolist()]
-            f.contact = s.foot_contact.tolist()
-            f.normal_force = s.foot_contact_force.tolist()
-            self.pub_feet.publish(f)
-            loads = FootLoads(legs=list(LEGS), threshold=self.sim.force_threshold,
-                              peak_load=self.sim.peak_load.tolist(),
-                              crossing_time=self.sim.crossing_time.tolist())
-            loads.header.stamp = stamp
+            feet, loads, work = ground_truth_messages(stamp, s, self.sim)
+            self.pub_feet.publish(feet)
             self.pub_loads.publish(loads)
-            work = JointWork(positive_work=self.sim.positive_work,
-                             absolute_work=self.sim.absolute_work)
-            work.header.stamp = stamp
             self.pub_work.publish(work)
 
     def real_time_factor(self) -> float:

@@ -12,7 +12,7 @@ from collections import deque
 from dataclasses import dataclass, fields
 import math
 from pathlib import Path
-from typing import Dict, Optional, Union
+from typing import Any, Dict, Optional, Tuple, Union
 
 from hexapod_description.mjcf import build_mjcf
 from hexapod_description.robot import JOINT_NAMES, LEGS, load_robot, physics_substeps
@@ -367,3 +367,23 @@ def make_sim(scene: str, control_period: float, interpolation: str = 'hold',
         if realism.servo != IDEAL_SERVO:
             servo = robot.servo_model(realism.servo)
     return SimCore(model, control_period, interpolation, start_pose, realism, servo)
+
+
+def ground_truth_messages(stamp: Any, s: Snapshot, sim: SimCore) -> Tuple[Any, Any, Any]:
+    """A tick's simulator ground truth as its messages (plain message classes, no rclpy):
+    /sim/feet (FeetGroundTruth, world), /sim/foot_loads (FootLoads), /sim/joint_work
+    (JointWork)."""
+    from geometry_msgs.msg import Point
+    from hexapod_msgs.msg import FeetGroundTruth, FootLoads, JointWork
+    f = FeetGroundTruth()
+    f.header.stamp, f.header.frame_id = stamp, 'world'
+    f.legs = list(LEGS)
+    f.positions = [Point(x=x, y=y, z=z) for x, y, z in s.foot_world.tolist()]
+    f.contact = s.foot_contact.tolist()
+    f.normal_force = s.foot_contact_force.tolist()
+    loads = FootLoads(legs=list(LEGS), threshold=sim.force_threshold,
+                      peak_load=sim.peak_load.tolist(), crossing_time=sim.crossing_time.tolist())
+    loads.header.stamp = stamp
+    work = JointWork(positive_work=sim.positive_work, absolute_work=sim.absolute_work)
+    work.header.stamp = stamp
+    return f, loads, work

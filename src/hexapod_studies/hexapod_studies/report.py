@@ -45,6 +45,13 @@ def load_run(bag: Path, settle: float = 0.5, ts=None) -> RunData:
     info = bag_info(bag)
     config = yaml.safe_load((info['custom_data'] or {}).get('config') or '{}') or {}
     data = decode_topics(bag, [t for t in MEASURED_TOPICS if t in info['topics']], ts)
+    return run_from_messages(bag, config, data, settle)
+
+
+def run_from_messages(bag: Path, config: Dict[str, Any],
+                      data: Dict[str, List[Tuple[int, Any]]], settle: float = 0.5) -> RunData:
+    """A run's arrays and measures from its messages (topic -> [(log time, message)]: a
+    bag's, or those an in-process run made, fast.py) and its experiment config."""
     poses = data.get('/body/pose', [])
     if not poses:
         raise ValueError(f'{bag}: no /body/pose messages')

@@ -29,7 +29,9 @@ fell, failed its outcome check or whose node died scores WORST, and the trial re
 study goes on. The study lives in Optuna's storage: a SQLite file in the output directory by
 default (or an RDB URL), so a killed study resumes where it stopped and two workers share it.
 A trial's runs record only what the measures read (MEASURED_TOPICS): the same measures as the
-full bag (lockstep is deterministic), a third of its size.
+full bag (lockstep is deterministic), a third of its size; with --fast they are stepped in one
+process without DDS (fast.py: the graph's measures exactly, no bag), the validation always on
+the graph.
 """
 from __future__ import annotations
 
@@ -50,6 +52,7 @@ SAMPLERS = ('tpe', 'cmaes')
 # the sections a study may tune (the controller's, not the simulated robot's)
 TUNABLE = ('gait', 'legs', 'posture')
 WORST = 1e6       # the score of a trial whose run fell, failed or died
+FAST_SPEEDUP = 3.0   # a --fast trial run against the graph's (benchmarks/bench_trials.py)
 VALIDATION = 'validation'
 
 
@@ -264,8 +267,15 @@ class Tuner:
     """
 
     def __init__(self, spec: TuneSpec, out: Path, jobs: int = 1, composed: bool = True,
-                 storage: Optional[str] = None, log: Callable[[str], None] = print) -> None:
+                 storage: Optional[str] = None, log: Callable[[str], None] = print,
+                 fast: bool = False) -> None:
+        """fast: the trials' runs stepped in one process (fast.py: the graph's measures,
+        exactly, without its bags); the validation always runs the graph."""
         self.spec, self.out, self.jobs, self.composed = spec, Path(out), jobs, composed
+        self.fast = fast
+        if fast:
+            from .fast import check_supported
+            check_supported(spec.base_experiment)
         self.storage = storage or spec.storage or f'sqlite:///{(self.out / "study.db").resolve()}'
         self.log = log
         self.study = None
@@ -333,13 +343,14 @@ class Tuner:
         """The base case with `values` on the family at each seed: their result rows."""
         from hexapod_bringup.pool import run_many
         from .campaign import execute, PlannedRun
+        from .fast import fast_row
         runs = []
         for seed in seeds:
             exp = self.spec.experiment(values, seed, f's{seed}')
             run = PlannedRun('', exp.name, self.spec.family, seed, 'trial', self.spec.rate, exp)
             runs.append((run, self._fresh(self.out / where / exp.name)))
-        rows = run_many(runs, self.jobs, composed=self.composed, progress=False, fn=execute,
-                        on_done=lambda k, row: None)
+        rows = run_many(runs, self.jobs, composed=self.composed, progress=False,
+                        fn=fast_row if self.fast else execute, on_done=lambda k, row: None)
         if any(r is None for r in rows):
             raise KeyboardInterrupt('a run was interrupted')
         return rows

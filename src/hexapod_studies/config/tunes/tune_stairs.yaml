@@ -1,5 +1,5 @@
 # Tune case 4's impedance, touchdown detection and step height on one terrain family (issue
-# 23.2, 23.6): 20 trials of TPE on 3 training seeds, the best validated against case 4 on 10
+# 23.2, 23.6): 40 trials of TPE on 3 training seeds, the best validated against case 4 on 10
 # held-out seeds. Objective: roll and pitch RMS (deg), slippage (1 per 100 mm) and cost of
 # transport (1 per 20), summed: about equal shares for case 4.
 name: tune_stairs
@@ -10,7 +10,7 @@ duration: 20.0
 rate: 20.0
 training_seeds: [0, 1, 2]
 held_out_seeds: [100, 101, 102, 103, 104, 105, 106, 107, 108, 109]
-trials: 20
+trials: 40
 sampler: tpe
 sampler_seed: 0
 parameters:
