@@ -115,7 +115,6 @@ def cmd_campaign(args) -> int:
     from hexapod_studies.campaign import pending, read_results, resolve_campaign
     from hexapod_studies.campaign import write_campaign_report, write_table
     from hexapod_bringup.orchestrator import code_revision
-    from hexapod_bringup.pool import run_many
     camp = load_campaign(resolve_campaign(args.spec))
     conditions = max(len(camp.conditions), 1)
     runs = len(camp.families) * len(camp.seeds) * len(camp.rates) * len(camp.cases) * \
@@ -163,14 +162,30 @@ def cmd_campaign(args) -> int:
               f'{"ok" if row["ok"] else "FAILED " + row["culprit"]}{fell}; ETA '
               f'{left / 60:.1f} min, {len(failed)} failed', flush=True)
     runs = [(r, root / 'runs' / r.name) for r in todo]
-    run_many(runs, args.jobs, composed=not args.processes, progress=False, fn=execute,
-             on_done=on_done)
+    runner = _runner(args)
+    try:
+        runner(runs, args.jobs, composed=not args.processes, progress=False, fn=execute,
+               on_done=on_done)
+    finally:
+        getattr(runner, 'close', lambda: None)()
     results = read_results(root)
     table = write_table(root, plan, results)
     report = write_campaign_report(root, camp, plan, results)
     print(f'campaign {camp.name}: {len(todo)} runs in {time.monotonic() - t0:.0f} s, '
           f'{len(failed)} failed; table {table}; report {report}')
     return 0
+
+
+def _runner(args):
+    """The runs' executor: the local pool, or with --ray [ADDRESS] a Ray cluster (a local
+    Ray without an address; hexapod_studies.distributed)."""
+    if getattr(args, 'ray', None) is None:
+        from hexapod_bringup.pool import run_many
+        return run_many
+    from hexapod_studies.distributed import RayRunner
+    runner = RayRunner(args.ray or None, args.jobs)
+    print(f'ray: {"a local Ray" if runner.local else args.ray}, {runner.cpus} CPUs', flush=True)
+    return runner
 
 
 def _campaign_report(args, camp) -> int:
@@ -293,8 +308,9 @@ def cmd_tune(args) -> int:
               'over an hour; run again with --yes to start it', file=sys.stderr)
         return 2
     out = Path(args.out) if args.out else _bags_root(args) / f'tune_{spec.name}'
+    runner = _runner(args)
     tuner = Tuner(spec, out, jobs=args.jobs, composed=not args.processes,
-                  storage=args.storage, fast=args.fast)
+                  storage=args.storage, fast=args.fast, runner=runner)
     tuner.open()
     try:
         print(f'tune {spec.name}: {tuner.completed()} of {trials} trials done; about '
@@ -308,6 +324,7 @@ def cmd_tune(args) -> int:
         print(f'tune {spec.name}: report {tuner.report(rows)}')
     finally:
         tuner.close()
+        getattr(runner, 'close', lambda: None)()
     return 0
 
 
@@ -540,6 +557,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument('--processes', action='store_true',
                    help='one process per node (default: composed, the same bags)')
     p.add_argument('--yes', action='store_true', help='start even if it takes over an hour')
+    p.add_argument('--ray', nargs='?', const='', metavar='ADDRESS',
+                   help='run every run as a Ray task: on the cluster whose head is at ADDRESS '
+                   '(HOST:PORT), or without one on a local Ray of --jobs CPUs (docs/ray.md)')
     p.add_argument('--report-only', action='store_true',
                    help="write the table and report of the runs in the directory (matched by "
                    "name, whatever revision ran them) with today's statistics; run nothing")
@@ -561,6 +581,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument('--storage', help='an Optuna RDB URL shared by workers (default: '
                    "the spec's, else DIR/study.db)")
     p.add_argument('--processes', action='store_true', help='one process per node')
+    p.add_argument('--ray', nargs='?', const='', metavar='ADDRESS',
+                   help='run every run as a Ray task: on the cluster whose head is at ADDRESS '
+                   '(HOST:PORT), or without one on a local Ray of --jobs CPUs (docs/ray.md)')
     p.add_argument('--fast', action='store_true', help="step the trials' runs in one process "
                    "without DDS (the graph's measures exactly, no bags; the validation runs "
                    'the graph)')

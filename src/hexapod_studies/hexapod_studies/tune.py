@@ -268,11 +268,14 @@ class Tuner:
 
     def __init__(self, spec: TuneSpec, out: Path, jobs: int = 1, composed: bool = True,
                  storage: Optional[str] = None, log: Callable[[str], None] = print,
-                 fast: bool = False) -> None:
+                 fast: bool = False, runner: Optional[Callable[..., List[Any]]] = None
+                 ) -> None:
         """fast: the trials' runs stepped in one process (fast.py: the graph's measures,
-        exactly, without its bags); the validation always runs the graph."""
+        exactly, without its bags); the validation always runs the graph. runner: run_many's
+        interface (the local pool by default; distributed.RayRunner)."""
+        from hexapod_bringup.pool import run_many
         self.spec, self.out, self.jobs, self.composed = spec, Path(out), jobs, composed
-        self.fast = fast
+        self.fast, self.runner = fast, runner or run_many
         if fast:
             from .fast import check_supported
             check_supported(spec.base_experiment)
@@ -341,7 +344,6 @@ class Tuner:
     def run(self, values: Mapping[str, Any], seeds: Sequence[int], where: str
             ) -> List[Dict[str, Any]]:
         """The base case with `values` on the family at each seed: their result rows."""
-        from hexapod_bringup.pool import run_many
         from .campaign import execute, PlannedRun
         from .fast import fast_row
         runs = []
@@ -349,8 +351,8 @@ class Tuner:
             exp = self.spec.experiment(values, seed, f's{seed}')
             run = PlannedRun('', exp.name, self.spec.family, seed, 'trial', self.spec.rate, exp)
             runs.append((run, self._fresh(self.out / where / exp.name)))
-        rows = run_many(runs, self.jobs, composed=self.composed, progress=False,
-                        fn=fast_row if self.fast else execute, on_done=lambda k, row: None)
+        rows = self.runner(runs, self.jobs, composed=self.composed, progress=False,
+                           fn=fast_row if self.fast else execute, on_done=lambda k, row: None)
         if any(r is None for r in rows):
             raise KeyboardInterrupt('a run was interrupted')
         return rows
@@ -386,7 +388,6 @@ class Tuner:
         """The base case and the best on the held-out seeds, a campaign of two cases (its
         directory out/validation, resumable like any campaign's)."""
         from hexapod_bringup.orchestrator import code_revision
-        from hexapod_bringup.pool import run_many
         from .campaign import append_result, Campaign, execute, pending, read_results
         from .campaign import write_table
         s = self.spec
@@ -403,8 +404,8 @@ class Tuner:
                 append_result(root, row)
                 self.log(f'validation {row["name"]}: {"ok" if row["ok"] else "FAILED"}'
                          f'{" (fell)" if row.get("fell") else ""}')
-        run_many([(r, root / 'runs' / r.name) for r in todo], self.jobs,
-                 composed=self.composed, progress=False, fn=execute, on_done=done)
+        self.runner([(r, root / 'runs' / r.name) for r in todo], self.jobs,
+                    composed=self.composed, progress=False, fn=execute, on_done=done)
         results = read_results(root)
         write_table(root, plan, results)
         rows = [dict(results[r.key], case='best' if r.case == str(best) else r.case)
