@@ -276,6 +276,7 @@ class Tuner:
         from hexapod_bringup.pool import run_many
         self.spec, self.out, self.jobs, self.composed = spec, Path(out), jobs, composed
         self.fast, self.runner = fast, runner or run_many
+        self._pool = None
         if fast:
             from .fast import check_supported
             check_supported(spec.base_experiment)
@@ -344,6 +345,7 @@ class Tuner:
     def run(self, values: Mapping[str, Any], seeds: Sequence[int], where: str
             ) -> List[Dict[str, Any]]:
         """The base case with `values` on the family at each seed: their result rows."""
+        from hexapod_bringup.pool import run_many
         from .campaign import execute, PlannedRun
         from .fast import fast_row
         runs = []
@@ -351,11 +353,24 @@ class Tuner:
             exp = self.spec.experiment(values, seed, f's{seed}')
             run = PlannedRun('', exp.name, self.spec.family, seed, 'trial', self.spec.rate, exp)
             runs.append((run, self._fresh(self.out / where / exp.name)))
-        rows = self.runner(runs, self.jobs, composed=self.composed, progress=False,
-                           fn=fast_row if self.fast else execute, on_done=lambda k, row: None)
+        if self.fast and self.runner is run_many and self.jobs > 1:
+            rows = list(self._fast_pool().map(fast_row, *zip(*runs)))
+        else:
+            rows = self.runner(runs, self.jobs, composed=self.composed, progress=False,
+                               fn=fast_row if self.fast else execute,
+                               on_done=lambda k, row: None)
         if any(r is None for r in rows):
             raise KeyboardInterrupt('a run was interrupted')
         return rows
+
+    def _fast_pool(self):
+        """The worker processes of --fast trials, started once for the study (a process
+        spawned per trial would cost more than its in-process runs)."""
+        if self._pool is None:
+            import concurrent.futures as cf
+            import multiprocessing as mp
+            self._pool = cf.ProcessPoolExecutor(self.jobs, mp_context=mp.get_context('spawn'))
+        return self._pool
 
     @staticmethod
     def _fresh(bag: Path) -> Path:
@@ -484,4 +499,7 @@ class Tuner:
 
     # -- close ---------------------------------------------------------------------------
     def close(self) -> None:
+        if self._pool is not None:
+            self._pool.shutdown()
+            self._pool = None
         self.study = None
