@@ -7,10 +7,15 @@
   <maintainer email="maintainers@hexapod-reactive.org">Hexapod reactive locomotion maintainers</maintainer>
   <license>Apache-2.0</license>
 
+  <exec_depend>builtin_interfaces</exec_depend>
   <exec_depend>hexapod_bringup</exec_depend>
   <exec_depend>hexapod_description</exec_depend>
   <exec_depend>hexapod_experiment</exec_depend>
+  <exec_depend>hexapod_gait_planner</exec_depend>
+  <exec_depend>hexapod_interface</exec_depend>
+  <exec_depend>hexapod_leg_controller</exec_depend>
   <exec_depend>hexapod_recording</exec_depend>
+  <exec_depend>hexapod_sim_bridge</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
