@@ -103,3 +103,15 @@ def test_a_trial_records_only_what_the_measures_read():
     exp = parse_tune(SPEC).experiment({'legs.zeta': 0.9}, 3, 'x')
     assert exp.record_topics == list(MEASURED_TOPICS) and exp.legs['zeta'] == 0.9
     assert exp.seed == 3 and exp.scene_spec() == 'rough:difficulty=0.5,seed=3'
+
+
+def test_a_cmaes_study_runs_and_is_seeded(tmp_path):
+    spec = parse_tune({**SPEC, 'sampler': 'cmaes', 'sampler_seed': 3, 'trials': 5})
+    values = []
+    for k in range(2):
+        t = StandIn(spec, tmp_path / f's{k}', log=lambda s: None)
+        t.open()
+        t.optimize()
+        assert type(t.study.sampler).__name__ == 'CmaEsSampler' and t.completed() == 5
+        values.append([tr.params for tr in t.study.trials])
+    assert values[0] == values[1]          # the same seed, the same study
