@@ -94,10 +94,6 @@ class Realism:
         return any((self.force_noise_n, self.force_bias_n, self.gyro_noise, self.gyro_bias,
                     self.accel_noise, self.accel_bias, self.encoder_resolution))
 
-    @property
-    def ideal(self) -> bool:
-        return self == Realism()
-
     def push_force(self, t: float) -> Tuple[float, float]:
         """The push's world force (x, y) at sim time t (zero outside it)."""
         if not (self.push_force_n and self.push_time <= t < self.push_time +
@@ -120,6 +116,17 @@ def latency_steps(ms: float, physics_dt: float, name: str) -> int:
         raise ValueError(f'{name}: {ms:g} ms is not a whole number of physics steps '
                          f'({physics_dt * 1e3:g} ms each)')
     return n
+
+
+def latency_step_range(name: str, lo: float, hi: float, physics_dt: float) -> Tuple[int, int]:
+    """The whole physics steps a latency range [lo, hi] ms holds (first, last); ValueError
+    naming `name` when it holds none."""
+    first = math.ceil(lo * 1e-3 / physics_dt - 1e-9)
+    last = math.floor(hi * 1e-3 / physics_dt + 1e-9)
+    if first > last:
+        raise ValueError(f'{name}: [{lo:g}, {hi:g}] ms holds no whole physics step '
+                         f'({physics_dt * 1e3:g} ms each)')
+    return first, last
 
 
 NUMERIC = tuple(f.name for f in fields(Realism) if f.name in REALISM_BOUNDS)
@@ -155,11 +162,7 @@ def draw_world(ranges: Mapping[str, Tuple[float, float]], seed: int,
     for name in sorted(ranges):
         lo, hi = ranges[name]
         if name in LATENCIES:
-            first, last = math.ceil(lo * 1e-3 / physics_dt - 1e-9), \
-                math.floor(hi * 1e-3 / physics_dt + 1e-9)
-            if first > last:
-                raise ValueError(f'{name}: [{lo:g}, {hi:g}] ms holds no whole physics step '
-                                 f'({physics_dt * 1e3:g} ms each)')
+            first, last = latency_step_range(name, lo, hi, physics_dt)
             out[name] = int(rng.integers(first, last + 1)) * physics_dt * 1e3
         else:
             out[name] = float(rng.uniform(lo, hi))
@@ -173,7 +176,9 @@ def check_world(realism: Realism, ranges: Mapping[str, Tuple[float, float]],
     a payload the legs can hold (robot.payload_limit). ValueError naming the key."""
     hi = {k: ranges[k][1] if k in ranges else getattr(realism, k) for k in REALISM_BOUNDS}
     realism.validate().latency_steps(physics_dt)
-    draw_world({k: v for k, v in ranges.items() if k in LATENCIES}, 0, physics_dt)
+    for k in LATENCIES:
+        if k in ranges:
+            latency_step_range(k, *ranges[k], physics_dt)
     if hi['push_force_n'] and hi['push_time'] + hi['push_duration'] > duration:
         raise ValueError(f'push_time: the push ({hi["push_time"]:g} s + '
                          f'{hi["push_duration"]:g} s) ends after the run ({duration:g} s)')

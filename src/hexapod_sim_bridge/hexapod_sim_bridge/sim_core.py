@@ -9,7 +9,7 @@ a failing leg are applied here; the sensor noise by the bridge on each snapshot.
 from __future__ import annotations
 
 from collections import deque
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 import math
 from pathlib import Path
 from typing import Any, Dict, Optional, Tuple, Union
@@ -56,12 +56,6 @@ class Snapshot:
     foot_world: np.ndarray       # (6, 3) m
     foot_contact: np.ndarray     # (6,) bool
     foot_contact_force: np.ndarray  # (6,) N, solver normal force
-
-
-# what the robot's sensors read (delayed by the sensor latency); the rest is ground truth
-SENSOR_FIELDS = ('position', 'velocity', 'effort', 'foot_force', 'foot_torque', 'imu_quat',
-                 'imu_gyro', 'imu_accel')
-assert set(SENSOR_FIELDS) < {f.name for f in fields(Snapshot)}
 
 
 def load_model(scene: str, robot: Optional[RobotParams] = None,
@@ -302,7 +296,8 @@ class SimCore:
         self._last_load = load[-1].copy()
 
     def _sensors(self) -> dict:
-        """What the robot's sensors read now (SENSOR_FIELDS, copies)."""
+        """What the robot's sensors read now (the Snapshot's sensor fields, copies; the sensor
+        latency delays these, the rest of a Snapshot is ground truth)."""
         d = self.data
         sd = d.sensordata
 

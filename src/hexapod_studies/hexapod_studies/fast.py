@@ -28,7 +28,7 @@ from builtin_interfaces.msg import Time
 from hexapod_description.kinematics import LegKinematics
 from hexapod_description.parameters import defaults, FORCE_THRESHOLD
 from hexapod_description.robot import JOINT_NAMES, leg_joint_names, LEGS, load_robot
-from hexapod_description.stamps import sec_nanosec, stamp_ns, stamp_s
+from hexapod_description.stamps import sec_nanosec, stamp_s
 from hexapod_experiment.experiment import Experiment
 from hexapod_gait_planner.gait import GaitPlanner
 from hexapod_gait_planner.messages import leg_target
@@ -98,12 +98,11 @@ class FastRun:
     def run(self) -> Tuple[Dict[str, List[Tuple[int, Any]]], Dict[str, Any]]:
         """The run: its measured topics' messages (topic -> [(stamp ns, message)]) and the
         bridge's counts (ticks, physics_resets, clamped commands)."""
-        data: Dict[str, List[Tuple[int, Any]]] = {t: [] for t in (
-            '/body/pose', '/sim/feet', '/sim/foot_loads', '/sim/joint_work',
-            *(f'/legs/{leg}/state' for leg in LEGS))}
+        from .report import MEASURED_TOPICS    # (no planner status: none of its inputs)
+        data: Dict[str, List[Tuple[int, Any]]] = {t: [] for t in MEASURED_TOPICS
+                                                  if t != '/diagnostics'}
         tick, end = 0, self.exp.duration * 1e9
         counts = dict(ticks=0, physics_resets=0, clamped_commands=0)
-        last_t = None
         while True:
             ns = tick * self.period_ns
             stamp = _stamp(ns)
@@ -113,9 +112,6 @@ class FastRun:
                                   ground_truth_messages(stamp, s, self.sim)):
                 data[topic].append((ns, msg))
             t = stamp_s(stamp)              # the planner's tick
-            if last_t is not None and t < last_t:
-                raise Diverged('time went backwards')
-            last_t = t
             pending: Dict[str, float] = {}
             for k, leg in enumerate(LEGS):  # each leg's tick
                 tick_in = leg_tick(leg_target(leg, stamp, self.planner.target(leg, t)))
@@ -124,7 +120,7 @@ class FastRun:
                 problem = c.input_problem(tick=tick_in, force=force, joints=joints)
                 if problem:
                     raise Diverged(f'{leg} at {t:.3f} s: {problem}')
-                out = c.step(replace(tick_in, time=stamp_ns(stamp) * 1e-9), force, joints)
+                out = c.step(replace(tick_in, time=ns * 1e-9), force, joints)
                 if not np.isfinite(out.joint_targets).all():
                     raise Diverged(f'{leg} at {t:.3f} s: a non-finite command')
                 data[f'/legs/{leg}/state'].append(
