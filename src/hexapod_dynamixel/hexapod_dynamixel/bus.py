@@ -18,13 +18,30 @@ One tick's exchanges, per protocol (e-Manual, "Protocol 1.0" / "Protocol 2.0"):
 """
 from __future__ import annotations
 
+from pathlib import Path
 import struct
-from typing import Dict, List, Optional, Sequence, Tuple
+from typing import Dict, List, NamedTuple, Optional, Sequence, Tuple
 
 from . import protocol as P2
 from .models import Model
 
 Read = Dict[int, Tuple[bytes, int]]     # id -> (present block, status error byte)
+
+
+class Health(NamedTuple):
+    voltage: float          # V
+    temperature: float      # deg C
+    error: int              # the status packet's error byte
+
+
+def open_port(dxl, name: str, baudrate: int):
+    """The SDK's PortHandler on `name`, open at `baudrate`; ValueError naming what failed."""
+    if not Path(name).exists():
+        raise ValueError(f'servo port {name} does not exist')
+    port = dxl.PortHandler(name)
+    if not port.openPort() or not port.setBaudRate(baudrate):
+        raise ValueError(f'cannot open {name} at {baudrate} baud')
+    return port
 
 
 class ServoBus:
@@ -87,13 +104,29 @@ class ServoBus:
             out[i] = (bytes(data), err)
         return out
 
+    def health(self, dxl_id: int) -> Optional[Health]:
+        """The servo's present voltage and temperature (one READ: models.py's addresses);
+        None if it did not answer."""
+        m = self.model
+        n = m.temperature_addr - m.voltage_addr + 1
+        data, result, err = self.ph.readTxRx(self.port, dxl_id, m.voltage_addr, n)
+        if not self.ok(result) or len(data) != n:
+            return None
+        volts = int.from_bytes(bytes(data[:m.voltage_size]), 'little') / 10.0
+        return Health(volts, float(data[-1]), err)
+
+    def read_byte(self, dxl_id: int, addr: int) -> Optional[int]:
+        """One byte of the control table (firmware version, hardware error status)."""
+        value, result, _ = self.ph.read1ByteTxRx(self.port, dxl_id, addr)
+        return value if self.ok(result) else None
+
     def hardware_error(self, dxl_id: int, status_error: int) -> int:
         """The fault bits: Protocol 2.0 reads Hardware Error Status (-1 if that failed);
         Protocol 1.0's are the status packet's error byte itself."""
         if self.protocol != 2.0:
             return status_error
-        value, result, _ = self.ph.read1ByteTxRx(self.port, dxl_id, P2.HARDWARE_ERROR_STATUS)
-        return value if self.ok(result) else -1
+        value = self.read_byte(dxl_id, P2.HARDWARE_ERROR_STATUS)
+        return -1 if value is None else value
 
     def write_goals(self, goals: Sequence[Tuple[int, int]]) -> bool:
         """One SYNC_WRITE of (id, goal ticks); False if it was not sent."""

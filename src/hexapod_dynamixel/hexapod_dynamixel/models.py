@@ -16,6 +16,15 @@ From the ROBOTIS e-Manual, each model's "Control Table" page:
   70, Goal Position 116 (4), Present Current 126 (2, 2.69 mA a unit, XM430), Present
   Velocity 128 (4, 0.229 rpm a unit), Present Position 132 (4, 4096 a turn, 2048 at the
   centre); SYNC_READ reads them all. (XL430 reports a Present Load at 126, 0.1 % a unit.)
+
+Health registers and limits (the same pages): Firmware Version 2 (AX/MX) or 6 (X); Present
+Voltage 42 (1 byte, 0.1 V) and Present Temperature 43 (1 byte, deg C) on AX/MX, Present Input
+Voltage 144 (2 bytes, 0.1 V) and Present Temperature 146 on the X series. The operating
+range of each model's "Specifications" table: AX-12A/AX-18A input voltage 9.0-12.0 V,
+operating temperature up to 70 deg C; MX-28/64/106 and XM430-W350 10.0-14.8 V, up to 80 deg C.
+The servo's own alarm (its Temperature Limit, Min/Max Voltage Limit registers' initial
+values): 70 deg C and 6.0-14.0 V (AX), 80 deg C and 6.0-16.0 V (MX), 80 deg C and 9.5-16.0 V
+(XM430): a servo flags a voltage only far outside the range it is specified for.
 """
 from __future__ import annotations
 
@@ -47,6 +56,13 @@ class Model:
     bulk_read: bool         # Protocol 1.0 BULK_READ (MX only); Protocol 2.0 uses SYNC_READ
     hardware_error: int = -1    # Protocol 2.0 Hardware Error Status address; -1: none (1.0:
     #                             the status packet's error byte carries the faults)
+    firmware_addr: int = 2      # Firmware Version (1 byte)
+    voltage_addr: int = 42      # present (input) voltage, 0.1 V a unit
+    voltage_size: int = 1
+    temperature_addr: int = 43  # present temperature, deg C (1 byte)
+    voltage_range: Tuple[float, float] = (9.0, 12.0)   # V, the specified input voltage
+    max_temperature: float = 70.0   # deg C, the specified operating temperature's top
+    alarm_voltage: Tuple[float, float] = (6.0, 14.0)   # V, the servo's own voltage alarm
 
     @property
     def ticks_per_rad(self) -> float:
@@ -90,14 +106,20 @@ def unsigned10(value: int) -> int:
 _P1_READ = dict(torque_enable=24, goal_position=30, goal_size=2, read_addr=36, read_size=6)
 _P2_READ = dict(torque_enable=P2.TORQUE_ENABLE, goal_position=P2.GOAL_POSITION, goal_size=4,
                 read_addr=P2.PRESENT_CURRENT, read_size=10,
-                hardware_error=P2.HARDWARE_ERROR_STATUS)
+                hardware_error=P2.HARDWARE_ERROR_STATUS, firmware_addr=6, voltage_addr=144,
+                voltage_size=2, temperature_addr=146, voltage_range=(10.0, 14.8),
+                max_temperature=80.0, alarm_voltage=(9.5, 16.0))
+_MX = dict(voltage_range=(10.0, 14.8), max_temperature=80.0, alarm_voltage=(6.0, 16.0))
 _AX_SPAN = math.radians(300.0)
 MODELS: Dict[str, Model] = {m.name: m for m in (
     Model('ax12a', 12, 1.0, 1024, _AX_SPAN, 0.111, 'load', bulk_read=False, **_P1_READ),
     Model('ax18a', 18, 1.0, 1024, _AX_SPAN, 0.111, 'load', bulk_read=False, **_P1_READ),
-    Model('mx28', 29, 1.0, 4096, 2 * math.pi, 0.114, 'load', bulk_read=True, **_P1_READ),
-    Model('mx64', 310, 1.0, 4096, 2 * math.pi, 0.114, 'load', bulk_read=True, **_P1_READ),
-    Model('mx106', 320, 1.0, 4096, 2 * math.pi, 0.114, 'load', bulk_read=True, **_P1_READ),
+    Model('mx28', 29, 1.0, 4096, 2 * math.pi, 0.114, 'load', bulk_read=True, **_P1_READ,
+          **_MX),
+    Model('mx64', 310, 1.0, 4096, 2 * math.pi, 0.114, 'load', bulk_read=True, **_P1_READ,
+          **_MX),
+    Model('mx106', 320, 1.0, 4096, 2 * math.pi, 0.114, 'load', bulk_read=True, **_P1_READ,
+          **_MX),
     Model('xm430_w350', 1020, 2.0, 4096, 2 * math.pi, 0.229, 'current', bulk_read=False,
           **_P2_READ),
 )}

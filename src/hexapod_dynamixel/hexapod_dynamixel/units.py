@@ -12,7 +12,7 @@ from dataclasses import dataclass
 from importlib import resources
 import math
 from pathlib import Path
-from typing import Any, Dict, Mapping, Optional, Union
+from typing import Any, Dict, Mapping, Optional, Tuple, Union
 
 import yaml
 
@@ -72,6 +72,13 @@ class ServoConfig:
         if self.model.effort == 'current':
             return int(round(servo.direction * tau / self.torque_per_amp / AMP_PER_UNIT))
         return int(round(servo.direction * tau / self.stall_torque * LOAD_FULL_SCALE))
+
+
+def joint_limits(robot) -> Dict[str, Tuple[float, float]]:
+    """Every joint's (lower, upper) angle (rad) by name, from a robot file (RobotParams)."""
+    from hexapod_description.robot import JOINT_SUFFIXES, LEGS
+    return {f'{leg}_{j}': (robot.limits[j].lower, robot.limits[j].upper)
+            for leg in LEGS for j in JOINT_SUFFIXES}
 
 
 def _packaged(name: str) -> Path:

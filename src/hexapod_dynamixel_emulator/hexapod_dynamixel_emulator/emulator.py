@@ -19,7 +19,14 @@ the range with bit 3, an overload with bit 5) and the model's units (an AX-12A: 
 board (capabilities) leaves the sensor link silent. Faults for tests: --corrupt-every N
 (every Nth status packet gets a bad CRC or checksum), --drop-every N (every Nth is not
 sent), --overload-id ID --overload-after S (that servo reports an overload and drops its
-torque, as a real servo does).
+torque, as a real servo does). Faults of a robot being brought up (Faults below):
+--missing-id ID (unplugged: it answers nothing, its joint is limp), --wrong-model ID:MODEL
+(it is another model: its Model Number register), --reverse-id ID (mounted the other way:
+it turns its joint opposite to the config's direction, about the same centre angle),
+--temperature ID:C and --voltage V (from --faults-after S on; a servo at its own alarm
+limits, models.py, sets its overheating or input voltage bit as a real one does, and drops
+its torque when overheating, the Shutdown registers' default). --stand H holds the torso H m
+above the floor, legs in the air: the robot on a bring-up stand.
 """
 from __future__ import annotations
 
@@ -31,22 +38,47 @@ import signal
 import struct
 import sys
 import time
-from typing import List, Tuple
+from dataclasses import dataclass, replace
+from typing import Callable, Dict, FrozenSet, List, Optional, Tuple
 
 from hexapod_description.robot import JOINT_NAMES
 from hexapod_dynamixel import protocol as P
 from hexapod_dynamixel import protocol1 as P1
 from hexapod_dynamixel.sensor_board import (FLAG_IMU, FLAG_POSE, frame, FrameParser, REQUEST,
                                             Sample, SAMPLE)
-from hexapod_dynamixel.units import load_servo_config, ServoConfig
+from hexapod_dynamixel.models import MODELS
+from hexapod_dynamixel.units import load_servo_config, ServoConfig, ServoMap
 import numpy as np
 
 from hexapod_sim_bridge.sim_core import make_sim
 from .links import check_link, open_link
 
-FIRMWARE = 45           # the firmware version a PING answers (Protocol 2.0)
-PRESENT_VOLTAGE, PRESENT_TEMPERATURE = 42, 43    # Protocol 1.0 (AX/MX): 0.1 V, deg C
+FIRMWARE = 45           # the firmware version a PING (2.0) and its register answer
 PHYSICS_CHUNK = 0.005   # s of physics per step of the emulator loop
+NOMINAL_VOLTAGE, NOMINAL_TEMPERATURE = 12.0, 35.0    # V, deg C: a healthy servo's readings
+
+
+@dataclass(frozen=True)
+class Faults:
+    """The bring-up faults a run injects (module docstring; the command line's options)."""
+
+    missing: FrozenSet[int] = frozenset()
+    wrong_model: Tuple[Tuple[int, int], ...] = ()    # (id, model number)
+    reversed: FrozenSet[int] = frozenset()
+    temperature: Tuple[Tuple[int, float], ...] = ()  # (id, deg C)
+    voltage: float = NOMINAL_VOLTAGE
+    after: float = 0.0          # s from the start until temperature and voltage apply
+
+    @classmethod
+    def from_args(cls, a) -> 'Faults':
+        return cls(frozenset(a.missing_id), tuple(a.wrong_model), frozenset(a.reverse_id),
+                   tuple(a.temperature), a.voltage, a.faults_after)
+
+    def readings(self, dxl_id: int, elapsed: float) -> Tuple[float, float]:
+        """(voltage, temperature) of a servo `elapsed` s after the start."""
+        if elapsed < self.after:
+            return NOMINAL_VOLTAGE, NOMINAL_TEMPERATURE
+        return self.voltage, dict(self.temperature).get(dxl_id, NOMINAL_TEMPERATURE)
 
 
 class ServoBus:
@@ -57,16 +89,23 @@ class ServoBus:
         self.model = config.model
         self.p1 = config.protocol == 1.0
         self.sim = sim
-        self.by_id = {s.dxl_id: s for s in config.servos.values()}
+        self.faults = Faults.from_args(args)
+        # what each servo really is: the config's map, or the other way round (reversed)
+        self.by_id: Dict[int, ServoMap] = {
+            s.dxl_id: replace(s, direction=-s.direction) if s.dxl_id in self.faults.reversed
+            else s for s in config.servos.values()}
+        self.answering = set(self.by_id) - self.faults.missing
+        self.numbers = {i: self.model.number for i in self.by_id}
+        self.numbers.update(self.faults.wrong_model)
         self.index = {s.dxl_id: JOINT_NAMES.index(s.joint) for s in config.servos.values()}
         # by default the servos hold the standing keyframe (as if the robot had been set up
         # standing); --limp starts them torque-off, as servos power up
-        self.torque = {i: 0 if args.limp else 1 for i in self.by_id}
+        self.torque = {i: 0 if args.limp or i not in self.answering else 1 for i in self.by_id}
         self.hw_error = {i: 0 for i in self.by_id}
         self.goal = {i: self.by_id[i].to_ticks(float(sim.targets[self.index[i]]))
                      for i in self.by_id}
         for i in self.by_id:
-            sim.set_torque(self.index[i], not args.limp)
+            sim.set_torque(self.index[i], not args.limp and i in self.answering)
         self.parser = P1.ServoParser() if self.p1 else P.Parser()
         self.args = args
         self.sent = 0
@@ -90,12 +129,15 @@ class ServoBus:
     def _register(self, dxl_id: int, addr: int, length: int) -> bytes:
         m = self.model
         table = bytearray(256)
-        table[0:2] = struct.pack('<H', m.number)
+        table[0:2] = struct.pack('<H', self.numbers[dxl_id])
+        table[m.firmware_addr] = FIRMWARE
         table[m.torque_enable] = self.torque[dxl_id]
         if m.hardware_error >= 0:
             table[m.hardware_error] = self.hw_error[dxl_id]
-        else:
-            table[PRESENT_VOLTAGE], table[PRESENT_TEMPERATURE] = 120, 35
+        volts, celsius = self.faults.readings(dxl_id, time.monotonic() - self.t0)
+        table[m.voltage_addr:m.voltage_addr + m.voltage_size] = int(round(volts * 10)).to_bytes(
+            m.voltage_size, 'little')
+        table[m.temperature_addr] = int(round(celsius))
         fmt = '<i' if m.goal_size == 4 else '<H'
         table[m.goal_position:m.goal_position + m.goal_size] = struct.pack(
             fmt, self.goal[dxl_id])
@@ -124,7 +166,10 @@ class ServoBus:
 
     def _error_byte(self, dxl_id: int, result: int = 0) -> int:
         if self.p1:     # Protocol 1.0: the fault bits themselves, and the instruction's
-            return self.hw_error[dxl_id] | result
+            volts = self.faults.readings(dxl_id, time.monotonic() - self.t0)[0]
+            lo, hi = self.model.alarm_voltage
+            low_high = P1.ERR_INPUT_VOLTAGE if not lo <= volts <= hi else 0
+            return self.hw_error[dxl_id] | result | low_high
         return result | (P.ERR_ALERT if self.hw_error[dxl_id] else 0)
 
     def _status(self, fd: int, dxl_id: int, result: int = 0, params: bytes = b'') -> None:
@@ -148,9 +193,10 @@ class ServoBus:
 
     def _handle2(self, fd: int, pkt) -> None:
         """One Protocol 2.0 instruction packet."""
-        known = pkt.dxl_id in self.by_id
+        known = pkt.dxl_id in self.answering
         if pkt.inst == P.PING and known:
-            self._status(fd, pkt.dxl_id, 0, struct.pack('<HB', self.model.number, FIRMWARE))
+            self._status(fd, pkt.dxl_id, 0, struct.pack('<HB', self.numbers[pkt.dxl_id],
+                                                        FIRMWARE))
         elif pkt.inst == P.READ and known and len(pkt.params) == 4:
             addr, n = P.u16(pkt.params), P.u16(pkt.params, 2)
             self._status(fd, pkt.dxl_id, 0, self._register(pkt.dxl_id, addr, n))
@@ -160,18 +206,18 @@ class ServoBus:
         elif pkt.inst == P.SYNC_READ and pkt.dxl_id == P.BROADCAST_ID:
             addr, n, items = P.parse_sync(pkt.params, write=False)
             for dxl_id, _ in items:
-                if dxl_id in self.by_id:
+                if dxl_id in self.answering:
                     self._status(fd, dxl_id, 0, self._register(dxl_id, addr, n))
         elif pkt.inst == P.SYNC_WRITE and pkt.dxl_id == P.BROADCAST_ID:
             addr, n, items = P.parse_sync(pkt.params, write=True)
             for dxl_id, d in items:
-                if dxl_id in self.by_id:
+                if dxl_id in self.answering:
                     self._write(dxl_id, addr, d)
 
     def _handle1(self, fd: int, pkt: P1.Packet) -> None:
         """One Protocol 1.0 instruction packet (e-Manual Protocol 1.0: a broadcast gets no
         status; a bad checksum or an unknown instruction is answered with its error bit)."""
-        i, known = pkt.dxl_id, pkt.dxl_id in self.by_id
+        i, known = pkt.dxl_id, pkt.dxl_id in self.answering
         if not pkt.checksum_ok or (known and pkt.inst not in (P1.PING, P1.READ, P1.WRITE)):
             if known:
                 self._status(fd, i, P1.ERR_CHECKSUM if not pkt.checksum_ok
@@ -185,28 +231,63 @@ class ServoBus:
         elif pkt.inst == P1.SYNC_WRITE and i == P1.BROADCAST_ID:
             addr, _, items = P1.parse_sync_write(pkt.params)
             for dxl_id, d in items:
-                if dxl_id in self.by_id:
+                if dxl_id in self.answering:
                     self._write(dxl_id, addr, d)
         elif pkt.inst == P1.BULK_READ and i == P1.BROADCAST_ID and self.model.bulk_read:
             for dxl_id, addr, n in P1.parse_bulk_read(pkt.params):
-                if dxl_id in self.by_id:
+                if dxl_id in self.answering:
                     self._status(fd, dxl_id, 0, self._register(dxl_id, addr, n))
 
+    def _shutdown(self, dxl_id: int, bit1: int, bit2: int) -> None:
+        """A fault the servo switches its torque off for (the Shutdown / Alarm Shutdown
+        registers' default: overload, overheating): its bit of the protocol, Protocol 1.0's
+        error byte or Hardware Error Status (2.0)."""
+        self.hw_error[dxl_id] |= bit1 if self.p1 else 1 << bit2
+        self.torque[dxl_id] = 0
+        self.sim.set_torque(self.index[dxl_id], False)
+
     def apply(self) -> None:
-        """Servo goals -> the simulation's targets; injected overload."""
+        """Servo goals -> the simulation's targets; injected overload, overheating."""
         a = self.args
+        elapsed = time.monotonic() - self.t0
         if a.overload_id in self.hw_error and not self.hw_error[a.overload_id] and \
-                time.monotonic() - self.t0 >= a.overload_after:
-            # the overload bit of the protocol: Hardware Error Status bit 5 (2.0), the
-            # status error byte's bit 5 (1.0); either way the servo drops its torque
-            self.hw_error[a.overload_id] = P1.ERR_OVERLOAD if self.p1 else 1 << P.HW_OVERLOAD
-            self.torque[a.overload_id] = 0
-            self.sim.set_torque(self.index[a.overload_id], False)
+                elapsed >= a.overload_after:
+            self._shutdown(a.overload_id, P1.ERR_OVERLOAD, P.HW_OVERLOAD)
+        for i, _ in self.faults.temperature:
+            if i in self.hw_error and not self.hw_error[i] and \
+                    self.faults.readings(i, elapsed)[1] >= self.model.max_temperature:
+                self._shutdown(i, P1.ERR_OVERHEATING, P.HW_OVERHEATING)
         targets = {}
         for i, s in self.by_id.items():
             if self.torque[i]:
                 targets[s.joint] = s.to_angle(self.goal[i])
         self.sim.set_targets(targets)
+
+
+class Stand:
+    """The bring-up stand (--stand): the torso held `height` m above the floor, level, the
+    legs in the air. The stand carries the robot's weight: an upward force on the torso of
+    the whole robot's weight (MuJoCo's xfrc_applied, the torso's subtree mass times g; the
+    legs then hold their own weight, as on a real stand, not weightless as in a fall); and
+    after every physics chunk the torso is put back where it was, at rest (the free joint:
+    qpos 0-6, qvel 0-5), against the drift the legs' moves give it."""
+
+    def __init__(self, sim, height: float) -> None:
+        if not 0 < height < 10:
+            raise SystemExit(f'emulator: --stand {height}: a height in m, 0 < H < 10')
+        self.sim = sim
+        base = sim.model.body('base_link').id
+        self.base = base
+        self.weight = float(sim.model.body_subtreemass[base] * -sim.model.opt.gravity[2])
+        self.pose = sim.data.qpos[:7].copy()
+        self.pose[2] = height
+        self.hold()
+
+    def hold(self) -> None:
+        d = self.sim.data
+        d.qpos[:7] = self.pose
+        d.qvel[:6] = 0.0
+        d.xfrc_applied[self.base, 2] = self.weight     # a reset of the sim zeroes it
 
 
 def sensor_sample(sim) -> bytes:
@@ -232,7 +313,42 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument('--drop-every', type=int, default=0)
     parser.add_argument('--overload-id', type=int, default=-1)
     parser.add_argument('--overload-after', type=float, default=0.0)
+    _fault_options(parser)
     return parser
+
+
+def _id_value(kind):
+    """An argparse type: ID:VALUE, the value of `kind` (float, or a model name)."""
+    def parse(text: str):
+        dxl_id, _, value = text.partition(':')
+        try:
+            if kind is str:
+                if value not in MODELS:
+                    raise ValueError(f'unknown model {value!r}; known: {", ".join(MODELS)}')
+                return int(dxl_id), MODELS[value].number
+            return int(dxl_id), kind(value)
+        except ValueError as e:
+            raise argparse.ArgumentTypeError(f'{text!r}: ID:VALUE expected ({e})') from None
+    return parse
+
+
+def _fault_options(parser: argparse.ArgumentParser) -> None:
+    """The bring-up faults (Faults, module docstring)."""
+    f = parser.add_argument_group('bring-up faults')
+    f.add_argument('--missing-id', type=int, action='append', default=[], metavar='ID',
+                   help='a servo that does not answer (unplugged, limp); repeatable')
+    f.add_argument('--wrong-model', type=_id_value(str), action='append', default=[],
+                   metavar='ID:MODEL', help='a servo of another model, e.g. 5:ax18a')
+    f.add_argument('--reverse-id', type=int, action='append', default=[], metavar='ID',
+                   help="a servo mounted the other way round from the config's direction")
+    f.add_argument('--temperature', type=_id_value(float), action='append', default=[],
+                   metavar='ID:C', help='a servo at this temperature (deg C), e.g. 3:75')
+    f.add_argument('--voltage', type=float, default=NOMINAL_VOLTAGE,
+                   help='the supply every servo reads (V, default %(default)s)')
+    f.add_argument('--faults-after', type=float, default=0.0, metavar='S',
+                   help='--temperature and --voltage from S s on (before: nominal)')
+    f.add_argument('--stand', type=float, default=0.0, metavar='H',
+                   help='the torso held H m above the floor, legs in the air (0: standing)')
 
 
 def main(argv: List[str] = None) -> int:
@@ -241,6 +357,7 @@ def main(argv: List[str] = None) -> int:
     sim = make_sim(args.scene, PHYSICS_CHUNK,
                    robot_path=args.robot_file or config.robot or None)
     bus = ServoBus(config, sim, args)
+    stand = Stand(sim, args.stand) if args.stand else None
     caps = config.capabilities
     board = caps.foot_force == 'measured' or caps.imu or caps.body_pose
     for link in (args.servo_link, args.sensor_link):
@@ -256,8 +373,10 @@ def main(argv: List[str] = None) -> int:
     print(f'emulating {len(config.servos)} {config.model.name} servos (Protocol '
           f'{config.protocol:g}) on {args.servo_link} and '
           f'{"the sensor board" if board else "no sensor board (silent)"} on '
-          f'{args.sensor_link}, scene {args.scene}', flush=True)
-    lag_resets = _serve(bus, sim, servo_fd, sensor_fd if board else -1, frames, stop)
+          f'{args.sensor_link}, scene {args.scene}{", on a stand" if stand else ""}',
+          flush=True)
+    lag_resets = _serve(bus, sim, servo_fd, sensor_fd if board else -1, frames, stop,
+                        stand.hold if stand else None)
     for link, name in ((args.servo_link, servo_tty), (args.sensor_link, sensor_tty)):
         if link.is_symlink() and os.readlink(link) == name:
             link.unlink()       # ours, still: removed (a link made since is someone else's)
@@ -268,7 +387,7 @@ def main(argv: List[str] = None) -> int:
 
 
 def _serve(bus: ServoBus, sim, servo_fd: int, sensor_fd: int, frames: FrameParser,
-           stop: List[bool]) -> int:
+           stop: List[bool], hold: Optional[Callable[[], None]] = None) -> int:
     """Answer both links and step the physics in real time until `stop`; the times it fell
     so far behind (a busy machine) that it did not race to catch up."""
     next_step = time.monotonic()
@@ -295,6 +414,8 @@ def _serve(bus: ServoBus, sim, servo_fd: int, sensor_fd: int, frames: FrameParse
         if now >= next_step:
             bus.apply()
             sim.advance()
+            if hold is not None:
+                hold()
             next_step += PHYSICS_CHUNK
             if now - next_step > 0.5:      # far behind (machine busy): do not race to catch up
                 next_step = now
