@@ -58,16 +58,15 @@ def _rot_z(a: np.ndarray) -> np.ndarray:
                      np.stack([z, z, o], -1)], -2)
 
 
-def _clip(x: np.float64, lo: float, hi: float) -> np.float64:
-    """np.clip of one numpy scalar: the same value, a numpy scalar still."""
-    return np.float64(min(max(x, lo), hi))
-
-
 def _rot_y(a: np.ndarray) -> np.ndarray:
     c, s = np.cos(a), np.sin(a)
     z, o = np.zeros_like(a), np.ones_like(a)
     return np.stack([np.stack([c, z, s], -1), np.stack([z, o, z], -1),
                      np.stack([-s, z, c], -1)], -2)
+
+
+# the foot frame's fixed turn from the tibia's (foot_rotation's last factor)
+_FOOT_TURN = _rot_y(np.full((), -np.pi / 2))
 
 
 class LegKinematics:
@@ -84,6 +83,11 @@ class LegKinematics:
         self.upper = np.array([robot.limits[j].upper for j in JOINT_SUFFIXES])
         self.r_max = self.l2 + self.l3
         self.r_min = abs(self.l2 - self.l3)
+        # _ik_one's constants: the same operations as the batch path's, done once
+        self._r_lo, self._r_hi = self.r_min * (1 + _REACH_MARGIN), self.r_max * (1 - _REACH_MARGIN)
+        self._c2, self._l2x2 = -self.l3 ** 2 + self.l2 ** 2, 2 * self.l2
+        self._l2sq, self._l3sq, self._l2l3x2 = self.l2 ** 2, self.l3 ** 2, 2 * self.l2 * self.l3
+        self._lower, self._upper = self.lower.tolist(), self.upper.tolist()
 
     def to_tc(self, p_base: np.ndarray) -> np.ndarray:
         """Eq. (2): p^TC = (T_TC^Torso)^-1 p^Torso."""
@@ -125,37 +129,56 @@ class LegKinematics:
         return IKResult(clamped, np.asarray(out), np.asarray(beyond))
 
     def _ik_one(self, p: np.ndarray) -> IKResult:
-        """ik of one foot position (3,): the same operations on the same numpy scalars, in the
-        same order (the same bits), without the array machinery of the batch path (a leg's
-        tick calls this; numpy's clip and stack of scalars cost more than the equations)."""
-        q = self.to_tc(p)
-        theta1 = np.arctan2(q[1], q[0])                                   # eq. (1)
-        d = np.hypot(q[0], q[1]) - self.l1
+        """ik of one foot position (3,): the same IEEE operations in the same order (the same
+        bits), without the array machinery of the batch path (a leg's tick calls this). The
+        numbers are plain floats where the operation is the same one: + - * /, min/max for
+        clip, and libm's atan2 and acos, which numpy's arctan2 and arccos of one float64 call
+        too; hypot stays numpy's (libm's hypot: Python's math.hypot rounds differently), the
+        matrix product stays numpy's (BLAS). test_kinematics_bits.py holds this to the batch
+        formulas, bit for bit."""
+        q = self.to_tc(p).tolist()
+        theta1 = math.atan2(q[1], q[0])                                   # eq. (1)
+        d = float(np.hypot(q[0], q[1])) - self.l1
         dz = q[2]                                                         # CTr_z = 0 in TC
-        r = np.hypot(d, dz)
-        out = bool(r > self.r_max + _EDGE_TOLERANCE or r < self.r_min - _EDGE_TOLERANCE)
-        r_c = _clip(r, self.r_min * (1 + _REACH_MARGIN), self.r_max * (1 - _REACH_MARGIN))
-        l2, l3 = self.l2, self.l3
-        theta2 = (np.arccos(_clip((-l3 ** 2 + l2 ** 2 + r_c ** 2) / (2 * l2 * r_c), -1, 1))
-                  + np.arctan2(dz, d))                                    # eq. (3)
-        theta3 = -np.pi + np.arccos(
-            _clip((-r_c ** 2 + l2 ** 2 + l3 ** 2) / (2 * l2 * l3), -1, 1))  # eq. (4)
-        angles = np.array([theta1, theta2, theta3])
-        clamped = np.clip(angles, self.lower, self.upper)
-        return IKResult(clamped, np.asarray(out), np.asarray((clamped != angles).any()))
+        r = float(np.hypot(d, dz))
+        out = r > self.r_max + _EDGE_TOLERANCE or r < self.r_min - _EDGE_TOLERANCE
+        r_c = min(max(r, self._r_lo), self._r_hi)
+        theta2 = (math.acos(min(max((self._c2 + r_c ** 2) / (self._l2x2 * r_c), -1), 1))
+                  + math.atan2(dz, d))                                    # eq. (3)
+        theta3 = -math.pi + math.acos(
+            min(max((-r_c ** 2 + self._l2sq + self._l3sq) / self._l2l3x2, -1), 1))  # (4)
+        angles = (theta1, theta2, theta3)
+        clamped = [min(max(a, lo), hi) for a, lo, hi in zip(angles, self._lower, self._upper)]
+        beyond = clamped[0] != theta1 or clamped[1] != theta2 or clamped[2] != theta3
+        return IKResult(np.array(clamped), np.asarray(out), np.asarray(beyond))
 
     def fk(self, angles: np.ndarray) -> np.ndarray:
         """Foot-tip position in base_link for joint angles (..., 3)."""
         a = np.asarray(angles, dtype=float)
+        if a.ndim == 1:
+            return self._fk_one(a)
         t1, t2, t3 = a[..., 0], a[..., 1], a[..., 2]
         rho = self.l1 + self.l2 * np.cos(t2) + self.l3 * np.cos(t2 + t3)
         z = self.l2 * np.sin(t2) + self.l3 * np.sin(t2 + t3)
         return self.from_tc(np.stack([rho * np.cos(t1), rho * np.sin(t1), z], axis=-1))
 
+    def _fk_one(self, a: np.ndarray) -> np.ndarray:
+        """fk of one leg's angles (3,): the batch formulas on plain floats (libm's cos and sin,
+        as numpy's of one float64), the matrix product numpy's; the same bits."""
+        t1, t2, t3 = a.tolist()
+        rho = self.l1 + self.l2 * math.cos(t2) + self.l3 * math.cos(t2 + t3)
+        z = self.l2 * math.sin(t2) + self.l3 * math.sin(t2 + t3)
+        return np.array([rho * math.cos(t1), rho * math.sin(t1), z]) @ self._r.T + self.mount
+
     def foot_rotation(self, angles: np.ndarray) -> np.ndarray:
         """Rotation base_link <- {leg}_foot (..., 3, 3); the foot frame's z axis points along
         the tibia from the tip to the FTi joint (see robot.yaml, foot)."""
         a = np.asarray(angles, dtype=float)
+        if a.ndim == 1:             # one leg's angles: the same matrices, built from floats
+            t, b = self.mount_angle + float(a[0]), -(float(a[1]) + float(a[2]))
+            c, s, cb, sb = math.cos(t), math.sin(t), math.cos(b), math.sin(b)
+            return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]) @ np.array(
+                [[cb, 0.0, sb], [0.0, 1.0, 0.0], [-sb, 0.0, cb]]) @ _FOOT_TURN
         r_tibia = _rot_z(self.mount_angle + a[..., 0]) @ _rot_y(-(a[..., 1] + a[..., 2]))
         return r_tibia @ _rot_y(np.full(a.shape[:-1], -np.pi / 2))
 

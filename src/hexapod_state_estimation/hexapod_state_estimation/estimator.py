@@ -68,7 +68,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 import math
-from typing import Any, Mapping, Optional, Sequence, Tuple
+from typing import Any, List, Mapping, Optional, Sequence, Tuple
 
 from filterpy.kalman import KalmanFilter
 from hexapod_description.kinematics import hexapod_kinematics
@@ -151,29 +151,47 @@ def skew(v: np.ndarray) -> np.ndarray:
     return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
 
 
+_H = np.hstack([np.zeros((3, 3)), np.eye(3)])     # O8: the velocity of x = [p, v]
+_EYE = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
+
+
 def so3_exp(w: np.ndarray) -> np.ndarray:
-    """Exp: a rotation vector (rad) to its rotation matrix (Rodrigues)."""
+    """Exp: a rotation vector (rad) to its rotation matrix (Rodrigues):
+    I + sin(a) / a K + (1 - cos(a)) / a^2 K K, K = skew(w), a = |w|. (The sums element by
+    element in plain floats, the same operations as numpy's; the product numpy's.)"""
     angle = float(np.linalg.norm(w))
     k = skew(w)
     if angle < 1e-9:
         return np.eye(3) + k
-    return (np.eye(3) + math.sin(angle) / angle * k
-            + (1.0 - math.cos(angle)) / angle ** 2 * k @ k)
+    s = math.sin(angle) / angle
+    kk = ((1.0 - math.cos(angle)) / angle ** 2 * k @ k).tolist()
+    return np.array([[e + s * x + y for e, x, y in zip(er, kr, yr)]
+                     for er, kr, yr in zip(_EYE, k.tolist(), kk)])
 
 
 def so3_log(r: np.ndarray) -> np.ndarray:
-    """Log: a rotation matrix to its rotation vector (rad), angles below pi."""
-    c = min(1.0, max(-1.0, (np.trace(r) - 1.0) / 2.0))
+    """Log: a rotation matrix to its rotation vector (rad), angles below pi. (Plain floats:
+    numpy's trace of a 3 x 3 is the sum from the first diagonal element on, as here.)"""
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = r.tolist()
+    c = min(1.0, max(-1.0, (r00 + r11 + r22 - 1.0) / 2.0))
     angle = math.acos(c)
-    v = np.array([r[2, 1] - r[1, 2], r[0, 2] - r[2, 0], r[1, 0] - r[0, 1]])
+    v = (r21 - r12, r02 - r20, r10 - r01)
     if angle < 1e-9:
-        return v / 2.0
-    return v * (angle / (2.0 * math.sin(angle)))
+        return np.array([x / 2.0 for x in v])
+    f = angle / (2.0 * math.sin(angle))
+    return np.array([x * f for x in v])
+
+
+def cross(a: Sequence[float], b: Sequence[float]) -> np.ndarray:
+    """a x b of two 3-vectors: np.cross's products and differences, in plain floats."""
+    a0, a1, a2 = (float(x) for x in a)
+    b0, b1, b2 = (float(x) for x in b)
+    return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
 
 
 def quat_matrix(q: Sequence[float]) -> np.ndarray:
     """(w, x, y, z) -> rotation matrix."""
-    w, x, y, z = np.asarray(q, float) / np.linalg.norm(q)
+    w, x, y, z = (np.asarray(q, float) / np.linalg.norm(q)).tolist()
     return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
                      [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
                      [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
@@ -204,6 +222,18 @@ def yaw_of(r: np.ndarray) -> float:
 def rot_z(a: float) -> np.ndarray:
     c, s = math.cos(a), math.sin(a)
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def _far_from_median(d: List[List[float]], tolerance: float) -> List[bool]:
+    """Which rows of d (n, 3) are farther than tolerance from the rows' median (per column,
+    the mean of the middle two for an even n): np.linalg.norm(d - np.median(d, axis=0),
+    axis=1) > tolerance, the same operations in plain floats (the norm's sum of squares
+    from the first on)."""
+    n = len(d)
+    mid = [sorted(c)[n // 2] if n % 2 else (sorted(c)[n // 2 - 1] + sorted(c)[n // 2]) / 2.0
+           for c in zip(*d)]
+    return [math.sqrt((x - mid[0]) * (x - mid[0]) + (y - mid[1]) * (y - mid[1])
+                      + (z - mid[2]) * (z - mid[2])) > tolerance for x, y, z in d]
 
 
 def kabsch(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -250,10 +280,12 @@ class StateEstimator:
         self._frames: Optional[np.ndarray] = None       # last tick's feet frames (6, 3, 3)
         self.foot_radius = robot.foot_radius
         self._last_ns: Optional[int] = None
+        self._model_of: Optional[tuple] = None          # ((T, accel_std), F, B, Q) of O7
 
     # ----------------------------------------------------------------------- inputs
     def problem(self, joints: Sequence[float], loads: Sequence[float], imu: ImuReading) -> str:
-        """Why a tick's inputs are refused ('' : taken): lengths, finiteness, magnitudes."""
+        """Why a tick's inputs are refused ('' : taken): lengths, finiteness, magnitudes.
+        (Plain floats for the checks of every tick: the same decisions as numpy's.)"""
         for name, value, n, limit in (('joint positions', joints, 3 * len(LEGS), 'joint'),
                                       ('foot loads', loads, len(LEGS), 'force'),
                                       ('gyro', imu.gyro, 3, 'gyro'),
@@ -261,13 +293,15 @@ class StateEstimator:
             a = np.asarray(value, dtype=float)
             if a.shape != (n,):
                 return f'{name}: {a.size} values, expected {n}'
-            if not np.all(np.isfinite(a)):
+            x = a.tolist()
+            if not all(map(math.isfinite, x)):
                 return f'{name}: not finite'
-            if np.max(np.abs(a)) > INPUT_LIMITS[limit]:
+            if max(map(abs, x)) > INPUT_LIMITS[limit]:
                 return f'{name}: beyond {INPUT_LIMITS[limit]:g}'
         if imu.quat is not None:
             q = np.asarray(imu.quat, dtype=float)
-            if q.shape != (4,) or not np.all(np.isfinite(q)) or abs(np.linalg.norm(q) - 1) > 1e-3:
+            if q.shape != (4,) or not all(map(math.isfinite, q.tolist())) or \
+                    abs(np.linalg.norm(q) - 1) > 1e-3:
                 return 'IMU orientation: not a unit quaternion'
         elif self.values['attitude'] == 'imu':
             return 'IMU orientation: none, and attitude is imu (tilt or filter do without)'
@@ -337,9 +371,9 @@ class StateEstimator:
         if not idx:
             return idx, np.zeros(0), None
         d = self._feet[idx] - feet[idx] @ turn_gyro.T
-        far = np.linalg.norm(d - np.median(d, axis=0), axis=1) > self.values['slip_tolerance']
-        self.counts.slip_rejected += int(np.count_nonzero(far))
-        idx = [] if len(idx) == 2 and far.any() else [i for i, f in zip(idx, far) if not f]
+        far = _far_from_median(d.tolist(), self.values['slip_tolerance'])
+        self.counts.slip_rejected += sum(far)
+        idx = [] if len(idx) == 2 and any(far) else [i for i, f in zip(idx, far) if not f]
         w = np.minimum(loads[idx], self._loads[idx])
         if len(idx) < 3:
             return idx, w, None
@@ -377,10 +411,11 @@ class StateEstimator:
         w = np.asarray(imu.gyro, float) - self.bias                             # (O1)
         if turn is not None:
             self.counts.leg_rates += 1
-            difference = so3_log(turn) / T - w                                  # (O2)
-            if np.linalg.norm(difference) > v['bias_gate'] and not self._still(turn):
+            log = so3_log(turn)
+            difference = log / T - w                                            # (O2)
+            still = self._still(log)
+            if np.linalg.norm(difference) > v['bias_gate'] and not still:
                 return self._tilt(w, imu, tilt)     # slip, not a bias: the gyro alone
-            still = self._still(turn)
             self.bias = self.bias - (v['still_bias_gain'] if still else v['bias_gain']) \
                 * difference * T                                                # (O5)
             self.bias = np.clip(self.bias, -v['bias_gate'], v['bias_gate'])
@@ -391,14 +426,15 @@ class StateEstimator:
         """w with the accelerometer's tilt error (O3) when `tilt`."""
         v, a = self.values, np.asarray(imu.accel, float)
         if tilt and abs(np.linalg.norm(a) - G) < v['accel_gate']:
-            w = w + v['tilt_gain'] * np.cross(a / np.linalg.norm(a),
-                                              self.rotation.T @ [0.0, 0.0, 1.0])  # (O3)
+            w = w + v['tilt_gain'] * cross(a / np.linalg.norm(a),
+                                           self.rotation.T @ [0.0, 0.0, 1.0])     # (O3)
         return w
 
-    def _still(self, turn: np.ndarray) -> bool:
-        """All six feet on the ground and none moved (the legs' turn below 0.01 deg, each
-        foot within slip_tolerance / 10): the robot stands, the gyro reads its bias."""
-        return len(self.stance) == len(LEGS) and so3_log(turn) @ so3_log(turn) < 3e-8 \
+    def _still(self, log: np.ndarray) -> bool:
+        """All six feet on the ground and none moved (the legs' turn, its rotation vector
+        `log`, below 0.01 deg, each foot within slip_tolerance / 10): the robot stands, the
+        gyro reads its bias."""
+        return len(self.stance) == len(LEGS) and log @ log < 3e-8 \
             and self._moved < self.values['slip_tolerance'] / 10
 
     def _translate(self, T: float, idx: Sequence[int], weights: np.ndarray, feet: np.ndarray,
@@ -406,10 +442,7 @@ class StateEstimator:
         """The Kalman filter's predict (O7) and, with stance feet, update (O8)."""
         v, kf = self.values, self.kf
         eye = np.eye(3)
-        kf.F = np.block([[eye, T * eye], [np.zeros((3, 3)), eye]])
-        kf.B = np.vstack([T * T / 2 * eye, T * eye])
-        g = np.vstack([T * T / 2 * eye, T * eye])
-        kf.Q = v['accel_std'] ** 2 * g @ g.T
+        kf.F, kf.B, kf.Q = self._model(T)
         a = np.asarray(imu.accel, float)
         use = v['accel_prediction'] and abs(np.linalg.norm(a) - G) < v['accel_gate']
         kf.predict(u=previous @ a - [0.0, 0.0, G] if use else np.zeros(3))          # (O7)
@@ -419,8 +452,8 @@ class StateEstimator:
         roll = sum(wi * so3_log(self.rotation @ frames[i] @ (previous @ self._frames[i]).T)
                    for wi, i in zip(w, idx))
         z = (previous @ (w @ self._feet[idx]) - self.rotation @ (w @ feet[idx])
-             + self.foot_radius * np.cross(roll, [0.0, 0.0, 1.0])) / T                # (O8)
-        kf.H = np.hstack([np.zeros((3, 3)), eye])
+             + self.foot_radius * cross(roll, (0.0, 0.0, 1.0))) / T                   # (O8)
+        kf.H = _H
         r = v['leg_velocity_std'] ** 2 * float(w @ w) * eye     # / n for n equal weights
         innovation = z - kf.H @ kf.x
         s = kf.H @ kf.P @ kf.H.T + r
@@ -429,6 +462,18 @@ class StateEstimator:
             return
         kf.update(z, R=r)
         self.counts.updates += 1
+
+    def _model(self, T: float) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """O7's F, B and Q for a period of T s (the same arrays for the same T: the filter
+        only reads them)."""
+        key = (T, self.values['accel_std'])
+        if self._model_of is None or self._model_of[0] != key:
+            eye = np.eye(3)
+            g = np.vstack([T * T / 2 * eye, T * eye])
+            self._model_of = (key, np.block([[eye, T * eye], [np.zeros((3, 3)), eye]]),
+                              np.vstack([T * T / 2 * eye, T * eye]),
+                              self.values['accel_std'] ** 2 * g @ g.T)
+        return self._model_of[1:]
 
     def _estimate(self, stamp_ns: int, imu: ImuReading, loaded: Sequence[bool]) -> Estimate:
         v, kf, r = self.values, self.kf, self.rotation
