@@ -32,6 +32,8 @@
     hexapod service list|call [SERVICE [TYPE [YAML]]] [--domain N]
                                                         call a live service (ros2 service)
     hexapod node list [--domain N]                      a live run's nodes (ros2 node list)
+    hexapod robot scan|calibrate|check [--servo-config X] [--port P]
+                                                        bring-up of a robot on a stand
 
 Experiment configs: their keys are in hexapod_experiment/experiment.py; the shipped ones in
 share/hexapod_experiment/config/experiments (case1..case5, flat_demo, dynamixel_emulated).
@@ -60,6 +62,7 @@ from hexapod_experiment.experiment import load_experiment, parse_experiment
 from hexapod_experiment.experiment import resolve_experiment, shipped_names
 from hexapod_experiment.experiment import TABLE1
 from hexapod_recording.bag import check_bag
+from hexapod_cli.robot_tools import add_parsers as _add_robot_tools
 from hexapod_cli.ros_tools import add_parsers as _add_ros_tools
 from hexapod_viewing.foxglove_view import DEFAULT_PORT
 
@@ -519,7 +522,7 @@ def build_parser() -> argparse.ArgumentParser:
     for add in (_add_run, _add_drive, _add_teleop, _add_sweep, _add_campaign, _add_tune,
                 _add_compare, _add_replay,
                 _add_view, _add_redrive, _add_report, _add_render, _add_params, _add_conformance,
-                _add_bag_tools, _add_ros_tools):
+                _add_bag_tools, _add_ros_tools, _add_robot_tools):
         add(sub)
     return parser
 

@@ -95,6 +95,18 @@ def ping(bus: ServoBus, dxl_id: int, tries: int = 1) -> Optional[int]:
     return None
 
 
+def require_servos(bus: ServoBus, config: ServoConfig) -> None:
+    """Every servo of the config answers as its model (pinged up to RETRIES times), or
+    RuntimeError naming those that do not: calibrate and check need them all."""
+    numbers = {s.joint: ping(bus, s.dxl_id, RETRIES) for s in config.servos.values()}
+    bad = [f'{j} (id {config.servos[j].dxl_id}: ' + ('no answer' if n is None else
+                                                     f'model number {n}') + ')'
+           for j, n in numbers.items() if n != config.model.number]
+    if bad:
+        raise RuntimeError(f'not every servo answers as a {config.model.name}: '
+                           f'{", ".join(bad)}; hexapod robot scan tells more')
+
+
 def read_row(bus: ServoBus, row: ServoRow, protocol: float) -> None:
     """A servo's firmware, voltage, temperature and hardware errors into `row`."""
     row.firmware = bus.read_byte(row.dxl_id, bus.model.firmware_addr)

@@ -62,13 +62,19 @@ class ServoBus:
         number, result, _ = self.ph.ping(self.port, dxl_id)
         return number if self.ok(result) else None
 
-    def torque(self, on: bool) -> int:
-        """Torque enable (or disable) on every servo; the writes that failed."""
+    def torque(self, on: bool, tries: int = 2) -> int:
+        """Torque enable (or disable) on every servo, each write tried up to `tries` times
+        (the input cleared between: a late status spoils the next exchange); the servos
+        whose writes all failed."""
         failed = 0
         for i in self.ids:
-            result, err = self.ph.write1ByteTxRx(self.port, i, self.model.torque_enable,
-                                                 1 if on else 0)
-            if not self.ok(result) or err & 0x7F:
+            for _ in range(tries):
+                result, err = self.ph.write1ByteTxRx(self.port, i, self.model.torque_enable,
+                                                     1 if on else 0)
+                if self.ok(result) and not err & 0x7F:
+                    break
+                self.port.clearPort()
+            else:
                 failed += 1
         return failed
 
