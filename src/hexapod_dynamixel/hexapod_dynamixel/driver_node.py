@@ -11,20 +11,23 @@ limits (robot.yaml) are enforced before anything is written (commands beyond the
 clamped, malformed ones rejected: the policy of the sim bridge). Safety: torque is switched
 off on shutdown, when the command watchdog expires (commands resume -> torque back on,
 holding where the joints are), and when a servo reports a hardware error (overload,
-overheating, ...; the run is then faulted until restart) or when max_failed_ticks ticks in a
-row failed on the bus (CRC errors, timeouts; each failed read is retried once).
+overheating, ...; the run is then faulted until restart), when a servo's temperature or
+voltage leaves its limits (max_temperature, min_voltage, max_voltage; the model's specified
+range by default; one servo's health is read each tick, in turn) or when max_failed_ticks
+ticks in a row failed on the bus (CRC errors, timeouts; each failed read is retried once).
+The decisions are faults.py's (Safety); this node reads, acts and reports them.
 """
 from __future__ import annotations
 
 from collections import Counter
 from pathlib import Path
 import time
-from typing import Dict, List, Optional
+from typing import List, Optional
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from hexapod_interface.command_filter import CommandFilter
 from hexapod_description.parameters import COMMAND_TIMEOUT, CONTROL_RATE, RUN_DURATION
-from hexapod_description.robot import JOINT_NAMES, JOINT_SUFFIXES, LEGS, load_robot
+from hexapod_description.robot import JOINT_NAMES, LEGS, load_robot
 from hexapod_interface.ros_interface import COMMAND_READER_QOS, declare, declare_param
 from hexapod_interface.ros_interface import guard_parameters, InterfacePublishers
 from hexapod_interface.ros_interface import LATCHED_QOS, run_node, wait_for_acks
@@ -36,26 +39,11 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 
-from . import protocol as P
-from . import protocol1 as P1
-from .bus import ServoBus
+from .bus import open_port, ServoBus
+from .faults import fault_names, HealthLimits, Safety
 from .models import PROTOCOL_ERRORS
 from .sensor_board import FLAG_POSE, frame, FrameParser, REQUEST, SAMPLE, Sample
-from .units import load_servo_config
-
-HW_NAMES = {P.HW_INPUT_VOLTAGE: 'input voltage', P.HW_OVERHEATING: 'overheating',
-            P.HW_ENCODER: 'motor encoder', P.HW_ELECTRICAL_SHOCK: 'electrical shock',
-            P.HW_OVERLOAD: 'overload'}
-
-
-def fault_names(protocol: float, bits: int) -> str:
-    """A servo's fault bits by name: Protocol 2.0's Hardware Error Status (-1: unread),
-    Protocol 1.0's status error byte (its hardware bits)."""
-    if protocol == 2.0:
-        names = [n for b, n in HW_NAMES.items() if bits >= 0 and bits & (1 << b)]
-    else:
-        names = P1.error_names(bits & P1.HARDWARE_ERRORS)
-    return ', '.join(names) or f'status {bits}'
+from .units import joint_limits, load_servo_config
 
 
 class DynamixelDriver(Node):
@@ -84,30 +72,53 @@ class DynamixelDriver(Node):
         caps = self.config.capabilities
         self.has_board = caps.foot_force == 'measured' or caps.imu or caps.body_pose
         robot = load_robot(robot_file or self.config.robot or None)
-        self.limits = {f'{leg}_{j}': (robot.limits[j].lower, robot.limits[j].upper)
-                       for leg in LEGS for j in JOINT_SUFFIXES}
+        self.limits = joint_limits(robot)
         self.filter = CommandFilter(self.limits)
         self.servos = [self.config.servos[j] for j in JOINT_NAMES]
         self.ids = [s.dxl_id for s in self.servos]
         self.stats = Counter()
-        self.hw_errors: Dict[str, str] = {}
-        self.faulted = ''
+        self.safety = Safety(self._declare_limits(), self.command_timeout,
+                             self.max_failed_ticks)
         self.torque_on = False
         self.targets: Optional[List[float]] = None
         self._last_cmd: Optional[float] = None
         self._first_cmd: Optional[float] = None   # the run's duration counts from it
-        self._failed_in_row = 0
+        self._health_next = 0       # the servo whose health the next tick reads
         self._seq = 0
         self._open_ports()
         self.out = InterfacePublishers(self, LEGS, JOINT_NAMES)
         self._announce(robot_file or self.config.robot or 'hexapod')
         self.create_subscription(JointState, relative(JOINT_COMMANDS), self._on_command,
                                  COMMAND_READER_QOS)
-        self._torque(True)
+        for _ in self.servos:       # every servo's health before the torque goes on
+            self._read_health()
+        if not self.faulted:
+            self._torque(True)
         board = f'sensor board on {self.sensor_port}' if self.has_board else 'no sensor board'
         self.get_logger().info(f'{len(self.ids)} {self.config.model.name} servos (Protocol '
                                f'{self.config.protocol:g}) on {self.port_name}, {board}, '
                                f'{rate:g} Hz')
+
+    @property
+    def faulted(self) -> str:
+        """Why the driver went safe ('' while it has not)."""
+        return self.safety.faulted
+
+    def _declare_limits(self) -> HealthLimits:
+        """The health limits, their defaults the servo model's specified range (models.py:
+        e-Manual, the model's Specifications table)."""
+        d = HealthLimits.of(self.config.model)
+        name = self.config.model.name
+        return HealthLimits(
+            declare(self, 'max_temperature', d.max_temperature, 'deg C at which a servo '
+                    f'makes the driver go safe ({name}: {d.max_temperature:g}, its '
+                    'e-Manual operating temperature)', (0.0, 150.0), read_only=True),
+            declare(self, 'min_voltage', d.min_voltage, 'V below which a servo makes the '
+                    f'driver go safe ({name}: {d.min_voltage:g}, its e-Manual input '
+                    'voltage)', (0.0, 48.0), read_only=True),
+            declare(self, 'max_voltage', d.max_voltage, 'V above which a servo makes the '
+                    f'driver go safe ({name}: {d.max_voltage:g}, its e-Manual input '
+                    'voltage)', (0.0, 48.0), read_only=True))
 
     def _announce(self, robot: str) -> None:
         """What this robot has, latched (capabilities.py): the servo config's hardware."""
@@ -133,11 +144,7 @@ class DynamixelDriver(Node):
         import dynamixel_sdk as dxl
         import serial
         self.dxl = dxl
-        if not Path(self.port_name).exists():
-            raise ValueError(f'servo port {self.port_name} does not exist')
-        self.port = dxl.PortHandler(self.port_name)
-        if not self.port.openPort() or not self.port.setBaudRate(self.config.baudrate):
-            raise ValueError(f'cannot open {self.port_name} at {self.config.baudrate} baud')
+        self.port = open_port(dxl, self.port_name, self.config.baudrate)
         self.bus = ServoBus(dxl, self.port, self.config.protocol, self.config.model, self.ids)
         numbers = {i: self._ping(i) for i in self.ids}
         absent = [i for i, n in numbers.items() if n is None]
@@ -160,6 +167,18 @@ class DynamixelDriver(Node):
         self.stats['torque_write_errors'] += self.bus.torque(on)
         self.torque_on = on
         self.get_logger().info(f'torque {"on" if on else "off"}')
+
+    def _read_health(self) -> None:
+        """One servo's voltage and temperature, the servos in turn (a READ: bus.health);
+        out of the limits, the driver goes safe."""
+        s = self.servos[self._health_next]
+        self._health_next = (self._health_next + 1) % len(self.servos)
+        h = self.bus.health(s.dxl_id)
+        if h is None:
+            self.stats['health_read_errors'] += 1
+            return
+        self._go_safe(self.safety.health_reading(s.joint, s.dxl_id, h.voltage,
+                                                 h.temperature))
 
     def _bus_read(self):
         """Every servo's present block and error byte (bus.py), or None if it failed."""
@@ -205,13 +224,10 @@ class DynamixelDriver(Node):
     def tick(self) -> None:
         now = time.monotonic()
         read = self._bus_read() or self._bus_read()       # one retry
+        self._go_safe(self.safety.bus_tick(read is not None))
         if read is None:
-            self._failed_in_row += 1
             self.stats['failed_ticks'] += 1
-            if self._failed_in_row >= self.max_failed_ticks and not self.faulted:
-                self._go_safe(f'{self._failed_in_row} bus ticks in a row failed')
             return
-        self._failed_in_row = 0
         q, dq, tau = self._joints(read)
         if self.targets is None:
             self.targets = list(q)      # hold the posture found at start
@@ -226,6 +242,7 @@ class DynamixelDriver(Node):
         self._watchdog(now, q)
         if self.torque_on and not self.faulted:
             self._write_goals()
+        self._read_health()
         self.stats['ticks'] += 1
 
     def _joints(self, read):
@@ -235,11 +252,10 @@ class DynamixelDriver(Node):
         alert = PROTOCOL_ERRORS[self.config.protocol]
         for s in self.servos:
             data, err = read[s.dxl_id]
-            if err & alert and s.joint not in self.hw_errors:
+            if err & alert and s.joint not in self.safety.hardware_faults:
                 bits = self.bus.hardware_error(s.dxl_id, err)
-                self.hw_errors[s.joint] = fault_names(self.config.protocol, bits)
-                self._go_safe(f'servo {s.dxl_id} ({s.joint}) reports '
-                              f'{self.hw_errors[s.joint]}')
+                self._go_safe(self.safety.hardware_error(
+                    s.joint, s.dxl_id, fault_names(self.config.protocol, bits)))
             pos, vel, effort = s.model.decode(data)
             q.append(s.to_angle(pos))
             dq.append(s.velocity(vel))
@@ -247,16 +263,15 @@ class DynamixelDriver(Node):
         return q, dq, tau
 
     def _watchdog(self, now: float, q: List[float]) -> None:
-        if self._last_cmd is None or self.faulted:
-            return
-        stale = now - self._last_cmd > self.command_timeout
-        if stale and self.torque_on:
+        since = None if self._last_cmd is None else now - self._last_cmd
+        want = self.safety.watchdog(since, self.torque_on)
+        if want is False:
             self.stats['watchdog_trips'] += 1
             self.get_logger().warning(f'no command for {now - self._last_cmd:.2f} s: torque '
                                       'off')
             self._torque(False)
             self.publish_stats()        # a trip is on /diagnostics at once
-        elif not stale and not self.torque_on:
+        elif want is True:
             self.targets = list(q)
             self._torque(True)
 
@@ -268,11 +283,16 @@ class DynamixelDriver(Node):
         if not self.bus.write_goals(goals):
             self.stats['bus_write_errors'] += 1
 
-    def _go_safe(self, why: str) -> None:
-        self.faulted = why
+    def _go_safe(self, why: Optional[str]) -> None:
+        """Torque off for `why` (Safety's reason; None: nothing to do), on /diagnostics at
+        once."""
+        if why is None:
+            return
         self.stats['faults'] += 1
         self.get_logger().error(f'going safe (torque off): {why}')
         self._torque(False)
+        if hasattr(self, 'out'):
+            self.publish_stats()
 
     def publish_stats(self) -> None:
         st = DiagnosticStatus(name='dynamixel_driver', hardware_id=self.port_name)
@@ -282,7 +302,7 @@ class DynamixelDriver(Node):
         values.update(rejected_commands=self.filter.rejected_total,
                       clamped_joints=self.filter.clamped, torque_enabled=self.torque_on,
                       **{f'rejected_{k}': v for k, v in self.filter.rejected.items()},
-                      **{f'hardware_error_{k}': v for k, v in self.hw_errors.items()})
+                      **self.safety.values())
         st.values = [KeyValue(key=k, value=str(v)) for k, v in values.items()]
         arr = DiagnosticArray(status=[st])
         arr.header.stamp = self.get_clock().now().to_msg()
