@@ -17,7 +17,7 @@ from __future__ import annotations
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 import time
-from typing import Dict, Iterator, List, Mapping, Optional, Sequence, Tuple
+from typing import Callable, Dict, Iterator, List, Mapping, Optional, Sequence, Tuple, TypeVar
 
 from .bus import open_port, ServoBus
 from .faults import fault_names, HealthLimits
@@ -26,6 +26,7 @@ from .units import ServoConfig
 
 ALL_IDS = range(0, 253)         # a Dynamixel's ids: 0-252 (253 and 254 are reserved)
 RETRIES = 5                     # pings of a config id that did not answer the first
+T = TypeVar('T')
 
 
 def parse_ids(text: str) -> List[int]:
@@ -84,15 +85,21 @@ def servo_bus(config: ServoConfig, port_name: str, ids: Sequence[int] = ()
             port.closePort()
 
 
-def ping(bus: ServoBus, dxl_id: int, tries: int = 1) -> Optional[int]:
-    """The model number of `dxl_id`, up to `tries` pings (the input cleared between)."""
+def retried(bus: ServoBus, exchange: Callable[[], Optional[T]], tries: int) -> Optional[T]:
+    """`exchange`'s answer, up to `tries` times while it is None (no answer: the input
+    cleared between, since a status packet that came late spoils the next exchange)."""
     for k in range(tries):
-        number = bus.ping(dxl_id)
-        if number is not None:
-            return number
+        answer = exchange()
+        if answer is not None:
+            return answer
         bus.port.clearPort()
         time.sleep(0.02 * k)
     return None
+
+
+def ping(bus: ServoBus, dxl_id: int, tries: int = 1) -> Optional[int]:
+    """The model number of `dxl_id`, up to `tries` pings."""
+    return retried(bus, lambda: bus.ping(dxl_id), tries)
 
 
 def require_servos(bus: ServoBus, config: ServoConfig) -> None:
@@ -109,14 +116,16 @@ def require_servos(bus: ServoBus, config: ServoConfig) -> None:
 
 def read_row(bus: ServoBus, row: ServoRow, protocol: float) -> None:
     """A servo's firmware, voltage, temperature and hardware errors into `row`."""
-    row.firmware = bus.read_byte(row.dxl_id, bus.model.firmware_addr)
-    health = bus.health(row.dxl_id)
+    row.firmware = retried(bus, lambda: bus.read_byte(row.dxl_id, bus.model.firmware_addr), 3)
+    health = retried(bus, lambda: bus.health(row.dxl_id), 3)
     if health is None:
         row.problems.append('no answer to a READ of its voltage and temperature')
         return
     row.voltage, row.temperature = health.voltage, health.temperature
-    bits = bus.hardware_error(row.dxl_id, health.error) if protocol == 2.0 else health.error
-    if protocol == 2.0 and bits == -1:
+    bits = health.error     # 1.0: the status packet's error byte; 2.0: Hardware Error Status
+    if protocol == 2.0:
+        bits = retried(bus, lambda: bus.read_byte(row.dxl_id, bus.model.hardware_error), 3)
+    if bits is None:
         row.problems.append('no answer to a READ of its hardware error status')
     elif bits and fault_names(protocol, bits) != f'status {bits}':
         row.errors = fault_names(protocol, bits)

@@ -1,9 +1,10 @@
 # Servo map of a Trossen PhantomX AX Mark II/III: 18 AX-12A on Protocol 1.0 at 1 Mbps, no
 # foot sensors, no IMU (the stock kit: an ArbotiX-M or a USB2AX / U2D2 adapter, no sensor
 # board). Ids as Trossen's assembly guide numbers them: right legs odd, left even; front legs
-# 1-6, rear 7-12, middle 13-18; coxa, femur, tibia in turn. `hexapod robot scan`-style checks
-# and calibration (docs/hardware.md) confirm them on a robot: directions and offsets here
-# match the emulator (the joint angle at the servo's centre, 512, as in servos.yaml).
+# 1-6, rear 7-12, middle 13-18; coxa, femur, tibia in turn. `hexapod robot scan` and
+# `hexapod robot calibrate` (docs/hardware.md) confirm them on a robot: directions and
+# offsets here match the emulator (the joint angle at the servo's centre, 512, as in
+# servos.yaml).
 robot: phantomx          # the robot file it drives (hexapod_description data/phantomx.yaml)
 protocol: 1.0
 model: ax12a             # control table, 10-bit position over 300 deg (models.py)
