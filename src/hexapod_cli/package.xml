@@ -10,6 +10,7 @@
   <exec_depend>hexapod_bringup</exec_depend>
   <exec_depend>hexapod_conformance</exec_depend>
   <exec_depend>hexapod_description</exec_depend>
+  <exec_depend>hexapod_dynamixel</exec_depend>
   <exec_depend>hexapod_experiment</exec_depend>
   <exec_depend>hexapod_interface</exec_depend>
   <exec_depend>hexapod_recording</exec_depend>
