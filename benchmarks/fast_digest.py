@@ -28,8 +28,9 @@ from hexapod_studies.fast import FastRun
 # decide: a servo model with noise and latencies, stairs, the tip-over guard under a push on a
 # slope, a lying start that stands up
 VARIANTS = [
-    ('case4', 'rough:difficulty=0.6', dict(servo='ax12a', force_noise_n=0.5,
-                                          sensor_latency_ms=15.0, command_latency_ms=10.0), {}),
+    ('case4', 'rough:difficulty=0.6',
+     dict(servo='ax12a', force_noise_n=0.5, sensor_latency_ms=15.0, command_latency_ms=10.0),
+     {}),
     ('case3', 'stairs:direction=0,difficulty=0.6', {}, {}),
     ('case4_posture', 'slope:difficulty=0.9',
      dict(push_time=2.0, push_force_n=25.0, push_duration=0.3),

@@ -106,7 +106,7 @@ class LegKinematics:
         p = np.asarray(p_base, dtype=float)
         if p.shape[-1:] != (3,):
             raise ValueError(f'foot position must have shape (..., 3), got {p.shape}')
-        if not np.all(np.isfinite(p)):
+        if not (all(map(math.isfinite, p.tolist())) if p.ndim == 1 else np.all(np.isfinite(p))):
             raise ValueError('foot position is not finite (NaN or inf)')
         if p.ndim == 1:
             return self._ik_one(p)

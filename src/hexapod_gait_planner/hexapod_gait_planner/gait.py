@@ -83,11 +83,14 @@ def leg_offsets(gait: str) -> Dict[str, int]:
     return {leg: g for g, group in enumerate(GAITS[gait]) for leg in group}
 
 
+_OFFSETS = {gait: leg_offsets(gait) for gait in GAITS}
+
+
 def phase_of(params: GaitParams, leg: str, t: float) -> PhaseInfo:
     """Phase of a leg at time t. Before start_time, and from it until a leg's first lift-off,
     the leg stands."""
     n = len(GAITS[params.gait])
-    g = leg_offsets(params.gait)[leg]
+    g = _OFFSETS[params.gait][leg]
     cycle, sw, st = params.cycle, params.swing_period, params.stance
     lift0 = params.start_time + g * cycle / n        # this leg's first lift-off
     if t < lift0:
@@ -113,10 +116,14 @@ def smoothstep_rate(s: float) -> float:
     return 6.0 * s * (1.0 - s) if 0.0 < s < 1.0 else 0.0
 
 
+_COMB = {n: [math.comb(n, i) for i in range(n + 1)] for n in range(1, 8)}
+
+
 def bezier(points: np.ndarray, s: float) -> np.ndarray:
     """Bezier curve of the control points (n+1, 3) at s in [0, 1] (Bernstein form)."""
     n = len(points) - 1
-    w = np.array([math.comb(n, i) * s ** i * (1 - s) ** (n - i) for i in range(n + 1)])
+    comb = _COMB.get(n) or [math.comb(n, i) for i in range(n + 1)]
+    w = np.array([c * s ** i * (1 - s) ** (n - i) for i, c in enumerate(comb)])
     return w @ points
 
 
@@ -129,11 +136,12 @@ def swing_control_points(lift_off: np.ndarray, touchdown: np.ndarray, step_heigh
     touchdown) with zero vertical speed; P2 and P3 at 1.6 x step_height above the end points
     put the apex (s = 0.5) exactly step_height above them (Bernstein weights 10/32 each).
     """
-    p0, p5 = np.asarray(lift_off, float), np.asarray(touchdown, float)
-    v = np.asarray(stance_velocity, float) * swing_period / 5.0
-    v = np.array([v[0], v[1], 0.0])
-    up = np.array([0.0, 0.0, 1.6 * step_height])
-    return np.stack([p0, p0 + v, p0 + up, p5 + up, p5 - v, p5])
+    (x0, y0, z0), (x5, y5, z5) = (np.asarray(p, float).tolist() for p in (lift_off, touchdown))
+    vx, vy, _ = (x * swing_period / 5.0 for x in np.asarray(stance_velocity, float).tolist())
+    up = 1.6 * step_height
+    # numpy's element operations, in plain floats: v = (vx, vy, 0), up = (0, 0, 1.6 h)
+    return np.array([[x0, y0, z0], [x0 + vx, y0 + vy, z0 + 0.0], [x0 + 0.0, y0 + 0.0, z0 + up],
+                     [x5 + 0.0, y5 + 0.0, z5 + up], [x5 - vx, y5 - vy, z5 - 0.0], [x5, y5, z5]])
 
 
 @dataclass
@@ -327,7 +335,7 @@ class GaitPlanner:
             if ph.phase == SWING:
                 st['stroke'] = self._stroke_of(leg)
             st['index'] = ph.index
-            v = -st['stroke'] / p.stance
+            v, _ = self._stance_velocity(st, p)
             if ph.phase == SWING:
                 st['end'] = home + st['stroke'] / 2
                 if self.footprint_yaw:
@@ -340,8 +348,7 @@ class GaitPlanner:
                 st['end'] = st['start'] + v * max(0.0, ph.duration - p.start_time)
             else:
                 st['end'] = st['start'] + v * p.stance
-        stroke = st['stroke']
-        v = -stroke / p.stance
+        v, stroke_length = self._stance_velocity(st, p)
         moving = self._foot_velocity is not None     # the phase's end moved with the torso
         end = st['end'] + st['shift'] if moving else st['end']
         if ph.phase == STANCE:
@@ -354,8 +361,17 @@ class GaitPlanner:
         else:
             ctrl = swing_control_points(st['start'], end, p.step_height, v, p.swing_period)
             pos = bezier(ctrl, ph.progress)
-        if moving:
-            v = v + self._foot_velocity(pos)
+        v = v + self._foot_velocity(pos) if moving else v.copy()
         st['position'], st['phase'] = pos, ph.phase
         return FootTarget(ph.phase, ph.progress, self._index_base + ph.index, ph.duration, pos,
-                          end.copy(), v, p.step_height, float(np.linalg.norm(stroke)))
+                          end.copy(), v, p.step_height, stroke_length)
+
+    @staticmethod
+    def _stance_velocity(st: dict, p: GaitParams) -> Tuple[np.ndarray, float]:
+        """A leg's stance velocity -S / T_stance (eq. 5) and its stroke's length |S|: once per
+        stroke and gait (the same numbers as each tick's)."""
+        c = st.get('velocity')
+        if c is None or c[0] is not st['stroke'] or c[1] is not p:
+            c = st['velocity'] = (st['stroke'], p, -st['stroke'] / p.stance,
+                                  float(np.linalg.norm(st['stroke'])))
+        return c[2], c[3]

@@ -12,7 +12,8 @@ still incomplete when its wait ends is answered with a hold (`hold`). Parameter 
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
+import math
 from typing import Any, Mapping, Optional
 
 from hexapod_description.kinematics import LegKinematics
@@ -91,8 +92,10 @@ class LegCore:
     def tick(self, ns: int, tick: LegTick, force: np.ndarray, joints: np.ndarray
              ) -> LegAnswer:
         """The answer of the complete tick stamped `ns` (each input taken by its *_problem)."""
-        out = self.controller.step(replace(tick, time=ns * 1e-9), force, joints, checked=True)
-        if not np.isfinite(out.joint_targets).all():   # never sent: the last command is held
+        out = self.controller.step(LegTick(ns * 1e-9, tick.phase, tick.progress, tick.index,
+                                           tick.position, tick.stance_velocity),
+                                   force, joints, checked=True)
+        if not all(map(math.isfinite, out.joint_targets.tolist())):   # never sent: held
             self.counts['invalid'] += 1
             hold = self.last_command if self.last_command is not None else joints
             return LegAnswer(hold, None, True)

@@ -83,7 +83,18 @@ class LegOutput:
 
 
 def _finite(values) -> bool:
-    return all(math.isfinite(v) for v in values)
+    return all(map(math.isfinite, values))
+
+
+def _floats(values) -> list:
+    """The numbers of a vector as Python floats (an array's tolist: the same values)."""
+    return values.tolist() if isinstance(values, np.ndarray) and values.ndim == 1 \
+        else [float(x) for x in values]
+
+
+def _square(x) -> float:
+    """sum(v * v for v in x), from the first element on."""
+    return sum(v * v for v in x) if len(x) != 3 else x[0] * x[0] + x[1] * x[1] + x[2] * x[2]
 
 
 def smoothstep(s: float) -> float:
@@ -131,28 +142,27 @@ class LegController:
         """Why an input is outside its physical range ('' when it is not), per InputLimits.
         (Plain floats, not numpy: three numbers each, checked on every input of every tick.)"""
         if tick is not None:
-            pos = [float(x) for x in tick.position]
-            vel = [float(x) for x in tick.stance_velocity]
+            pos, vel = _floats(tick.position), _floats(tick.stance_velocity)
             if not (_finite(pos) and _finite(vel) and math.isfinite(tick.progress)):
                 return 'non-finite target'
             reach = self.kin.l1 + self.kin.r_max + limits.reach_margin
             rel = [p - m for p, m in zip(pos, self._mount)]
             # (the max first: a norm of 1e308 overflows)
-            if max(map(abs, rel)) > reach or math.sqrt(sum(x * x for x in rel)) > reach:
+            if max(map(abs, rel)) > reach or math.sqrt(_square(rel)) > reach:
                 return f'target foot position beyond the leg\'s reach ({reach:.2f} m)'
             if max(map(abs, vel)) > limits.max_speed or \
-                    math.sqrt(sum(x * x for x in vel)) > limits.max_speed:
+                    math.sqrt(_square(vel)) > limits.max_speed:
                 return f'stance velocity above {limits.max_speed:g} m/s'
             if not -1e-6 <= tick.progress <= 1.0 + 1e-6:     # to rounding
                 return 'phase progress outside [0, 1]'
         if force is not None:
-            f = [float(x) for x in force]
+            f = _floats(force)
             if not _finite(f):
                 return 'non-finite foot force'
             if max(map(abs, f)) > limits.max_force:
                 return f'foot force above {limits.max_force:g} N'
         if joints is not None:
-            q = [float(x) for x in joints]
+            q = _floats(joints)
             if not _finite(q):
                 return 'non-finite joint angles'
             if max(map(abs, q)) > limits.max_angle:
@@ -211,12 +221,14 @@ class LegController:
                 react = nominal + self._offset_start
             loaded = ev.phase == STANCE and ev.contact
             z = self.impedance.step(-normal if loaded else 0.0)
+        offset = react - nominal
         self._prev, self._prev_time = react.copy(), tick.time
-        self._prev_offset = react - nominal
+        self._prev_offset = offset
         self._prev_early = bool(self.params.adaptive and ev.early_touchdown)
         self._stance_velocity = np.asarray(tick.stance_velocity, float)
-        cmd = react + np.array([0.0, 0.0, z])
+        x, y, h = react.tolist()
+        cmd = np.array([x + 0.0, y + 0.0, h + z])      # react + (0, 0, z), element by element
         ik = self.kin.ik(cmd)
         return LegOutput(tick.phase, ev.phase, ev.contact, normal, ev.early_touchdown,
-                         ev.touchdown_event, z, react - nominal, cmd, ik.angles,
-                         bool(ik.reachable))
+                         ev.touchdown_event, z, offset.copy(), cmd, ik.angles,
+                         not (ik.out_of_reach or ik.beyond_limits))

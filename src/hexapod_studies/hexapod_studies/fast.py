@@ -74,8 +74,8 @@ def _leg_tick(target: FootTarget) -> LegTick:
     """The leg's tick from the planner's target: the numbers its LegTarget message carries
     (messages.leg_target, then leg_tick, without building the message)."""
     return LegTick(0.0, target.phase, float(target.progress), int(target.index),
-                   np.array(target.position.tolist()),
-                   np.array(target.stance_velocity.tolist()))
+                   np.array(target.position, dtype=float),
+                   np.array(target.stance_velocity, dtype=float))
 
 
 def _stamp(ns: int) -> Time:
@@ -165,10 +165,9 @@ class FastRun:
                 data[leg_state_topic(leg)].append(
                     (ns, leg_state(leg, stamp, answer.joint_targets, answer.output,
                                    answer.missing)))
-            refused = self.bridge.filter.rejected_total
-            self.bridge.command(self.joints[leg], [float(x) for x in answer.joint_targets],
-                                stamp_ns=ns)
-            if self.bridge.filter.rejected_total != refused:
+            accepted = self.bridge.filter.accepted
+            self.bridge.command(self.joints[leg], answer.joint_targets.tolist(), stamp_ns=ns)
+            if self.bridge.filter.accepted == accepted:     # (the filter refused it)
                 raise Diverged(f'{leg} at {t:.3f} s: its command was refused')
 
     def _follow(self, t: float, odom: Any) -> None:
