@@ -63,9 +63,10 @@ class DynamixelDriver(Node):
         self.duration = declare_param(self, RUN_DURATION)
         robot_file = declare(self, 'robot_file', '', 'robot parameter YAML; empty: the servo '
                              "config's robot, else packaged", **ro)
-        guard_parameters(self)
-        self.period = 1.0 / rate
         self.config = load_servo_config(servo_config)
+        health_limits = self._declare_limits()     # their defaults: the config's model
+        guard_parameters(self)          # after every declaration (it logs each change)
+        self.period = 1.0 / rate
         missing = [j for j in JOINT_NAMES if j not in self.config.servos]
         if missing:
             raise ValueError(f'servo config lacks joints {missing}')
@@ -77,8 +78,7 @@ class DynamixelDriver(Node):
         self.servos = [self.config.servos[j] for j in JOINT_NAMES]
         self.ids = [s.dxl_id for s in self.servos]
         self.stats = Counter()
-        self.safety = Safety(self._declare_limits(), self.command_timeout,
-                             self.max_failed_ticks)
+        self.safety = Safety(health_limits, self.command_timeout, self.max_failed_ticks)
         self.torque_on = False
         self.targets: Optional[List[float]] = None
         self._last_cmd: Optional[float] = None
