@@ -26,7 +26,7 @@ def leg_state(leg: str, stamp, joints: np.ndarray, out: Optional[LegOutput],
     s.header.stamp, s.header.frame_id = stamp, 'base_link'
     s.leg = leg
     s.inputs_missing = missing
-    s.joint_targets = [float(x) for x in joints]
+    s.joint_targets = np.asarray(joints, float).tolist()
     s.ik_reachable = True
     if out is not None:
         s.planned_phase, s.phase = int(out.planned_phase), int(out.phase)

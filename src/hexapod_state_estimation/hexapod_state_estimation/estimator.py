@@ -390,8 +390,8 @@ class StateEstimator:
         gyro = np.asarray(imu.gyro, float) - self.bias
         idx, weights, turn = self._stance(feet, loaded, loads, so3_exp(gyro * T))
         self.stance = tuple(LEGS[i] for i in idx)
-        self._moved = float(np.max(np.linalg.norm(feet[idx] - self._feet[idx], axis=1))) \
-            if idx else math.inf
+        self._moved = max(math.sqrt(x * x + y * y + z * z) for x, y, z in
+                          (feet[idx] - self._feet[idx]).tolist()) if idx else math.inf
         previous = self.rotation
         mode = v['attitude'] if imu.quat is not None else 'filter'
         if mode == 'imu':

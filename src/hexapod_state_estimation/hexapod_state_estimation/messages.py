@@ -5,6 +5,7 @@ from __future__ import annotations
 from typing import Any
 
 from nav_msgs.msg import Odometry
+import numpy as np
 
 from .estimator import Estimate
 
@@ -18,11 +19,11 @@ def odometry_message(stamp: Any, e: Estimate) -> Odometry:
     msg.header.frame_id = ODOM_FRAME
     msg.child_frame_id = BASE_FRAME
     p, q = msg.pose.pose.position, msg.pose.pose.orientation
-    p.x, p.y, p.z = (float(x) for x in e.position)
-    q.w, q.x, q.y, q.z = (float(x) for x in e.quat)
-    msg.pose.covariance = [float(x) for x in e.pose_covariance.ravel()]
+    p.x, p.y, p.z = np.asarray(e.position, float).tolist()
+    q.w, q.x, q.y, q.z = np.asarray(e.quat, float).tolist()
+    msg.pose.covariance = np.asarray(e.pose_covariance, float).ravel().tolist()
     lin, ang = msg.twist.twist.linear, msg.twist.twist.angular
-    lin.x, lin.y, lin.z = (float(x) for x in e.velocity)
-    ang.x, ang.y, ang.z = (float(x) for x in e.angular_velocity)
-    msg.twist.covariance = [float(x) for x in e.twist_covariance.ravel()]
+    lin.x, lin.y, lin.z = np.asarray(e.velocity, float).tolist()
+    ang.x, ang.y, ang.z = np.asarray(e.angular_velocity, float).tolist()
+    msg.twist.covariance = np.asarray(e.twist_covariance, float).ravel().tolist()
     return msg

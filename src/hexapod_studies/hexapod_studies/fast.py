@@ -102,6 +102,9 @@ class FastRun:
         self.joints = {leg: list(leg_joint_names(leg)) for leg in LEGS}
         self.index = {leg: [JOINT_NAMES.index(j) for j in self.joints[leg]] for leg in LEGS}
         self.wrenches = [leg in self.planner.body_keys for leg in LEGS]
+        # per leg, in LEGS order: its name, core, joint names and state topic
+        self._legs = [(leg, self.legs[leg], self.joints[leg], leg_state_topic(leg))
+                      for leg in LEGS]
         self.answers: List[Any] = []        # what run()'s calls returned
 
     def run(self, calls: Sequence[Tuple[float, Call]] = ()
@@ -153,21 +156,20 @@ class FastRun:
                 raise Diverged(f'at {t:.3f} s: the goal follower\'s /cmd_vel: {why}')
         for status in out.statuses:
             data[DIAGNOSTICS].append((ns, status_message(stamp, status)))
-        for k, leg in enumerate(LEGS):
-            core = self.legs[leg]
+        bridge, command_filter = self.bridge, self.bridge.filter
+        for (leg, core, names, topic), force in zip(self._legs, s.foot_force):
             tick = _leg_tick(out.targets[leg])
-            problem = core.target_problem(leg, tick) or core.force_problem(s.foot_force[k]) \
+            problem = core.target_problem(leg, tick) or core.force_problem(force) \
                 or core.joints_problem(joints[leg])
             if problem:
                 raise Diverged(f'{leg} at {t:.3f} s: {problem}')
-            answer = core.tick(ns, tick, s.foot_force[k], joints[leg])
+            answer = core.tick(ns, tick, force, joints[leg])
             if self.every_state or answer.output is not None and answer.output.touchdown_event:
-                data[leg_state_topic(leg)].append(
-                    (ns, leg_state(leg, stamp, answer.joint_targets, answer.output,
-                                   answer.missing)))
-            accepted = self.bridge.filter.accepted
-            self.bridge.command(self.joints[leg], answer.joint_targets.tolist(), stamp_ns=ns)
-            if self.bridge.filter.accepted == accepted:     # (the filter refused it)
+                data[topic].append((ns, leg_state(leg, stamp, answer.joint_targets,
+                                                  answer.output, answer.missing)))
+            accepted = command_filter.accepted
+            bridge.command(names, answer.joint_targets.tolist(), stamp_ns=ns)
+            if command_filter.accepted == accepted:     # (the filter refused it)
                 raise Diverged(f'{leg} at {t:.3f} s: its command was refused')
 
     def _follow(self, t: float, odom: Any) -> None:
