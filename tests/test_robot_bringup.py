@@ -1,8 +1,11 @@
 """`hexapod robot scan|calibrate|check` against the emulator (its own process: the MuJoCo
 robot behind a pty, Protocol 1.0 PhantomX or 2.0 X series) with each bring-up fault
 injected; the commands run in-process, as a user runs them, through dynamixel-sdk. No ROS."""
+import signal
+import subprocess
 import sys
 
+import dynamixel_sdk as dxl
 from hexapod_cli.cli import main
 from hexapod_dynamixel.units import load_servo_config
 from hexapod_dynamixel_emulator.links import wait_for_links
@@ -91,3 +94,40 @@ def test_calibrate_refuses_an_existing_copy_and_a_missing_answer(procs, tmp_path
 def test_scan_bad_input_is_a_clear_error(bad, message, capsys):
     assert main(['robot', 'scan', '--servo-config', 'phantomx', *bad]) == 2
     assert message in capsys.readouterr().err
+
+
+def _torque(port_name, config=PX):
+    """Every servo's Torque Enable, read over the wire by id."""
+    port = dxl.PortHandler(port_name)
+    assert port.openPort() and port.setBaudRate(config.baudrate)
+    ph = dxl.PacketHandler(config.protocol)
+    out = {}
+    try:
+        for s in config.servos.values():
+            for _ in range(3):
+                value, result, _ = ph.read1ByteTxRx(port, s.dxl_id, config.model.torque_enable)
+                if result == dxl.COMM_SUCCESS:
+                    out[s.dxl_id] = value
+                    break
+                port.clearPort()
+    finally:
+        port.closePort()
+    return out
+
+
+def test_ctrl_c_during_the_check_leaves_the_torque_off(procs, tmp_path):
+    port = _emulator(procs, tmp_path, 'phantomx', '--stand', '0.3')
+    check = subprocess.Popen([PY, '-m', 'hexapod_cli.cli', 'robot', 'check', '--servo-config',
+                              'phantomx', '--port', port, '--settle', '1.0'],
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        assert 'checking 18 joints' in check.stdout.readline(), check.stderr.read()
+        assert check.stdout.readline().startswith('torque on'), check.stderr.read()
+        check.send_signal(signal.SIGINT)        # while it moves (3 s to its posture)
+        _, err = check.communicate(timeout=20)
+    finally:
+        if check.poll() is None:
+            check.kill()
+    assert check.returncode == 130 and 'interrupted' in err, err
+    torque = _torque(port)
+    assert len(torque) == 18 and not any(torque.values()), torque

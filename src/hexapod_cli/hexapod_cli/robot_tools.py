@@ -96,6 +96,8 @@ def cmd_check(args) -> int:
         require_servos(bus, config)
         if bus.torque(True):
             raise RuntimeError('torque on was not acknowledged by every servo: scan the bus')
+        print('torque on: to the check posture, then each joint in turn (Ctrl-C: torque '
+              'off)', flush=True)
         io = Joints(bus, config, joint_limits(robot))
         results = run_check(config, robot, joints, io.read, io.write,
                             math.radians(args.amplitude), math.radians(args.lift),

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from contextlib import contextmanager
 from dataclasses import dataclass, field
+import sys
 import time
 from typing import Callable, Dict, Iterator, List, Mapping, Optional, Sequence, Tuple, TypeVar
 
@@ -71,7 +72,9 @@ class ServoRow:
 def servo_bus(config: ServoConfig, port_name: str, ids: Sequence[int] = ()
               ) -> Iterator[ServoBus]:
     """The servo bus of `config` on `port_name` (the config's ids unless `ids`); torque
-    off and the port closed however the block ends (an error, Ctrl-C)."""
+    off and the port closed however the block ends (an error, Ctrl-C: the exchange it
+    interrupted released first); the servos that did not take the torque off named on
+    standard error."""
     import dynamixel_sdk as dxl
     port = open_port(dxl, port_name, config.baudrate)
     bus = ServoBus(dxl, port, config.protocol, config.model,
@@ -80,7 +83,10 @@ def servo_bus(config: ServoConfig, port_name: str, ids: Sequence[int] = ()
         yield bus
     finally:
         try:
-            bus.torque(False)
+            bus.release()
+            if bus.torque(False, tries=5):
+                print(f'warning: torque off not acknowledged by every servo on {port_name}: '
+                      'check them (hexapod robot scan)', file=sys.stderr, flush=True)
         finally:
             port.closePort()
 

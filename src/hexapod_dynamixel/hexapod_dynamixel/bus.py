@@ -62,6 +62,13 @@ class ServoBus:
         number, result, _ = self.ph.ping(self.port, dxl_id)
         return number if self.ok(result) else None
 
+    def release(self) -> None:
+        """The port free for a new exchange after one was interrupted (Ctrl-C inside the
+        SDK leaves PortHandler.is_using set, and every later exchange would then fail
+        COMM_PORT_BUSY, a torque off included), its input cleared."""
+        self.port.is_using = False
+        self.port.clearPort()
+
     def torque(self, on: bool, tries: int = 2) -> int:
         """Torque enable (or disable) on every servo, each write tried up to `tries` times
         (the input cleared between: a late status spoils the next exchange); the servos

@@ -337,6 +337,7 @@ class DynamixelDriver(Node):
 
     def close(self) -> None:
         try:
+            self.bus.release()          # an exchange an exception interrupted
             self._torque(False)
         finally:
             self.port.closePort()

@@ -1,11 +1,13 @@
-"""The Dynamixel driver's torque off on the PhantomX emulator: a voltage drop goes on
-/diagnostics with its limit and switches the torque off; SIGTERM leaves every servo
-torque-off, as read back over the wire once the driver is gone."""
+"""The Dynamixel driver's torque off against the emulator: a voltage drop (PhantomX) and a
+servo over its temperature limit (X series, the limit a parameter) go on /diagnostics with
+their limits and switch the torque off; SIGTERM leaves every servo torque-off, as read
+back over the wire once the driver is gone."""
 import signal
 
 import dynamixel_sdk as dxl
 from hexapod_dynamixel.units import load_servo_config
 import pytest
+from test_driver_wire import _diag, _start as _start_x
 from test_driver_wire_protocol1 import _listen, _start
 
 pytestmark = pytest.mark.ros
@@ -21,6 +23,20 @@ def test_an_under_voltage_goes_safe_with_its_limit_on_diagnostics(procs, ros_pro
     assert diag['torque_enabled'] == 'False'
     assert any(k.startswith('health_fault_') for k in diag)
     assert procs.poll('driver') is None         # faulted, not dead: it still reports
+
+
+def test_a_servo_over_the_temperature_parameter_goes_safe(procs, ros_probe, tmp_path):
+    diag = _diag(ros_probe)
+    hot = load_servo_config('').servos['rm_fti']
+    # 65 C: under the XM430's own alarm (80 C), over the limit this run sets
+    _start_x(procs, tmp_path, '--temperature', f'{hot.dxl_id}:65',
+             driver_params=['max_temperature:=60.0'])
+    assert ros_probe.spin_until(lambda: 'overheating' in diag.get('message', ''), 40), \
+        procs.log_text('driver')
+    assert diag['message'] == f'servo {hot.dxl_id} (rm_fti) overheating: 65 C >= 60 C'
+    assert diag['limit_max_temperature_c'] == '60' and diag['torque_enabled'] == 'False'
+    assert diag['max_temperature_c'] == '65 (rm_fti)'
+    assert 'hardware_error_rm_fti' not in diag       # the servo itself did not alarm
 
 
 def test_sigterm_leaves_every_servo_torque_off(procs, ros_probe, tmp_path):
