@@ -5,8 +5,8 @@ import signal
 import subprocess
 import sys
 
-import dynamixel_sdk as dxl
 from hexapod_cli.cli import main
+from hexapod_dynamixel.bringup import servo_bus, torque_enabled
 from hexapod_dynamixel.units import load_servo_config
 from hexapod_dynamixel_emulator.links import wait_for_links
 import pytest
@@ -98,21 +98,8 @@ def test_scan_bad_input_is_a_clear_error(bad, message, capsys):
 
 def _torque(port_name, config=PX):
     """Every servo's Torque Enable, read over the wire by id."""
-    port = dxl.PortHandler(port_name)
-    assert port.openPort() and port.setBaudRate(config.baudrate)
-    ph = dxl.PacketHandler(config.protocol)
-    out = {}
-    try:
-        for s in config.servos.values():
-            for _ in range(3):
-                value, result, _ = ph.read1ByteTxRx(port, s.dxl_id, config.model.torque_enable)
-                if result == dxl.COMM_SUCCESS:
-                    out[s.dxl_id] = value
-                    break
-                port.clearPort()
-    finally:
-        port.closePort()
-    return out
+    with servo_bus(config, port_name) as bus:   # (which then switches it off: read first)
+        return torque_enabled(bus)
 
 
 def test_ctrl_c_during_the_check_leaves_the_torque_off(procs, tmp_path):
@@ -130,4 +117,4 @@ def test_ctrl_c_during_the_check_leaves_the_torque_off(procs, tmp_path):
             check.kill()
     assert check.returncode == 130 and 'interrupted' in err, err
     torque = _torque(port)
-    assert len(torque) == 18 and not any(torque.values()), torque
+    assert len(torque) == 18 and set(torque.values()) == {0}, torque   # 0: off, None: no answer

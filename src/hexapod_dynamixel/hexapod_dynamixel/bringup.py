@@ -108,6 +108,12 @@ def ping(bus: ServoBus, dxl_id: int, tries: int = 1) -> Optional[int]:
     return retried(bus, lambda: bus.ping(dxl_id), tries)
 
 
+def torque_enabled(bus: ServoBus) -> Dict[int, Optional[int]]:
+    """Every servo's Torque Enable register by id (None: no answer to three READs)."""
+    return {i: retried(bus, lambda: bus.read_byte(i, bus.model.torque_enable), 3)
+            for i in bus.ids}
+
+
 def require_servos(bus: ServoBus, config: ServoConfig) -> None:
     """Every servo of the config answers as its model (pinged up to RETRIES times), or
     RuntimeError naming those that do not: calibrate and check need them all."""

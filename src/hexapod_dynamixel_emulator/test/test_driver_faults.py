@@ -4,7 +4,7 @@ their limits and switch the torque off; SIGTERM leaves every servo torque-off, a
 back over the wire once the driver is gone."""
 import signal
 
-import dynamixel_sdk as dxl
+from hexapod_dynamixel.bringup import servo_bus, torque_enabled
 from hexapod_dynamixel.units import load_servo_config
 import pytest
 from test_driver_wire import _diag, _start as _start_x
@@ -47,20 +47,6 @@ def test_sigterm_leaves_every_servo_torque_off(procs, ros_probe, tmp_path):
     driver = procs.procs['driver']
     driver.send_signal(signal.SIGTERM)
     assert driver.wait(timeout=20) == 0, procs.log_text('driver')
-    config = load_servo_config('phantomx')
-    port = dxl.PortHandler(str(tmp_path / 'dxl'))
-    assert port.openPort() and port.setBaudRate(config.baudrate)
-    ph = dxl.PacketHandler(1.0)
-    try:
-        torque = {}
-        for s in config.servos.values():
-            for _ in range(3):
-                value, result, _ = ph.read1ByteTxRx(port, s.dxl_id,
-                                                    config.model.torque_enable)
-                if result == dxl.COMM_SUCCESS:
-                    torque[s.joint] = value
-                    break
-                port.clearPort()
-    finally:
-        port.closePort()
-    assert len(torque) == 18 and not any(torque.values()), torque
+    with servo_bus(load_servo_config('phantomx'), str(tmp_path / 'dxl')) as bus:
+        torque = torque_enabled(bus)       # read before servo_bus switches it off itself
+    assert len(torque) == 18 and set(torque.values()) == {0}, torque   # 0: off, None: no answer
