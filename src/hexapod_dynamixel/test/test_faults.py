@@ -49,6 +49,7 @@ def test_a_health_fault_goes_safe_once_and_keeps_its_first_reason():
     assert s.faulted == why and 'overheating' in s.health_faults['lf_fti']
     values = s.values()
     assert values['limit_min_voltage_v'] == '9' and values['limit_max_temperature_c'] == '70'
+    assert values['limit_command_timeout_s'] == '0.5' and values['limit_max_failed_ticks'] == '5'
     assert values['health_fault_lf_ctr'].startswith('under-voltage')
     assert values['min_voltage_v'] == '8.5 (lf_ctr)' and values['max_temperature_c'] == \
         '75 (lf_fti)'
