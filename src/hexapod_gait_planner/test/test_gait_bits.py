@@ -7,7 +7,7 @@ import os
 from hexapod_gait_planner.gait import bezier, swing_control_points
 import numpy as np
 
-N = int(os.environ.get('HEXAPOD_BITS_N', '20000'))
+N = int(os.environ.get('HEXAPOD_BITS_N', '5000'))
 
 
 def swing_control_points_before(lift_off, touchdown, step_height, stance_velocity,

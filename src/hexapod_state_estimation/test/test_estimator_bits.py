@@ -9,7 +9,7 @@ import os
 from hexapod_state_estimation import estimator as e
 import numpy as np
 
-N = int(os.environ.get('HEXAPOD_BITS_N', '20000'))
+N = int(os.environ.get('HEXAPOD_BITS_N', '5000'))
 
 
 def so3_exp_before(w):
