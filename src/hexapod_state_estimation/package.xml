@@ -15,10 +15,10 @@
   <exec_depend>nav_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
-  <exec_depend>python3-scipy</exec_depend>
-  <!-- filterpy comes from pip (requirements/python.txt) -->
+  <!-- filterpy (pip, requirements/python.txt): only the test that holds kalman.py to it -->
 
   <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-scipy</test_depend>
 
   <export>
     <build_type>ament_python</build_type>

@@ -49,7 +49,7 @@ from hexapod_navigation.route import parse_route
 from hexapod_sim_bridge.parameters import BRIDGE_PARAMETERS, MODES, PHYSICS_DT
 from hexapod_sim_bridge.parameters import REALISM_PARAMETERS
 from hexapod_sim_bridge.realism import check_ranges, check_world, draw_world, Realism
-from hexapod_state_estimation.estimator import ESTIMATOR_PARAMETERS
+from hexapod_state_estimation.parameters import ESTIMATOR_PARAMETERS
 import yaml
 
 # the node parameters each section sets: the nodes declare exactly these, with these bounds

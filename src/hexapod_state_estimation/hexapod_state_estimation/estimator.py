@@ -45,7 +45,7 @@ accelerometer where there is an orientation: at 20 Hz a sample of a torso whose 
 targets stepped every tick is biased (0.6 m/s^2 forward on flat ground in the simulator, 3.6 deg
 of pitch; the period's mean is 0): docs/odometry.md.
 
-Translation, a linear Kalman filter (filterpy's) on x = [p, v] in odom:
+Translation, a linear Kalman filter (kalman.py: filterpy's, bit for bit) on x = [p, v] in odom:
 
     predict  p += v T + a_w T^2 / 2,  v += a_w T,   a_w = R a - g e_z                  (O7)
              Q = sigma_a^2 G G^T,  G = [T^2/2 I; T I]   (white acceleration noise)
@@ -70,49 +70,18 @@ from dataclasses import dataclass
 import math
 from typing import Any, List, Mapping, Optional, Sequence, Tuple
 
-from filterpy.kalman import KalmanFilter
 from hexapod_description.kinematics import hexapod_kinematics
-from hexapod_description.parameters import defaults, FORCE_THRESHOLD, Param
+from hexapod_description.parameters import defaults
 from hexapod_description.robot import LEGS, RobotParams, STANCE
 from hexapod_leg_controller.contact import ContactParams, ContactStateMachine
 import numpy as np
 
+from .kalman import KalmanFilter
+from .parameters import ESTIMATOR_PARAMETERS
+
 G = 9.81                    # m/s^2, the standard gravity the accelerometer reads at rest
-ATTITUDES = ('tilt', 'filter', 'imu')
 # |joint| (rad), |w| (rad/s), |a| (m/s^2), |F| (N) above which an input is not a robot's
 INPUT_LIMITS = dict(joint=2 * math.pi, gyro=100.0, accel=1000.0, force=10000.0)
-
-ESTIMATOR_PARAMETERS: Tuple[Param, ...] = (
-    Param('attitude', 'tilt', 'tilt: roll and pitch from the IMU\'s orientation, yaw from the '
-          'gyro and the legs; filter: gyro + accelerometer + legs (O1-O6); imu: the IMU\'s own '
-          'orientation', choices=ATTITUDES, read_only=True),
-    FORCE_THRESHOLD,
-    Param('hysteresis', 0.0, 'contact hysteresis (N), below force_threshold', (0.0, 1000.0)),
-    Param('slip_tolerance', 0.004, 'change of a stance foot\'s place between two ticks (m) '
-          'above which it slipped', (1e-4, 1.0)),
-    Param('tilt_gain', 1.0, 'k_a of O4: the accelerometer\'s pull on roll and pitch (1/s)',
-          (0.0, 100.0)),
-    Param('leg_rate_gain', 0.05, 'k_l of O4: the legs\' share of the angular rate', (0.0, 1.0)),
-    Param('bias_gain', 0.3, 'k_b of O5 walking: the gyro bias estimate\'s rate (1/s)',
-          (0.0, 100.0)),
-    Param('bias_gate', 0.05, 'O5 learns only a difference of the legs\' and the gyro\'s '
-          'rates below this (rad/s), and the bias stays within it: more is a sliding stance '
-          '(a turn in place), not a bias', (1e-4, 10.0)),
-    Param('still_bias_gain', 2.0, 'k_b of O5 standing still (six feet down, none moving; '
-          'then k_l = 1)', (0.0, 100.0)),
-    Param('accel_gate', 2.0, 'the accelerometer corrects the tilt when | |a| - g | is below '
-          'this (m/s^2)', (0.0, 100.0)),
-    Param('accel_prediction', False, 'O7 with the accelerometer (false: a constant velocity, '
-          'a_w = 0): a 20 Hz sample of an impact is not the tick\'s mean', read_only=True),
-    Param('accel_std', 2.0, 'sigma_a of O7: white acceleration noise (m/s^2), what a 20 Hz '
-          'sample of a walking torso misses included', (1e-3, 1000.0)),
-    Param('leg_velocity_std', 0.01, 'sigma_v of O8 for one foot (m/s)', (1e-5, 10.0)),
-    Param('innovation_gate', 16.3, 'O8: refuse an update above this chi^2 (3 dof; 16.3: '
-          'p = 0.001)', (1.0, 1e9)),
-    Param('tilt_std', 0.01, 'roll and pitch standard deviation (rad)', (1e-6, 1.0)),
-    Param('yaw_drift', 0.002, 'yaw random walk (rad / sqrt(s))', (0.0, 1.0)),
-    Param('gyro_std', 0.01, 'angular rate standard deviation (rad/s)', (1e-6, 10.0)),
-)
 
 
 @dataclass
@@ -269,7 +238,7 @@ class StateEstimator:
         self.kin = [k for _, k in sorted(hexapod_kinematics(robot).items(),
                                          key=lambda kv: LEGS.index(kv[0]))]
         self.counts = Counts()
-        self.kf = KalmanFilter(dim_x=6, dim_z=3, dim_u=3)
+        self.kf = KalmanFilter(6)
         self._start = None                              # the first tick's stamp (ns)
         self.rotation = np.eye(3)                       # odom <- base_link
         self.bias = np.zeros(3)                         # the gyro's (rad/s)
@@ -442,10 +411,10 @@ class StateEstimator:
         """The Kalman filter's predict (O7) and, with stance feet, update (O8)."""
         v, kf = self.values, self.kf
         eye = np.eye(3)
-        kf.F, kf.B, kf.Q = self._model(T)
+        F, B, Q = self._model(T)
         a = np.asarray(imu.accel, float)
         use = v['accel_prediction'] and abs(np.linalg.norm(a) - G) < v['accel_gate']
-        kf.predict(u=previous @ a - [0.0, 0.0, G] if use else np.zeros(3))          # (O7)
+        kf.predict(F, B, previous @ a - [0.0, 0.0, G] if use else np.zeros(3), Q)    # (O7)
         if not idx:
             return
         w = weights / weights.sum()
@@ -453,14 +422,13 @@ class StateEstimator:
                    for wi, i in zip(w, idx))
         z = (previous @ (w @ self._feet[idx]) - self.rotation @ (w @ feet[idx])
              + self.foot_radius * cross(roll, (0.0, 0.0, 1.0))) / T                   # (O8)
-        kf.H = _H
         r = v['leg_velocity_std'] ** 2 * float(w @ w) * eye     # / n for n equal weights
-        innovation = z - kf.H @ kf.x
-        s = kf.H @ kf.P @ kf.H.T + r
+        innovation = z - _H @ kf.x
+        s = _H @ kf.P @ _H.T + r
         if float(innovation @ np.linalg.solve(s, innovation)) > v['innovation_gate']:
             self.counts.gated += 1
             return
-        kf.update(z, R=r)
+        kf.update(z, _H, r)
         self.counts.updates += 1
 
     def _model(self, T: float) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:

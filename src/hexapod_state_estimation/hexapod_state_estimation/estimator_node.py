@@ -31,7 +31,8 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from sensor_msgs.msg import Imu, JointState
 
-from .estimator import ESTIMATOR_PARAMETERS, ImuReading, StateEstimator
+from .estimator import ImuReading, StateEstimator
+from .parameters import ESTIMATOR_PARAMETERS
 from .messages import odometry_message
 
 KEYS = ('joints', 'imu', *LEGS)
