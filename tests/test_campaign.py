@@ -1,7 +1,7 @@
-"""A campaign end to end: 2 terrains x 2 seeds x 2 cases x 3 s, killed (SIGKILL) part way and
-resumed: the resumed campaign runs only what had no result, leaves nothing running, keeps
-every bag, and gives the table an uninterrupted campaign gives (run with --fast: the graph's
-measures, tests/test_fast_run.py)."""
+"""A campaign end to end: 2 terrains x 2 seeds x 2 cases x 3 s on the graph, killed (SIGKILL)
+part way and resumed: the resumed campaign runs only what had no result, leaves nothing
+running, keeps every bag, and gives the table an uninterrupted campaign gives (the reference
+and the resumed rest run with --fast: the graph's measures, tests/test_fast_run.py)."""
 import csv
 import os
 from pathlib import Path
@@ -50,7 +50,7 @@ def test_a_killed_campaign_resumes_to_the_same_table(tmp_path):
                             stderr=subprocess.DEVNULL)
     try:
         deadline = time.monotonic() + 300
-        while time.monotonic() < deadline and len(read_results(cut)) < 3:
+        while time.monotonic() < deadline and len(read_results(cut)) < 2:
             time.sleep(0.2)
         os.killpg(proc.pid, signal.SIGKILL)     # the CLI and its workers, not the graphs
         proc.wait(timeout=30)
@@ -58,12 +58,13 @@ def test_a_killed_campaign_resumes_to_the_same_table(tmp_path):
         if proc.poll() is None:
             proc.kill()
     done = len(read_results(cut))
-    assert 3 <= done < 8
+    assert 2 <= done < 8
     deadline = time.monotonic() + 30            # the graphs die with their parents
     while _graph_processes(cut) and time.monotonic() < deadline:
         time.sleep(0.5)
     assert not _graph_processes(cut)
-    out = subprocess.run([*CLI, str(spec), '--out', str(cut)], env=env,
+    # the rest on the fast path (the graph's measures): what is tested here is the resume
+    out = subprocess.run([*CLI, str(spec), '--out', str(cut), '--fast'], env=env,
                          capture_output=True, text=True, timeout=600)
     assert out.returncode == 0, out.stdout + out.stderr
     assert f'{done} done, {8 - done} to run' in out.stdout

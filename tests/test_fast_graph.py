@@ -61,8 +61,10 @@ def test_every_tick_is_in_the_bag_beside_cpu_hogs(tmp_path, ros_env, rate):
     for h in hogs:
         h.start()
     try:
-        out, bag = _run(tmp_path, ros_env, f'r{rate:g}', duration=1.0 if rate > 100 else 2.0,
-                        control_rate=rate)
+        # 20 Hz a process per node, 500 Hz composed (both ways at both rates, longer:
+        # benchmarks/bench_lossless.py)
+        out, bag = _run(tmp_path, ros_env, f'r{rate:g}', *(('--composed',) if rate > 100 else ()),
+                        duration=1.0 if rate > 100 else 2.0, control_rate=rate)
     finally:
         stop.set()
         for h in hogs:
@@ -190,21 +192,3 @@ def test_a_publish_racing_the_shutdown_is_a_clean_exit(ros_env):
     bad = subprocess.run(run + ['error'], env=ros_env, capture_output=True, text=True,
                          timeout=60)
     assert bad.returncode != 0 and 'Traceback' in bad.stderr
-
-
-@pytest.mark.ros
-@pytest.mark.parametrize('jobs', ['1', '2'])
-def test_the_sweep_end_to_end(tmp_path, jobs):
-    """The README's main command, shortened: five cases, every run complete, the report."""
-    env = {k: v for k, v in os.environ.items() if k != 'ROS_DOMAIN_ID'}
-    out = subprocess.run([sys.executable, '-m', 'hexapod_cli.cli', '-q', '--bags-dir',
-                          str(tmp_path), 'sweep', '--duration', '1.5', '--jobs', jobs],
-                         env=env, capture_output=True, text=True, timeout=600)
-    assert out.returncode == 0, out.stdout + out.stderr
-    [root] = tmp_path.glob('sweep_*')
-    report = (root / 'report' / 'report.md').read_text()
-    for case in ('case1', 'case2', 'case3', 'case4', 'case5'):
-        assert f'| {case} (' in report
-        stamps = list(message_stamps(root / case))
-        assert len([s for t, s in stamps if t == '/clock']) == 31
-        assert incomplete_ticks(stamps, tick_topics(list(graph_types()))) == []

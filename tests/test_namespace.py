@@ -56,15 +56,17 @@ def _ticks(bag: Path):
 def test_two_namespaced_graphs_share_a_domain(tmp_path, ros_env):
     cfg = tmp_path / 'ns.yaml'
     cfg.write_text(yaml.safe_dump(dict(name='ns', scene='paper_blocks', duration=3.0)))
+    # robot1 a process per node, robot2 composed in one (its namespace a global remapping)
     runs = {ns: subprocess.Popen([*CLI, 'run', str(cfg), '--bag', str(tmp_path / ns),
-                                  '--namespace', ns], env=ros_env, stdout=subprocess.PIPE,
-                                 stderr=subprocess.STDOUT, text=True)
-            for ns in ('robot1', 'robot2')}
+                                  '--namespace', ns, *extra], env=ros_env,
+                                 stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+            for ns, extra in (('robot1', ()), ('robot2', ('--composed',)))}
     outs = {ns: p.communicate(timeout=240)[0] for ns, p in runs.items()}
     for ns, p in runs.items():
         assert p.returncode == 0, outs[ns]
     # both took the domain of ros_env's ROS_DOMAIN_ID (each holds its namespace's lock of it)
-    root = subprocess.run([*CLI, 'run', str(cfg), '--bag', str(tmp_path / 'root')],
+    root = subprocess.run([*CLI, 'run', str(cfg), '--bag', str(tmp_path / 'root'),
+                           '--composed'],
                           env={k: v for k, v in os.environ.items() if k != 'ROS_DOMAIN_ID'},
                           capture_output=True, text=True, timeout=240)
     assert root.returncode == 0, root.stdout + root.stderr

@@ -172,8 +172,11 @@ def test_replay_publishes_every_message_in_order_with_its_timing(short_bag, proc
     wall = [w for w, _ in got['/joint_states']]
     span = wall[-1] - wall[0]
     assert span == pytest.approx(3.0 / 2.0, abs=0.25)
-    errors = [abs((w - wall[0]) - k * 0.025) for k, w in enumerate(wall)]
-    assert sorted(errors)[len(errors) // 2] < 0.05
+    # each message at its time or later (this process, beside other tests, takes them when
+    # it gets round to it): the lateness from the schedule that fits the earliest arrivals
+    late = [w - k * 0.025 for k, w in enumerate(wall)]
+    late = [x - min(late) for x in late]
+    assert sorted(late)[len(late) // 2] < 0.05, late
 
 
 def test_replay_waiting_for_subscribers_alone_loses_no_first_message(

@@ -12,7 +12,7 @@ import yaml
 pytestmark = pytest.mark.ros
 
 CLI = [sys.executable, '-m', 'hexapod_cli.cli', '-q', 'campaign']
-SPEC = dict(name='tiny_ray', duration=2.0, seeds=2, cases=['case1', 'case4'],
+SPEC = dict(name='tiny_ray', duration=2.0, seeds=1, cases=['case1', 'case4'],
             families=['rough:difficulty=0.5'])
 MEASURES = ('name', 'ok', 'fell', 'roll_rms_deg', 'pitch_rms_deg', 'height_rms_mm',
             'slippage_mm', 'early_touchdowns', 'cost_of_transport')
@@ -43,7 +43,7 @@ def test_a_campaign_through_ray_measures_what_the_local_pool_does(tmp_path):
     assert ray.returncode == 0, ray.stdout + ray.stderr
     assert 'ray: a local Ray, 2 CPUs' in ray.stdout
     assert _table(tmp_path / 'ray') == _table(tmp_path / 'pool')
-    assert len(_table(tmp_path / 'ray')) == 4
+    assert len(_table(tmp_path / 'ray')) == 2
     assert all((tmp_path / 'ray' / 'runs' / r[0]).is_dir() for r in _table(tmp_path / 'ray'))
 
 

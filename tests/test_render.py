@@ -22,6 +22,16 @@ def gl():
         pytest.skip(f'no OpenGL backend on this machine: {e}')
 
 
+def _main(capfd, *argv: str):
+    """`hexapod -q ARGV` called in this process (the command as a process: the mp4 and gif
+    tests): its exit code, what it and its render child printed, and said on stderr."""
+    from hexapod_cli.cli import main
+    capfd.readouterr()
+    code = main(['-q', *argv])
+    out = capfd.readouterr()
+    return code, out.out, out.err
+
+
 def _mp4_frames(path: Path):
     import imageio_ffmpeg
     gen = imageio_ffmpeg.read_frames(str(path))
@@ -64,16 +74,15 @@ def test_side_by_side_gif_of_two_bags(tmp_path, gl):
     assert np.abs(frame[:, :160].astype(int) - frame[:, 160:].astype(int)).mean() > 1.0
 
 
-def test_a_png_is_the_one_frame_at_start(tmp_path, gl):
+def test_a_png_is_the_one_frame_at_start(tmp_path, gl, capfd):
     from PIL import Image
     bag = _bag(tmp_path / 'b')
 
     def png(start: str, name: str) -> np.ndarray:
         out = tmp_path / f'{name}.png'
-        res = subprocess.run([*CLI, 'render', str(bag), '-o', str(out), '--start', start,
-                              '--size', '200x150'], capture_output=True, text=True,
-                             timeout=300)
-        assert res.returncode == 0 and '1 frames' in res.stdout, res.stderr
+        code, said, err = _main(capfd, 'render', str(bag), '-o', str(out), '--start', start,
+                                '--size', '200x150')
+        assert code == 0 and '1 frames' in said, err
         with Image.open(out) as img:
             assert img.size == (200, 150)
             return np.asarray(img.convert('RGB')).astype(int)
@@ -96,7 +105,7 @@ def test_a_corrupt_bag_gives_one_line_and_the_recover_hint(tmp_path):
     assert not (tmp_path / 'x.mp4').exists()
 
 
-def test_an_existing_video_is_not_overwritten_and_bad_options_are_refused(tmp_path):
+def test_an_existing_video_is_not_overwritten_and_bad_options_are_refused(tmp_path, capfd):
     bag = _bag(tmp_path / 'b')
     out = tmp_path / 'run.mp4'
     out.write_bytes(b'mine')
@@ -106,9 +115,8 @@ def test_an_existing_video_is_not_overwritten_and_bad_options_are_refused(tmp_pa
                          'even'),
                         ([str(bag), '-o', str(tmp_path / 'z.mp4'), '--start', '5'],
                          'nothing to render')):
-        res = subprocess.run([*CLI, 'render', *args], capture_output=True, text=True,
-                             timeout=120)
-        assert res.returncode == 2 and words in res.stderr, (args, res.stderr)
+        code, _, err = _main(capfd, 'render', *args)
+        assert code == 2 and words in err, (args, err)
     assert out.read_bytes() == b'mine'
 
 

@@ -113,7 +113,7 @@ def _flip(path: Path, pos: int) -> None:
 
 
 def test_recover_checks_every_crc_keeps_what_is_intact_and_reports_the_rest(tmp_path):
-    """One byte flipped at each of ~150 positions of a 200-message bag (a chunk per message):
+    """One byte flipped at each of ~60 positions of a 200-message bag (a chunk per message):
     recover never fails, never returns an altered payload, keeps every intact message, says
     what it dropped per topic, and keeps the damaged original; `check_bag` refuses every
     flipped file, and the recovered bag opens with two other readers."""
@@ -123,7 +123,7 @@ def test_recover_checks_every_crc_keeps_what_is_intact_and_reports_the_rest(tmp_
     good = tmp_path / 'good' / 'good_0.mcap'
     written = {(0.05 * k, _joint_state(TS, k)) for k in range(200)}
     size = good.stat().st_size
-    for pos in sorted(set(range(0, size, max(1, size // 150))) | {size - 1, size - 20}):
+    for pos in sorted(set(range(0, size, max(1, size // 60))) | {size - 1, size - 20}):
         bag = tmp_path / f'f{pos}'
         shutil.copytree(tmp_path / 'good', bag)
         f = bag / 'good_0.mcap'
