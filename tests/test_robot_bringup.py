@@ -70,6 +70,23 @@ def test_check_finds_the_reversed_joints_on_a_stand(procs, tmp_path, capsys):
     assert '3 of 5 joints ok; problems: lf_ctr, lm_fti; torque off' in out
 
 
+def test_check_asks_about_the_coxas_the_load_cannot_tell(procs, tmp_path, capsys,
+                                                         monkeypatch):
+    port = _emulator(procs, tmp_path, 'phantomx', '--stand', '0.3', '--reverse-id',
+                     _id('lf_tc'))
+    answers = tmp_path / 'answers'
+    answers.write_text('n\ny\n')     # the user saw lf_tc turn the wrong way, rf_tc right
+    monkeypatch.setattr(sys, 'stdin', answers.open())
+    code = main(['robot', 'check', '--servo-config', 'phantomx', '--port', port, '--joints',
+                 'lf_tc,rf_tc', '--settle', '0.1', '--ask'])
+    out = capsys.readouterr().out
+    assert code == 1 and out.count('did it turn counterclockwise seen from above') == 2, out
+    rows = {line.split()[0]: line for line in out.splitlines() if line[:3] in ('lf_', 'rf_')}
+    seen_reversed = "reversed: seen turning opposite to the config's direction"
+    assert rows['lf_tc'].rstrip().endswith(seen_reversed), out
+    assert 'ok (seen)' in rows['rf_tc'] and rows['rf_tc'].rstrip().endswith('ok'), out
+
+
 def test_calibrate_refuses_an_existing_copy_and_a_missing_answer(procs, tmp_path, capsys,
                                                                  monkeypatch):
     mine = tmp_path / 'mine.yaml'

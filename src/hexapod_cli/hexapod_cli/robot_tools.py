@@ -82,6 +82,16 @@ def cmd_calibrate(args) -> int:
     return 1 if problems else 0
 
 
+def _did_it(joint: str, way: str) -> bool:
+    """The user's answer (standard input): did `joint` turn `way`?"""
+    print(f'{joint} is now turned a few degrees: did it turn {way}? [y/n] ', end='',
+          flush=True)
+    answer = sys.stdin.readline()
+    if not answer:
+        raise RuntimeError('no answer on standard input: check stopped')
+    return answer.strip().lower() in ('y', 'yes')
+
+
 def cmd_check(args) -> int:
     from hexapod_description.robot import load_robot
     from hexapod_dynamixel.bringup import Joints, require_servos, servo_bus
@@ -101,7 +111,8 @@ def cmd_check(args) -> int:
         io = Joints(bus, config, joint_limits(robot))
         results = run_check(config, robot, joints, io.read, io.write,
                             math.radians(args.amplitude), math.radians(args.lift),
-                            math.radians(args.tolerance), args.settle)
+                            math.radians(args.tolerance), args.settle,
+                            _did_it if args.ask else None)
     print(check_table(results))
     bad = [r.joint for r in results if r.problems]
     print(f'{len(results) - len(bad)} of {len(results)} joints ok' +
@@ -162,5 +173,8 @@ def add_parsers(sub: Any) -> None:
     p.add_argument('--tolerance', type=_within(0.1, 15), default=2.0, metavar='DEG',
                    help='largest tracking error (default: %(default)g)')
     p.add_argument('--settle', type=_within(0.05, 5), default=0.3, metavar='S')
+    p.add_argument('--ask', action='store_true', help='for the joints whose load cannot '
+                   'tell their direction (TC), ask on standard input whether they turned '
+                   'the right way')
     p.add_argument('--robot-file', default='', help="default: the servo config's robot")
     p.set_defaults(func=cmd_check)

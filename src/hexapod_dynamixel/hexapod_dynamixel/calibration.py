@@ -33,10 +33,11 @@ Calibration = Dict[str, Tuple[int, float]]      # joint: (direction, offset rad)
 PROMPT_REFERENCE = (
     'Torque is off. Put every leg in the reference posture: coxa radially outward (tc 0), '
     'femur horizontal (ctr 0), tibia vertical, pointing down (fti -90 deg); hold them there.')
+GROWS = {'tc': 'counterclockwise seen from above (left legs toward the rear, right legs '
+               'toward the front)', 'ctr': 'up', 'fti': 'outward, toward a straight leg'}
 PROMPT_MOVED = (
     'Now move every joint 20-30 deg the way its angle grows and hold it: coxa '
-    'counterclockwise seen from above (left legs toward the rear, right legs toward the '
-    'front), femur up, tibia outward (toward a straight leg).')
+    f'{GROWS["tc"]}, femur {GROWS["ctr"]}, tibia {GROWS["fti"]}.')
 
 
 def joint_calibration(servo: ServoMap, t_ref: int, t_moved: int,

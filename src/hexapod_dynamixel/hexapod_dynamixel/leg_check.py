@@ -19,7 +19,9 @@ tau = dV/dtheta:
 
 So the check first raises every femur by `lift` (the tibia then leans outward, and both
 (1) and (2) are clearly non-zero), then moves each joint +amplitude, -amplitude and back,
-reading its position and load once settled. A joint is named when it tracks worse than
+reading its position and load once settled; where the load cannot tell (a TC joint), the
+user may be asked, the joint held at +amplitude, whether it turned the way its angle grows.
+A joint is named when it tracks worse than
 `tolerance`, moves the other way than its goal, hardly moves, or holds a load of the other
 sign than (1)-(2) predict with at least `MIN_LOAD_UNITS` of its servo's load resolution.
 """
@@ -33,12 +35,14 @@ from typing import Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 from hexapod_description.mjcf import segment_inertial
 from hexapod_description.robot import RobotParams
 
+from .calibration import GROWS
 from .units import joint_limits, ServoConfig
 
 GRAVITY = 9.81              # m/s^2
 MIN_LOAD_UNITS = 3          # expected |tau| below this many effort units: not observable
 Read = Callable[[], Mapping[str, Tuple[float, float]]]     # joint: (angle rad, effort N m)
 Write = Callable[[Mapping[str, float]], None]              # joint: goal angle rad
+Ask = Callable[[str, str], bool]            # (joint, the way it should turn): did it?
 
 
 def holding_torques(robot: RobotParams, ctr: float, fti: float) -> Dict[str, float]:
@@ -103,6 +107,8 @@ def judge(joint: str, amplitude: float, tolerance: float, moved: Tuple[float, fl
     if direction == 'reversed':
         out.append('reversed: it holds its load the other way round, it turns opposite to '
                    "the config's direction")
+    elif direction == 'reversed (seen)':
+        out.append("reversed: seen turning opposite to the config's direction")
     if any(abs(m) < 0.3 * amplitude for m in moved):
         out.append(f'hardly moves ({math.degrees(min(map(abs, moved))):.1f} deg of '
                    f'{math.degrees(amplitude):.1f})')
@@ -137,9 +143,11 @@ def ramp(write: Write, start: Mapping[str, float], end: Mapping[str, float],
 
 def move_joint(joint: str, posture: Mapping[str, float], amplitude: float,
                limits: Mapping[str, Tuple[float, float]], read: Read, write: Write,
-               settle: float) -> Tuple[List[float], List[float], float]:
+               settle: float, at_plus: Callable[[], None] = lambda: None
+               ) -> Tuple[List[float], List[float], float]:
     """One joint to posture +amplitude, -amplitude and back, the others held; (moved,
-    loads, largest tracking error), once settled each time."""
+    loads, largest tracking error), once settled each time; `at_plus` called while the
+    joint is at +amplitude."""
     lo, hi = limits[joint]
     moved, loads, error = [], [], 0.0
     base = read()[joint][0]
@@ -151,16 +159,33 @@ def move_joint(joint: str, posture: Mapping[str, float], amplitude: float,
         moved.append(q - base)
         loads.append(effort)
         error = max(error, abs(goal - q))
+        if sign > 0:
+            at_plus()
     write(dict(posture))
     time.sleep(settle)
     return moved, loads, error
 
 
+Hook = Callable[[], None]
+
+
+def seen(joint: str, ask: Optional[Ask], verdict: str) -> Tuple[Hook, List[str]]:
+    """Where the load cannot tell (a TC joint), `ask` the user, the joint at +amplitude,
+    whether it turned the way its angle grows (GROWS); the answer lands in the list."""
+    answer: List[str] = []
+    if ask is None or verdict != 'not observable':
+        return (lambda: None), answer
+    way = GROWS[joint.rsplit('_', 1)[1]]
+    return (lambda: answer.append('ok (seen)' if ask(joint, way) else 'reversed (seen)')), \
+        answer
+
+
 def run_check(config: ServoConfig, robot: RobotParams, joints: Sequence[str], read: Read,
               write: Write, amplitude: float, lift: float, tolerance: float,
-              settle: float = 0.3) -> List[JointResult]:
+              settle: float = 0.3, ask: Optional[Ask] = None) -> List[JointResult]:
     """The check (module docstring) of `joints`, torque on (the caller's, as off after);
-    from the posture it finds to the check's and back at the end, each in 3 x `settle` s."""
+    from the posture it finds to the check's and back at the end, each in 3 x `settle` s.
+    `ask`: the user's eyes for the joints the load cannot tell (seen)."""
     limits = joint_limits(robot)
     start = {j: q for j, (q, _) in read().items()}
     posture = check_posture(start, lift, limits)
@@ -170,9 +195,11 @@ def run_check(config: ServoConfig, robot: RobotParams, joints: Sequence[str], re
     verdicts = directions(config, robot, held)
     out = []
     for joint in joints:
-        moved, loads, error = move_joint(joint, posture, amplitude, limits, read, write,
-                                         settle)
         expected, direction = verdicts[joint]
+        at_plus, answer = seen(joint, ask, direction)
+        moved, loads, error = move_joint(joint, posture, amplitude, limits, read, write,
+                                         settle, at_plus)
+        direction = answer[0] if answer else direction
         out.append(JointResult(joint, (moved[0], moved[1]), error, (loads[0], loads[1]),
                                held[joint][1], expected, direction,
                                judge(joint, amplitude, tolerance, (moved[0], moved[1]),

@@ -7,7 +7,7 @@ from hexapod_dynamixel.bringup import parse_ids
 from hexapod_dynamixel.calibration import calibrate, joint_calibration, range_problems
 from hexapod_dynamixel.calibration import REFERENCE, write_copy
 from hexapod_dynamixel.leg_check import direction_verdict, directions, holding_torques
-from hexapod_dynamixel.leg_check import joints_of, judge
+from hexapod_dynamixel.leg_check import joints_of, judge, seen
 from hexapod_dynamixel.units import joint_limits, load_servo_config
 import pytest
 import yaml
@@ -115,6 +115,8 @@ def test_what_a_joint_check_names():
     assert 'tracking error 3.0 deg' in judge('x', amp, tol, (amp, -amp), math.radians(3),
                                              'ok')[0]
     assert judge('x', amp, tol, (amp, -amp), 0.0, 'reversed')[0].startswith('reversed')
+    assert judge('x', amp, tol, (amp, -amp), 0.0, 'reversed (seen)') == [
+        "reversed: seen turning opposite to the config's direction"]
 
 
 def test_ids_and_joints_lists():
@@ -127,3 +129,23 @@ def test_ids_and_joints_lists():
     assert len(joints_of(None, config)) == 18
     with pytest.raises(ValueError, match='lf_knee'):
         joints_of('lf_knee', config)
+
+
+def test_the_users_eyes_decide_only_where_the_load_cannot():
+    asked = []
+
+    def ask(joint, way):
+        asked.append((joint, way))
+        return joint != 'lf_tc'
+    hook, answer = seen('lf_tc', ask, 'not observable')
+    hook()
+    assert answer == ['reversed (seen)'] and asked[0][1].startswith('counterclockwise')
+    hook, answer = seen('rf_tc', ask, 'not observable')
+    hook()
+    assert answer == ['ok (seen)']
+    hook, answer = seen('lf_ctr', ask, 'ok')        # the load told: nobody is asked
+    hook()
+    assert answer == [] and len(asked) == 2
+    hook, answer = seen('lf_tc', None, 'not observable')     # without --ask
+    hook()
+    assert answer == []
