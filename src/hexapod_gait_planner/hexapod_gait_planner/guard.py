@@ -1,4 +1,4 @@
-"""Tip-over guard (beyond the paper, issue 22.8); no ROS.
+"""Tip-over guard (beyond the paper); no ROS.
 
 From the IMU alone: the torso's tilt, the angle between its z axis and the vertical,
 

@@ -1,4 +1,4 @@
-"""Standing up and sitting down (beyond the paper, issue 22.4); no ROS.
+"""Standing up and sitting down (beyond the paper); no ROS.
 
 A transition is a sequence of straight foot moves of all six legs at once, in base_link, each
 with a smoothstep profile p(t) = a + (b - a) s(u), s(u) = 3u^2 - 2u^3, u = (t - t0) / T, whose

@@ -1,4 +1,4 @@
-"""Campaign and tuning runs as Ray tasks (issue 23.4): the local pool's interface
+"""Campaign and tuning runs as Ray tasks: the local pool's interface
 (hexapod_bringup.pool.run_many) over a Ray cluster, or a local Ray without an address.
 
 Each run is one task of one CPU on some worker; there it is the same call as in the local

@@ -1,4 +1,4 @@
-"""Tuning the controller per terrain (issue 23.2): an Optuna study of the parameters a spec
+"""Tuning the controller per terrain: an Optuna study of the parameters a spec
 names, each trial the case's experiment with the trial's values on a terrain family's training
 seeds, the best validated on held-out seeds against the untuned case; no ROS here (the runs go
 through the orchestrator, as a campaign's do).
