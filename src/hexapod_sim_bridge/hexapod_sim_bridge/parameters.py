@@ -53,6 +53,9 @@ _DOC = {
     'leg_failure': 'a leg that fails: none, limp (torque off) or locked (holds where it was)',
     'failed_leg': 'the leg that fails',
     'failure_time': 'when the leg fails (s, sim time)',
+    'imu_filter': 'a tick\'s gyro and accelerometer: sample (the last physics step\'s, Table '
+                  '1\'s) or mean (of the control period\'s physics steps, as an IMU\'s '
+                  'low-pass filter decimated to the control rate reports)',
 }
 # the experiment config's `realism:` section (realism.py); the ideal robot by default
 REALISM_PARAMETERS: Tuple[Param, ...] = tuple(

@@ -1,4 +1,4 @@
-"""A simulated robot less ideal than MuJoCo's (issue 24): servo models, sensor noise and bias,
+"""A simulated robot less ideal than MuJoCo's: servo models, sensor noise and bias,
 encoder quantisation, latency, pushes, a payload, the ground's friction, a failing leg, and
 worlds drawn from ranges; no ROS.
 
@@ -13,8 +13,21 @@ Playground adds it to the observations the same way):
     q_meas = r round(q / r),  r = encoder_resolution, or the servo model's (0: exact)
 
 The IMU's orientation is left exact (the bridge reports the simulator's; a robot's estimator
-is out of scope here). Latency (sim_core.SimCore): the sensors published at a tick are those of
-sensor_latency_ms earlier, a tick's commands reach the servos command_latency_ms later, both
+is out of scope here). imu_filter says what a tick's gyro and accelerometer readings are:
+
+    sample:  w_k = w(t_k - dt)                      the physics step before the tick (a point)
+    mean:    w_k = (1/N) sum_{i=1..N} w(t_k - i dt)  the mean of the period's N physics steps
+
+`mean` is what an IMU reports when its digital low-pass (anti-alias) filter is set below half
+the rate it is read at and its output decimated to it (the MPU-6000's DLPF_CFG, register 26,
+and the BMI088's ODR/bandwidth, ACC_CONF and GYRO_BANDWIDTH, trade bandwidth for delay the
+same way; a boxcar of one read period is the simplest such filter): the period's rotation is
+then N dt w_k = integral of w, exactly what an attitude filter integrates, where a point
+sample aliases the servos' oscillation at the tick (docs/odometry.md). `sample` is the default
+because Table 1's bags and the published campaigns were recorded with it.
+
+Latency (sim_core.SimCore): the sensors published at a tick are those of sensor_latency_ms
+earlier, a tick's commands reach the servos command_latency_ms later, both
 whole physics steps (a bus and a sensor board add them; lockstep stays exact). The ground
 truth (/body/pose, /sim/*) is never delayed nor noisy: the measures read it.
 
@@ -48,9 +61,10 @@ REALISM_BOUNDS = dict(force_noise_n=(0.0, 100.0), force_bias_n=(0.0, 100.0),
                       mass_scale=(0.1, 10.0), ground_friction=(0.0, 5.0),
                       failure_time=(0.0, 86400.0))
 LEG_FAILURES = ('none', 'limp', 'locked')
+IMU_FILTERS = ('sample', 'mean')     # a tick's gyro and accelerometer: see the module's doc
 # name: choices of each string parameter (the servo models: the packaged robot's)
 REALISM_CHOICES = dict(servo=tuple(load_robot().servo_models), leg_failure=LEG_FAILURES,
-                       failed_leg=LEGS)
+                       failed_leg=LEGS, imu_filter=IMU_FILTERS)
 LATENCIES = ('sensor_latency_ms', 'command_latency_ms')
 # the salt of the draw of a randomised world (a run's seed and this): apart from the scene's
 # and the sensor noise's streams
@@ -79,6 +93,7 @@ class Realism:
     leg_failure: str = 'none'          # none, limp, locked
     failed_leg: str = 'lf'
     failure_time: float = 0.0          # s, sim time
+    imu_filter: str = 'sample'         # sample (a point) or mean (of the period's steps)
 
     def validate(self) -> 'Realism':
         check_bounds(self, REALISM_BOUNDS)

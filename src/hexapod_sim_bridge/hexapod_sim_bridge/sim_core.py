@@ -53,6 +53,7 @@ class Snapshot:
     imu_quat: np.ndarray         # (4,) w x y z
     imu_gyro: np.ndarray         # (3,) rad/s, base_link
     imu_accel: np.ndarray        # (3,) m/s^2, base_link (specific force: +g up at rest)
+    # (gyro and accel: the last physics step's or the period's mean, realism's imu_filter)
     foot_world: np.ndarray       # (6, 3) m
     foot_contact: np.ndarray     # (6,) bool
     foot_contact_force: np.ndarray  # (6,) N, solver normal force
@@ -120,6 +121,11 @@ class SimCore:
         for name in ('imu_quat', 'imu_gyro', 'imu_accel'):
             s = m.sensor(name)
             self._sensor[name] = (s.adr[0], s.adr[0] + s.dim[0])
+        # imu_filter mean (realism.py): the gyro's and accelerometer's readings of the last
+        # `substeps` physics steps, a ring indexed by the step, averaged when read
+        self._imu_mean, gyro, accel = realism.imu_filter == 'mean', 'imu_gyro', 'imu_accel'
+        self._imu_index = np.r_[slice(*self._sensor[gyro]), slice(*self._sensor[accel])]
+        self._imu_ring = np.zeros((self.substeps, len(self._imu_index)))
         self._foot_geom = {mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, f'{leg}_foot_geom'): i
                            for i, leg in enumerate(LEGS)}
         self._foot_site = [m.site(f'{leg}_foot').id for leg in LEGS]
@@ -197,6 +203,7 @@ class SimCore:
         self.data.ctrl[self._act] = self.targets
         mujoco.mj_forward(self.model, self.data)
         self._last_load = -self.data.sensordata[self._load_index]
+        self._imu_ring[:] = self.data.sensordata[self._imu_index]   # the period before: still
         # latency: the commands on their way (apply step, targets), the sensors read for the
         # ticks to come (tick -> readings), those before the start (the state now)
         self._commands: deque = deque()
@@ -242,6 +249,8 @@ class SimCore:
                 d.xfrc_applied[self._base, :2] = r.push_force(d.time)
             mujoco.mj_step(m, d)
             self.steps += 1
+            if self._imu_mean:
+                self._imu_ring[self.steps % self.substeps] = sensordata[self._imu_index]
             if self.sensor_delay and (self.steps + self.sensor_delay) % self.substeps == 0:
                 self._read[(self.steps + self.sensor_delay) // self.substeps] = \
                     self._sensors()
@@ -305,6 +314,11 @@ class SimCore:
             a, b = self._sensor[key]
             return sd[a:b]
 
+        if self._imu_mean:
+            mean = self._imu_ring.mean(axis=0)
+            gyro, accel = mean[:3], mean[3:]
+        else:
+            gyro, accel = sens('imu_gyro').copy(), sens('imu_accel').copy()
         return dict(
             position=d.qpos[self._qadr].copy(),
             velocity=d.qvel[self._vadr].copy(),
@@ -314,8 +328,7 @@ class SimCore:
             foot_force=-np.array([sens((leg, 'force')) for leg in LEGS]),
             foot_torque=-np.array([sens((leg, 'torque')) for leg in LEGS]),
             imu_quat=sens('imu_quat').copy(),
-            imu_gyro=sens('imu_gyro').copy(),
-            imu_accel=sens('imu_accel').copy())
+            imu_gyro=gyro, imu_accel=accel)
 
     def snapshot(self) -> Snapshot:
         """The tick's ground truth, and its sensors as read sensor_latency_ms earlier."""

@@ -1,6 +1,6 @@
-"""The `navigation` study (issue 31, item 4): square routes walked by the goal follower on
-the odometry alone, per terrain family x seed, on the fast path; how far from each waypoint
-the robot really was when the follower said it ended there, and what the estimate believed.
+"""The `navigation` study: square routes walked by the goal follower on the odometry alone,
+per terrain family x seed, on the fast path; how far from each waypoint the robot really
+was when the follower said it ended there, and what the estimate believed.
 
 Per waypoint, at the tick its goal ended (the outcome's time, /odom's clock):
 
@@ -15,7 +15,11 @@ origin: 2.0 m for the 0.5 m square). A waypoint never walked (the run diverged, 
 duration ended first) has NaN errors and counts as missed.
 
     python -m hexapod_studies.navigation --out DIR [--seeds N] [--families ...]
-        [--duration S]
+        [--duration S] [--attitude A] [--imu-filter mean|sample]
+
+The simulated IMU reports its period's mean rates by default here (realism imu_filter: mean,
+what an IMU's low-pass filter decimated to the control rate reports; sample, the physics
+step's at the tick, is the bridge's default and Table 1's).
 
 writes DIR/runs.csv (one row a waypoint) and DIR/summary.md (one row a family).
 """
@@ -29,6 +33,7 @@ from pathlib import Path
 import time
 from typing import Any, Dict, List, Optional, Sequence, Tuple
 
+from hexapod_sim_bridge.realism import IMU_FILTERS
 import numpy as np
 
 from .odometry import _arrays
@@ -38,6 +43,7 @@ FAMILIES = ('flat', 'blocks:difficulty=0.5', 'rough:difficulty=0.5',
             'stairs:direction=0,difficulty=0.5')
 WITHIN = 0.05                  # the goal: within this share of the route's length
 DURATION = 200.0               # s of simulation per run
+IMU_FILTER = 'mean'            # the simulated IMU of the study (realism.py's imu_filter)
 FIELDS = ('family', 'seed', 'index', 'wx', 'wy', 'reached', 'code', 't', 'truth_x', 'truth_y',
           'odom_x', 'odom_y', 'err_truth', 'err_odom', 'yaw_err', 'within', 'error')
 
@@ -91,31 +97,32 @@ def waypoint_errors(results: Sequence[Any], odom: Sequence[Tuple[int, Any]],
     return rows
 
 
-def experiment_dict(family: str, seed: int, duration: float, attitude: str = ''
-                    ) -> Dict[str, Any]:
+def experiment_dict(family: str, seed: int, duration: float, attitude: str = '',
+                    imu_filter: str = IMU_FILTER) -> Dict[str, Any]:
     """Case 4 on `family` (a scene spec) with the square as its route, its gait's stroke 0
     (the robot stands until the follower commands), the terrain picked by `seed`; the
-    estimator's `attitude` ('' : its default)."""
+    estimator's `attitude` ('' : its default) and the simulated IMU's `imu_filter`."""
     from hexapod_experiment.experiment import load_experiment, resolve_experiment
     d = load_experiment(resolve_experiment('case4')).to_dict()
     d.update(scene=family, duration=float(duration), seed=int(seed),
              route=[list(w) for w in SQUARE], gait=dict(d['gait'], stroke=0.0))
     if attitude:
         d['estimator'] = dict(attitude=attitude)
+    d['realism'] = dict(d.get('realism') or {}, imu_filter=imu_filter)
     return d
 
 
-def run_one(job: Tuple[str, int, float, str]) -> List[Dict[str, Any]]:
+def run_one(job: Tuple[str, int, float, str, str]) -> List[Dict[str, Any]]:
     """One run on the fast path; its waypoints' rows (a run that failed: one row, its
     error, and the waypoints it did end)."""
     from hexapod_experiment.experiment import parse_experiment
     from hexapod_studies.fast import FastRun
-    family, seed, duration, attitude = job
+    family, seed, duration, attitude, imu_filter = job
     base = dict(family=family, seed=seed, error='')
     run, data = None, {}
     try:
-        run = FastRun(parse_experiment(experiment_dict(family, seed, duration, attitude)),
-                      every_state=False)
+        run = FastRun(parse_experiment(experiment_dict(family, seed, duration, attitude,
+                                                       imu_filter)), every_state=False)
         data, _ = run.run()
     except Exception as e:      # a divergence: the waypoints it ended, without positions
         base['error'] = f'{type(e).__name__}: {e}'.replace('\n', ' ')[:200]
@@ -217,10 +224,14 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     p.add_argument('--workers', type=int, default=2)
     p.add_argument('--attitude', default='', help="the estimator's attitude (docs/odometry.md"
                    "): tilt (its default), filter or imu (the IMU's own orientation)")
+    p.add_argument('--imu-filter', default=IMU_FILTER, choices=IMU_FILTERS,
+                   help="the simulated IMU's gyro and accelerometer per tick (realism "
+                   'imu_filter, docs/realism.md): the mean of the period (default) or the '
+                   'physics step at the tick')
     p.add_argument('--also', type=Path, nargs='*', default=[],
                    help="earlier batches' runs.csv, merged into this one's")
     a = p.parse_args(argv)
-    jobs = [(f, s, a.duration, a.attitude) for f in a.families
+    jobs = [(f, s, a.duration, a.attitude, a.imu_filter) for f in a.families
             for s in range(a.first_seed, a.first_seed + a.seeds)]
     t0, rows = time.time(), []
     with multiprocessing.Pool(a.workers) as pool:
