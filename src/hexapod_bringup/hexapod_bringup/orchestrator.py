@@ -25,6 +25,7 @@ from hexapod_interface import topics
 from hexapod_interface.topics import CLOCK, CMD_BODY_POSE, CMD_VEL, DIAGNOSTICS, graph_types
 from hexapod_interface.topics import JOINT_STATES
 from hexapod_interface.topics import qualified, relative
+from hexapod_navigation.route import describe_route, FOLLOWER_STATUS, parse_route_record
 import yaml
 
 from hexapod_experiment.experiment import Experiment
@@ -256,6 +257,7 @@ class Run:
         self._cpu0 = 0.0
         self.driver_stats: Optional[Dict[str, str]] = None   # its last /diagnostics
         self.planner_stats: Dict[str, str] = {}              # the planner's, when it has any
+        self.follower_stats: Dict[str, str] = {}     # the goal follower's last status
         self._cmd_vel: Any = None
         self.sent = Sent() if self.exp.driven else None    # what its users sent a driven run
         self.stopped_at: Optional[float] = None     # a driven run ended by Ctrl-C: sim time
@@ -410,6 +412,8 @@ class Run:
                 values = {kv.key: kv.value for kv in status.values}
                 if status.name in DRIVER_STATUS:
                     self.driver_stats = values
+                elif status.name == FOLLOWER_STATUS:
+                    self.follower_stats = values
                 elif status.name == PLANNER_STATUS:
                     self.planner_stats = values
                     if 'halted_at' in values:
@@ -765,7 +769,9 @@ class Run:
         parts = [*self.failures, slow, self.ran, result.halted, changes,
                  served(self.planner_stats) if exp.live_parameters else '',
                  self.sent.describe(int(self.planner_stats.get('rejected_cmd_vel', 0)))
-                 if self.sent is not None else '']
+                 if self.sent is not None else '',
+                 describe_route(parse_route_record(self.follower_stats.get('route', '[]')),
+                                len(exp.route)) if exp.route else '']
         return f'{exp.name}: ' + '; '.join(p for p in parts if p)
 
     # -- close -------------------------------------------------------------------------

@@ -38,7 +38,8 @@ from rclpy.time import Time
 from .follower import ACTIVE, BASE_FRAME, Code, Command, Goal, GoalFollower, odometry_pose
 from .follower import Outcome, unit_yaw
 from .parameters import FOLLOWER_PARAMETERS, follower_params, NODE_PARAMETERS
-from .route import parse_route_text, route_record, RouteRunner, WaypointResult
+from .route import FOLLOWER_STATUS, parse_route_text, route_record, RouteRunner
+from .route import WaypointResult
 
 OK, WARN = 0, 1                    # diagnostic_msgs/DiagnosticStatus levels
 
@@ -208,7 +209,7 @@ class GoalFollowerNode(Node):
         if self.route is not None:
             values['route'] = route_record(self.route.results)
         msg = DiagnosticArray(status=[DiagnosticStatus(
-            name='goal_follower', hardware_id='hexapod', level=bytes([level]),
+            name=FOLLOWER_STATUS, hardware_id='hexapod', level=bytes([level]),
             message=message, values=[KeyValue(key=k, value=v) for k, v in values.items()])])
         msg.header.stamp = Time(nanoseconds=int(round(self.t * 1e9))).to_msg()
         self.diagnostics.publish(msg)

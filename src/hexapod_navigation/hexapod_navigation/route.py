@@ -16,12 +16,13 @@ from __future__ import annotations
 from dataclasses import dataclass
 import json
 import math
-from typing import Any, Dict, List, Optional, Sequence, Tuple
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
 
 from .follower import Code, Command, Goal, GoalFollower, Outcome, Pose2D
 
 MAX_WAYPOINTS = 1000
 ROUTE = 'route'                 # the follower's tag of a route's goals: (ROUTE, index)
+FOLLOWER_STATUS = 'goal_follower'   # its /diagnostics status, whose value `route` is the record
 
 
 @dataclass(frozen=True)
@@ -85,15 +86,17 @@ class WaypointResult:
     outcome: Outcome
 
     def as_dict(self) -> Dict[str, Any]:
-        """The record of a waypoint's end (route_record), numbers rounded to 0.1 mm / ms;
-        NaN (not walked) as None."""
+        """The record of a waypoint's end (route_record), numbers rounded to 0.1 mm / ms /
+        0.1 mrad; NaN (not walked) as None. distance and heading: what was left of it by the
+        odometry when it ended (the arrival error the estimate believed)."""
         o = self.outcome
 
         def num(v: float, digits: int) -> Optional[float]:
             return round(v, digits) if math.isfinite(v) else None
         return dict(index=self.index, waypoint=self.waypoint.as_list(), reached=o.reached,
                     code=o.code.name, t=num(o.t, 3), elapsed=num(o.elapsed, 3),
-                    distance=num(o.distance, 4), message=o.message)
+                    distance=num(o.distance, 4), heading=num(o.heading, 4),
+                    message=o.message)
 
     def summary(self) -> str:
         o = self.outcome
@@ -174,3 +177,29 @@ def route_record(results: Sequence[WaypointResult]) -> str:
 def parse_route_record(text: str) -> List[Dict[str, Any]]:
     """route_record's text back (what a run's outcome reads from the last status)."""
     return list(json.loads(text))
+
+
+def describe_waypoint(r: Mapping[str, Any]) -> str:
+    """One record's end in words: '1 (0.5, 0.5, 1.57): reached at 41.20 s, 28 mm and 0.020
+    rad of its yaw from it by the odometry', or 'not reached (NO_PROGRESS at ...: why)'."""
+    where = ', '.join(f'{v:g}' for v in r['waypoint'])
+    head = f"{r['index']} ({where}): "
+    if r.get('distance') is None:           # never walked: its message says why
+        return head + f"not reached ({r['code']}: {r['message']})"
+    # the heading left is the goal's yaw only at the end of a reached one that has a yaw
+    turned = r['reached'] and len(r['waypoint']) == 3 and r.get('heading') is not None
+    left = f"{1e3 * r['distance']:.0f} mm" + (f" and {abs(r['heading']):.3f} rad of its yaw"
+                                              if turned else '') + ' from it by the odometry'
+    if r['reached']:
+        return head + f"reached at {r['t']:.2f} s, {left}"
+    return head + f"not reached ({r['code']} at {r['t']:.2f} s, {left}: {r['message']})"
+
+
+def describe_route(records: Sequence[Mapping[str, Any]], planned: int) -> str:
+    """A run's route in its summary: how many of its `planned` waypoints were reached, and
+    each one's end (describe_waypoint); those that had not ended when the run did, said so."""
+    reached = sum(bool(r['reached']) for r in records)
+    parts = [describe_waypoint(r) for r in records]
+    if len(records) < planned:
+        parts.append(f'{planned - len(records)} not ended when the run did')
+    return f'route: {reached} of {planned} waypoints reached (' + '; '.join(parts) + ')'

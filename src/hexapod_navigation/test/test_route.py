@@ -4,8 +4,9 @@ import math
 
 from hexapod_navigation.follower import Code, Goal, GoalFollower
 from hexapod_navigation.kinematic import LatchedWalk, Unicycle
-from hexapod_navigation.route import (parse_route, parse_route_record, parse_route_text,
-                                      route_record, RouteRunner, route_text, Waypoint)
+from hexapod_navigation.route import (describe_route, parse_route, parse_route_record,
+                                      parse_route_text, route_record, RouteRunner, route_text,
+                                      Waypoint)
 import pytest
 
 DT = 0.05
@@ -92,3 +93,31 @@ def test_a_goal_from_elsewhere_preempts_the_route():
     assert parse_route_record(route_record(results))[3]['distance'] is None   # not walked
     _, new = runner.step(1.05, robot.pose)
     assert new == [] and follower.tag == 'action'
+
+
+def test_a_runs_summary_says_each_waypoints_end_and_what_the_odometry_left():
+    follower = GoalFollower()
+    route = parse_route([[0.3, 0.0], [9.0, 0.0], [0.3, 0.3, 1.5], [0.0, 0.0]])
+    runner = RouteRunner(follower, route)
+    robot = Unicycle()
+    results = []
+    for k in range(int(120.0 / DT)):            # long enough for the first three only
+        cmd, new = runner.step(k * DT, robot.pose)
+        results += new
+        if len(results) == 3:
+            break
+        robot.command(cmd.vx, cmd.wz)
+        robot.step(DT)
+    record = parse_route_record(route_record(results))
+    text = describe_route(record, len(route))
+    assert text.startswith('route: 2 of 4 waypoints reached (0 (0.3, 0): reached at ')
+    # the arrival error the estimate believed: what was left of it by the pose given
+    left = math.hypot(robot.pose[0] - 0.3, robot.pose[1] - 0.3)
+    assert record[2]['distance'] == pytest.approx(left, abs=1e-4) and left <= 0.03
+    assert f"reached at {record[2]['t']:.2f} s, {1e3 * record[2]['distance']:.0f} mm and " \
+        f"{abs(record[2]['heading']):.3f} rad of its yaw from it by the odometry" in text
+    assert record[2]['heading'] == pytest.approx(1.5 - robot.pose[2], abs=1e-3)
+    assert '1 (9, 0): not reached (OUT_OF_REACH: goal refused: ' in text
+    assert text.endswith('; 1 not ended when the run did)')
+    assert describe_route([], 4) == 'route: 0 of 4 waypoints reached (4 not ended when the run ' \
+        'did)'
