@@ -42,11 +42,13 @@ def test_the_namespace_reaches_every_node_description():
 
 def _ticks(bag: Path):
     """Every message of the control topics, per topic, in a canonical order (the six legs'
-    commands of a tick arrive in any order)."""
+    commands of a tick arrive in any order), as its serialized content."""
     out = {}
     with open(next(bag.glob('*.mcap')), 'rb') as f:
         for _, ch, m in make_reader(f).iter_messages():
-            out.setdefault(ch.topic, []).append((m.log_time, bytes(m.data)))
+            # without the CDR's trailing alignment bytes, which a serializer may or may not
+            # write (one process per node and a composed one differ there only)
+            out.setdefault(ch.topic, []).append((m.log_time, bytes(m.data).rstrip(b'\0')))
     return {t: sorted(v) for t, v in out.items()
             if t in ('/joint_states', '/joint_commands', '/tf', '/body/pose')
             or t.startswith('/legs/')}
