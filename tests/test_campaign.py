@@ -104,7 +104,7 @@ def test_the_plan_is_the_product_and_keys_change_with_config_and_revision():
 
 def test_over_an_hour_needs_yes(tmp_path):
     spec = tmp_path / 'big.yaml'
-    big = {**SPEC, 'seeds': 1000, 'duration': 60.0}
+    big = {**SPEC, 'seeds': 40, 'duration': 600.0}      # 160 runs of 10 min
     # checked first: a smaller estimate would start the runs below
     plan = parse_campaign(big, resolve_experiment).plan('x')
     assert estimate_seconds(plan, os.cpu_count() or 1) > 3600
