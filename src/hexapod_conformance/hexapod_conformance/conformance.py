@@ -112,10 +112,12 @@ class Probe:
         except ValueError:
             return 0
 
-    def spin(self, seconds: float, each: Optional[Callable[[], None]] = None) -> None:
+    def spin(self, seconds: float, each: Optional[Callable[[], None]] = None,
+             until: Optional[Callable[[], bool]] = None) -> None:
+        """Spin for `seconds` (or until `until()` is true), calling `each` every 50 ms."""
         end = time.monotonic() + seconds
         next_cmd = 0.0
-        while time.monotonic() < end:
+        while time.monotonic() < end and not (until is not None and until()):
             if each is not None and time.monotonic() >= next_cmd:
                 each()
                 next_cmd = time.monotonic() + 0.05
@@ -263,11 +265,21 @@ class _Suite:
         probe = self.probe
         goal = list(probe.positions())
         goal[JOINT_NAMES.index('lm_ctr')] += 0.2
-        probe.spin(2.5, lambda: probe.send(JOINT_NAMES, goal))
-        err = max(abs(a - b) for a, b in zip(probe.positions(), goal))
+        probe.spin(2.5, lambda: probe.send(JOINT_NAMES, goal), self._settled(goal))
+        err = _error(probe.positions(), goal)
         self.check(f'commands obeyed within {self.tolerance:g} rad', err <= self.tolerance,
                    f'max error {err:.3f} rad')
         return goal
+
+    def _settled(self, goal: List[float]) -> Callable[[], bool]:
+        """True once five states in a row are within half the tolerance of `goal`."""
+        probe, since = self.probe, time.monotonic()
+
+        def settled() -> bool:
+            recent = [js for t, js in probe.states[-5:] if t > since]
+            return len(recent) == 5 and all(
+                _error(list(js.position), goal) <= self.tolerance / 2 for js in recent)
+        return settled
 
     def malformed(self, goal: List[float]) -> None:
         """Malformed commands: rejected whole and counted. Each carries a valid entry that
@@ -339,8 +351,8 @@ class _Suite:
                    f'tripped {latency:.3f} s after the last command (command_timeout '
                    f'{timeout:g} s: {timeout * 0.8:.2f}-{slow:.2f} s expected)'
                    if w1 > w0 else 'no trip')
-        probe.spin(2.5, lambda: probe.send(JOINT_NAMES, goal))
-        err = max(abs(a - b) for a, b in zip(probe.positions(), goal))
+        probe.spin(2.5, lambda: probe.send(JOINT_NAMES, goal), self._settled(goal))
+        err = _error(probe.positions(), goal)
         self.check('watchdog re-arms: commands obeyed again once they resume',
                    err <= self.tolerance and probe.counter('watchdog_trips') == w1,
                    f'max error {err:.3f} rad, watchdog_trips {w1} -> '
@@ -353,6 +365,10 @@ class _Suite:
         except subprocess.TimeoutExpired:
             code = None
         self.check('clean shutdown on SIGINT', code == 0, f'exit code {code}')
+
+
+def _error(positions: Sequence[float], goal: Sequence[float]) -> float:
+    return max(abs(a - b) for a, b in zip(positions, goal))
 
 
 def driver_commands(kind: str, links_dir: str, scene: str = 'flat', servo_config: str = ''

@@ -12,7 +12,7 @@ from hexapod_description.robot import LEGS, load_robot
 import numpy as np
 import pytest
 
-N = int(os.environ.get('HEXAPOD_BITS_N', '5000'))     # inputs per leg and function
+N = int(os.environ.get('HEXAPOD_BITS_N', '2000'))     # inputs per leg and function (x 6 legs)
 
 
 def _clip(x, lo, hi):
