@@ -148,6 +148,7 @@ def test_info_prints_the_summary(short_bag):
     assert 'name: short' in out.stdout and 'duration: 3.000 s' in out.stdout
 
 
+@pytest.mark.realtime       # paced by the wall clock at rate 2, timed by this process
 def test_replay_publishes_every_message_in_order_with_its_timing(short_bag, procs, ros_probe):
     got = {'/joint_states': [], '/body/pose': [], '/clock': []}
     node = ros_probe.node

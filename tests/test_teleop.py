@@ -65,8 +65,15 @@ def test_the_joy_node_walks_on_a_held_enable_and_refuses_a_short_message(procs, 
         if 'the planner\'s limits' in procs.log_text('joy'):
             pub.publish(full)
         ros_probe.spin_until(lambda: bool(got), 0.2)
+    assert got and got[0].twist.linear.x == pytest.approx(0.04), \
+        procs.log_text('joy')                                            # 0.5 x 0.08 m/s
+    # a short message refused, said once it has reached the node (the ones sent before its
+    # subscription was matched never did)
+    deadline = time.monotonic() + 30
+    while 'Joy refused' not in procs.log_text('joy') and time.monotonic() < deadline:
+        pub.publish(short)
+        ros_probe.spin_until(lambda: False, 0.2)
     log = procs.log_text('joy')
-    assert got and got[0].twist.linear.x == pytest.approx(0.04), log    # 0.5 x 0.08 m/s
     assert 'Joy refused: 2 axes and 11 buttons; this mapping uses 5 axes and 8 buttons' \
         in log, log
 
