@@ -58,8 +58,14 @@ class ServoBus:
         return result == self.dxl.COMM_SUCCESS
 
     def ping(self, dxl_id: int) -> Optional[int]:
-        """The servo's model number, or None when it does not answer."""
-        number, result, _ = self.ph.ping(self.port, dxl_id)
+        """The servo's model number, or None when it does not answer, or answers its READ of
+        the model number with an earlier exchange's late status (no parameters: dynamixel-sdk
+        4.1.0's Protocol 1.0 ping then indexes an empty list; the caller's retry clears the
+        input)."""
+        try:
+            number, result, _ = self.ph.ping(self.port, dxl_id)
+        except IndexError:
+            return None
         return number if self.ok(result) else None
 
     def release(self) -> None:

@@ -131,3 +131,18 @@ def test_capabilities_announced_and_checked():
     assert Capabilities().missing(needs) == []
     with pytest.raises(ValueError, match='lidar'):
         caps.missing(dict(lidar='x'))
+
+
+def test_a_late_status_answering_the_model_read_is_no_answer_not_a_crash():
+    """dynamixel-sdk's Protocol 1.0 ping READs the model number after the ping's status; an
+    earlier exchange's late status (no parameters) in its place made the SDK index an empty
+    list: ServoBus.ping says "no answer" and a retry (its input cleared) asks again."""
+    from hexapod_dynamixel.bus import ServoBus
+    from hexapod_dynamixel.models import model
+    late = P1.status(2) + P1.status(2)              # the ping's status, then a stale one
+    bus = ServoBus(dxl, Port(late), 1.0, model('ax12a'), [2])
+    with pytest.raises(IndexError):                 # the SDK alone
+        dxl.PacketHandler(1.0).ping(Port(late), 2)
+    assert bus.ping(2) is None
+    bus.port = Port(P1.status(2) + P1.status(2, params=struct.pack('<H', 12)))
+    assert bus.ping(2) == 12                        # a whole answer: the AX-12A's number
