@@ -199,8 +199,8 @@ def _far_from_median(d: List[List[float]], tolerance: float) -> List[bool]:
     axis=1) > tolerance, the same operations in plain floats (the norm's sum of squares
     from the first on)."""
     n = len(d)
-    mid = [sorted(c)[n // 2] if n % 2 else (sorted(c)[n // 2 - 1] + sorted(c)[n // 2]) / 2.0
-           for c in zip(*d)]
+    mid = [c[n // 2] if n % 2 else (c[n // 2 - 1] + c[n // 2]) / 2.0
+           for c in map(sorted, zip(*d))]
     return [math.sqrt((x - mid[0]) * (x - mid[0]) + (y - mid[1]) * (y - mid[1])
                       + (z - mid[2]) * (z - mid[2])) > tolerance for x, y, z in d]
 
@@ -437,9 +437,8 @@ class StateEstimator:
         key = (T, self.values['accel_std'])
         if self._model_of is None or self._model_of[0] != key:
             eye = np.eye(3)
-            g = np.vstack([T * T / 2 * eye, T * eye])
-            self._model_of = (key, np.block([[eye, T * eye], [np.zeros((3, 3)), eye]]),
-                              np.vstack([T * T / 2 * eye, T * eye]),
+            g = np.vstack([T * T / 2 * eye, T * eye])         # B, and G of Q
+            self._model_of = (key, np.block([[eye, T * eye], [np.zeros((3, 3)), eye]]), g,
                               self.values['accel_std'] ** 2 * g @ g.T)
         return self._model_of[1:]
 
