@@ -100,8 +100,9 @@ def test_a_driven_run_walks_where_it_is_sent_and_ends_on_ctrl_c(tmp_path, ros_en
     poses = decode_topics(bag, ['/body/pose', '/cmd_vel'])
     assert poses['/cmd_vel'], 'the commands are in the bag'
     path = [m.pose.position for _, m in poses['/body/pose']]
-    assert path[-1].x - path[0].x >= 0.05 and abs(path[-1].y - path[0].y) < 0.03, \
-        (path[0], path[-1])
+    far = max(path, key=lambda p: p.x)      # the walk the probe saw (sitting down and
+    assert far.x - path[0].x >= 0.05 and abs(far.y - path[0].y) < 0.03, \
+        (path[0], far, path[-1])            # standing up again may shift the body back)
 
 
 @pytest.mark.ros

@@ -65,6 +65,26 @@ class Check:
     detail: str = ''
 
 
+def stamp_seconds(stamp) -> float:
+    """A builtin_interfaces/Time in seconds."""
+    return stamp.sec + 1e-9 * stamp.nanosec
+
+
+def stamp_rate(stamps: Sequence[float]) -> Tuple[float, float]:
+    """A publisher's rate by its messages' header stamps (s, in the order received):
+    (1 / the median period, the messages per second over the stamps' span); (0, 0) from
+    fewer than 3. The publisher's own clock, not the listener's: a probe starved for a
+    moment (a busy machine, a network) does not read as a slow driver, a driver whose ticks
+    overrun does (the median), and one that skips half of them (the span)."""
+    if len(stamps) < 3:
+        return 0.0, 0.0
+    periods = sorted(b - a for a, b in zip(stamps, stamps[1:]))
+    median = periods[len(periods) // 2]
+    span = stamps[-1] - stamps[0]
+    return (1.0 / median if median > 0 else math.inf,
+            (len(stamps) - 1) / span if span > 0 else math.inf)
+
+
 class Probe:
     """What the suite sees of the driver."""
 
@@ -220,11 +240,14 @@ class _Suite:
                   for t in want}
         bad = [f'{t}: {frames[t]!r} != {w!r}' for t, w in want.items() if frames[t] != w]
         self.check('frames', not bad, '; '.join(bad) or 'every header frame as documented')
-        n0, t0 = len(probe.states), time.monotonic()
+        n0 = len(probe.states)
         probe.spin(2.0)
-        measured = (len(probe.states) - n0) / (time.monotonic() - t0)
+        stamps = [stamp_seconds(m.header.stamp) for _, m in probe.states[n0:]]
+        median, span = stamp_rate(stamps)
         self.check(f'{topics.JOINT_STATES} at {rate:g} Hz (+-15%)',
-                   abs(measured - rate) <= 0.15 * rate, f'measured {measured:.1f} Hz')
+                   abs(median - rate) <= 0.15 * rate and span >= 0.5 * rate,
+                   f'by the stamps: 1 / median period {median:.1f} Hz, {len(stamps)} '
+                   f'messages over their span: {span:.1f} Hz')
         js = probe.states[-1][1]
         self.check('all 18 joints, finite', list(js.name) == list(JOINT_NAMES) and
                    len(js.position) == len(js.velocity) == len(js.effort) == 18 and
