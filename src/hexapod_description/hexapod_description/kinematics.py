@@ -79,6 +79,7 @@ class LegKinematics:
         self.mount_angle = robot.mount_angles[leg]
         c, s = math.cos(self.mount_angle), math.sin(self.mount_angle)
         self._r = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+        self.mount_rotation = self._r       # base_link <- the TC frame (eq. 2's rotation)
         self.lower = np.array([robot.limits[j].lower for j in JOINT_SUFFIXES])
         self.upper = np.array([robot.limits[j].upper for j in JOINT_SUFFIXES])
         self.r_max = self.l2 + self.l3

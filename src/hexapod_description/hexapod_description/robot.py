@@ -72,6 +72,7 @@ class Servo:
     frictionloss: float     # N m
     no_load_speed: float = 0.0   # rad/s; the torque limit falls to 0 there (0: no limit)
     resolution: float = 0.0      # rad, the encoder's step (0: exact)
+    effort_resolution: float = 0.0   # N m, the reported torque's step (0: exact)
 
     def torque_range(self, velocity: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
         """(lowest, highest) torque at joint `velocity`: a DC motor's line, the limit falling
@@ -86,6 +87,7 @@ class Servo:
 
 
 SERVO_KEYS = ('kp', 'kv', 'torque_limit', 'damping', 'armature', 'frictionloss')
+SERVO_MODEL_KEYS = ('no_load_speed', 'resolution', 'effort_resolution')  # servo_models' own
 IDEAL_SERVO = 'ideal'       # robot.yaml's `servo`: Table 1's
 
 
@@ -254,7 +256,7 @@ def _servo_models(data: Mapping[str, Any]) -> Dict[str, Servo]:
         if name == IDEAL_SERVO or not isinstance(sec, Mapping):
             raise ValueError(f'robot parameters: servo_models.{name}: must be a servo section '
                              f'(and not named {IDEAL_SERVO}: that is `servo`)')
-        models[name] = _servo(sec, f'servo_models.{name}', ('no_load_speed', 'resolution'))
+        models[name] = _servo(sec, f'servo_models.{name}', SERVO_MODEL_KEYS)
     return models
 
 

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
 
+from hexapod_description.leg_statics import FootForceEstimator
 from hexapod_description.parameters import CONTROL_RATE, defaults, FORCE_THRESHOLD
 from hexapod_description.parameters import RUN_DURATION
 from hexapod_description.robot import JOINT_NAMES
@@ -49,8 +50,11 @@ class BridgeCore:
         self.sim = make_sim(v['scene'], 1.0 / v['control_rate'], v['command_interpolation'],
                             v['physics_dt'], v['robot_file'] or None, v['start_pose'], realism)
         self.sim.force_threshold = v['force_threshold']
-        self.sensors = SensorModel(realism, v['realism_seed'],
-                                   self.sim.servo.resolution if self.sim.servo else 0.0)
+        servo = self.sim.robot.servo_model(realism.servo)
+        self.sensors = SensorModel(
+            realism, v['realism_seed'], servo.resolution, servo.effort_resolution,
+            FootForceEstimator(self.sim.robot, servo) if realism.foot_force == 'estimated'
+            else None)
         self.period_ns = int(round(1e9 / v['control_rate']))
         self.filter = CommandFilter(self.sim.limits)
         self.command_timeout = v['command_timeout']

@@ -56,6 +56,12 @@ _DOC = {
     'imu_filter': 'a tick\'s gyro and accelerometer: sample (the last physics step\'s, Table '
                   '1\'s) or mean (of the control period\'s physics steps, as an IMU\'s '
                   'low-pass filter decimated to the control rate reports)',
+    'effort_filter': 'a tick\'s servo torques (joint effort): sample (the last physics '
+                     'step\'s, Table 1\'s) or mean (of the control period\'s steps, a '
+                     'filtered present load or current)',
+    'foot_force': 'what /feet/<leg>/wrench carries: load_cell (the foot sensors, Table 1\'s) '
+                  'or estimated (from the servos\' torques through each leg\'s Jacobian, '
+                  'hexapod_description.leg_statics, as on a robot without load cells)',
 }
 # the experiment config's `realism:` section (realism.py); the ideal robot by default
 REALISM_PARAMETERS: Tuple[Param, ...] = tuple(

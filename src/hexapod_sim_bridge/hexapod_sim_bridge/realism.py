@@ -43,8 +43,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass, fields, replace
 import math
-from typing import Any, Dict, Mapping, Tuple
+from typing import Any, Dict, Mapping, Optional, Tuple
 
+from hexapod_description.leg_statics import FootForceEstimator
 from hexapod_description.parameters import check_bounds
 from hexapod_description.robot import IDEAL_SERVO, LEGS, load_robot
 import numpy as np
@@ -62,9 +63,12 @@ REALISM_BOUNDS = dict(force_noise_n=(0.0, 100.0), force_bias_n=(0.0, 100.0),
                       failure_time=(0.0, 86400.0))
 LEG_FAILURES = ('none', 'limp', 'locked')
 IMU_FILTERS = ('sample', 'mean')     # a tick's gyro and accelerometer: see the module's doc
+EFFORT_FILTERS = IMU_FILTERS         # a tick's servo torques, the same two
+FOOT_FORCES = ('load_cell', 'estimated')    # what /feet/<leg>/wrench carries
 # name: choices of each string parameter (the servo models: the packaged robot's)
 REALISM_CHOICES = dict(servo=tuple(load_robot().servo_models), leg_failure=LEG_FAILURES,
-                       failed_leg=LEGS, imu_filter=IMU_FILTERS)
+                       failed_leg=LEGS, imu_filter=IMU_FILTERS,
+                       effort_filter=EFFORT_FILTERS, foot_force=FOOT_FORCES)
 LATENCIES = ('sensor_latency_ms', 'command_latency_ms')
 # the salt of the draw of a randomised world (a run's seed and this): apart from the scene's
 # and the sensor noise's streams
@@ -94,6 +98,8 @@ class Realism:
     failed_leg: str = 'lf'
     failure_time: float = 0.0          # s, sim time
     imu_filter: str = 'sample'         # sample (a point) or mean (of the period's steps)
+    effort_filter: str = 'sample'      # the servos' torques: sample or mean, as imu_filter
+    foot_force: str = 'load_cell'      # load_cell, or estimated from the servos' torques
 
     def validate(self) -> 'Realism':
         check_bounds(self, REALISM_BOUNDS)
@@ -222,17 +228,25 @@ def check_world(realism: Realism, ranges: Mapping[str, Tuple[float, float]],
 class SensorModel:
     """The noise, bias and quantisation of Realism on each tick's snapshot."""
 
-    def __init__(self, realism: Realism, seed: int, encoder_resolution: float = 0.0) -> None:
-        """encoder_resolution: the servo model's, used when the realism sets none."""
+    def __init__(self, realism: Realism, seed: int, encoder_resolution: float = 0.0,
+                 effort_resolution: float = 0.0,
+                 estimator: Optional[FootForceEstimator] = None) -> None:
+        """encoder_resolution: the servo model's, used when the realism sets none;
+        effort_resolution: the servo model's reported torque step; estimator: the feet's
+        forces from the reported joints (realism foot_force estimated), replacing the load
+        cells' (and their torques, zero: a leg's three joints give a force, no moment)."""
         self.realism = r = realism.validate()
         self.resolution = r.encoder_resolution or encoder_resolution
+        self.effort_resolution = effort_resolution
+        self.estimator = estimator
         self.rng = np.random.default_rng(seed)
         self.force_bias = self.rng.normal(0.0, r.force_bias_n, (6, 3)) \
             if r.force_bias_n else np.zeros((6, 3))
         self.gyro_bias = self.rng.normal(0.0, r.gyro_bias, 3) if r.gyro_bias else np.zeros(3)
         self.accel_bias = self.rng.normal(0.0, r.accel_bias, 3) if r.accel_bias \
             else np.zeros(3)
-        self.active = r.sensors or bool(self.resolution)
+        self.active = r.sensors or bool(self.resolution) or bool(effort_resolution) or \
+            estimator is not None
 
     def apply(self, snapshot):
         """The snapshot as the sensors report it (the same object when all is off)."""
@@ -247,8 +261,14 @@ class SensorModel:
             gyro = gyro + self.rng.normal(0.0, r.gyro_noise, 3)
         if r.accel_noise:
             accel = accel + self.rng.normal(0.0, r.accel_noise, 3)
-        position = snapshot.position
+        position, effort, torque = snapshot.position, snapshot.effort, snapshot.foot_torque
         if self.resolution:
             position = np.round(position / self.resolution) * self.resolution
-        return replace(snapshot, foot_force=force, imu_gyro=gyro, imu_accel=accel,
-                       position=position)
+        if self.effort_resolution:
+            effort = np.round(effort / self.effort_resolution) * self.effort_resolution
+        if self.estimator is not None:
+            force = self.estimator.update(snapshot.time, position, snapshot.velocity, effort,
+                                          snapshot.imu_quat)
+            torque = np.zeros_like(torque)
+        return replace(snapshot, foot_force=force, foot_torque=torque, imu_gyro=gyro,
+                       imu_accel=accel, position=position, effort=effort)

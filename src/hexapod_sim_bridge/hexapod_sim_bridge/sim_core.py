@@ -89,9 +89,11 @@ class SimCore:
 
     def __init__(self, model: mujoco.MjModel, control_period: float,
                  interpolation: str = 'hold', start_pose: str = 'standing',
-                 realism: Optional[Realism] = None, servo: Optional[Servo] = None) -> None:
+                 realism: Optional[Realism] = None, servo: Optional[Servo] = None,
+                 robot: Optional[RobotParams] = None) -> None:
         """servo: the model realism.servo names (robot.yaml servo_models), applied to every
-        joint unless it is the ideal one (the MJCF's)."""
+        joint unless it is the ideal one (the MJCF's); robot: the robot the model was built
+        from (the packaged one if None)."""
         if interpolation not in INTERPOLATIONS:
             raise ValueError(f'interpolation must be one of {INTERPOLATIONS}')
         if start_pose not in START_POSES:
@@ -100,6 +102,7 @@ class SimCore:
         self.data = mujoco.MjData(model)
         self.realism = realism = (realism or Realism()).validate()
         self.servo = servo if realism.servo != IDEAL_SERVO else None
+        self.robot = robot or load_robot()
         if realism.servo != IDEAL_SERVO and servo is None:
             raise ValueError(f'servo: the model of {realism.servo!r} is not given')
         self.substeps = physics_substeps(control_period, model.opt.timestep)
@@ -121,11 +124,7 @@ class SimCore:
         for name in ('imu_quat', 'imu_gyro', 'imu_accel'):
             s = m.sensor(name)
             self._sensor[name] = (s.adr[0], s.adr[0] + s.dim[0])
-        # imu_filter mean (realism.py): the gyro's and accelerometer's readings of the last
-        # `substeps` physics steps, a ring indexed by the step, averaged when read
-        self._imu_mean, gyro, accel = realism.imu_filter == 'mean', 'imu_gyro', 'imu_accel'
-        self._imu_index = np.r_[slice(*self._sensor[gyro]), slice(*self._sensor[accel])]
-        self._imu_ring = np.zeros((self.substeps, len(self._imu_index)))
+        self._filters(realism)
         self._foot_geom = {mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, f'{leg}_foot_geom'): i
                            for i, leg in enumerate(LEGS)}
         self._foot_site = [m.site(f'{leg}_foot').id for leg in LEGS]
@@ -204,12 +203,23 @@ class SimCore:
         mujoco.mj_forward(self.model, self.data)
         self._last_load = -self.data.sensordata[self._load_index]
         self._imu_ring[:] = self.data.sensordata[self._imu_index]   # the period before: still
+        self._effort_ring[:] = self.data.actuator_force[self._act]
         # latency: the commands on their way (apply step, targets), the sensors read for the
         # ticks to come (tick -> readings), those before the start (the state now)
         self._commands: deque = deque()
         self._ramp = (0, self.targets.copy(), self.targets.copy())   # (from step, start, end)
         self._read: Dict[int, dict] = {}
         self._first_read = self._sensors()
+
+    def _filters(self, realism: Realism) -> None:
+        """imu_filter and effort_filter mean (realism.py): the gyro's and accelerometer's
+        readings, and the servos' torques, of the last `substeps` physics steps, rings indexed
+        by the step, averaged when read."""
+        self._imu_mean, gyro, accel = realism.imu_filter == 'mean', 'imu_gyro', 'imu_accel'
+        self._imu_index = np.r_[slice(*self._sensor[gyro]), slice(*self._sensor[accel])]
+        self._imu_ring = np.zeros((self.substeps, len(self._imu_index)))
+        self._effort_mean = realism.effort_filter == 'mean'
+        self._effort_ring = np.zeros((self.substeps, len(JOINT_NAMES)))
 
     @property
     def time(self) -> float:
@@ -251,6 +261,8 @@ class SimCore:
             self.steps += 1
             if self._imu_mean:
                 self._imu_ring[self.steps % self.substeps] = sensordata[self._imu_index]
+            if self._effort_mean:
+                self._effort_ring[self.steps % self.substeps] = d.actuator_force[self._act]
             if self.sensor_delay and (self.steps + self.sensor_delay) % self.substeps == 0:
                 self._read[(self.steps + self.sensor_delay) // self.substeps] = \
                     self._sensors()
@@ -322,7 +334,8 @@ class SimCore:
         return dict(
             position=d.qpos[self._qadr].copy(),
             velocity=d.qvel[self._vadr].copy(),
-            effort=d.actuator_force[self._act].copy(),
+            effort=self._effort_ring.mean(axis=0) if self._effort_mean else
+            d.actuator_force[self._act].copy(),
             # MuJoCo reports the force of the parent (tibia) on the foot body; the load cell
             # reads the foot's load on the leg, the opposite.
             foot_force=-np.array([sens((leg, 'force')) for leg in LEGS]),
@@ -374,7 +387,7 @@ def make_sim(scene: str, control_period: float, interpolation: str = 'hold',
         check_world(realism, {}, math.inf, model.opt.timestep, robot)
         if realism.servo != IDEAL_SERVO:
             servo = robot.servo_model(realism.servo)
-    return SimCore(model, control_period, interpolation, start_pose, realism, servo)
+    return SimCore(model, control_period, interpolation, start_pose, realism, servo, robot)
 
 
 def ground_truth_messages(stamp: Any, s: Snapshot, sim: SimCore) -> Tuple[Any, Any, Any]:

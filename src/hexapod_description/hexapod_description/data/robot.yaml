@@ -63,7 +63,8 @@ servo_models:
   # Servos from published data, chosen per experiment (the sim bridge's `realism.servo`;
   # `ideal` is the servo above). The same keys, and: no_load_speed, the servo's speed at no
   # load (rad/s; its torque falls linearly from torque_limit at rest to 0 there, a DC motor's
-  # line); resolution, its encoder's step (rad; the joint positions it reports are rounded).
+  # line); resolution, its encoder's step (rad; the joint positions it reports are rounded);
+  # effort_resolution, the step of the torque it reports (N m; present current or load).
   xm430_w350:
     # Dynamixel XM430-W350 (the Dynamixel driver's servo, hexapod_dynamixel).
     # [Menagerie op3]: MuJoCo Menagerie robotis_op3/op3.xml, the XM430-W350 servos of the
@@ -76,6 +77,8 @@ servo_models:
     armature: 0.045       # [Menagerie op3: reflected rotor inertia, 353.5:1 gears] (kg m^2)
     frictionloss: 0.03    # [Menagerie op3] (N m)
     resolution: 0.0015340 # [e-Manual: 4096 pulses a turn, 0.088 deg] (rad)
+    effort_resolution: 0.00479  # [e-Manual: present current 2.69 mA a unit] x 1.78 N m/A
+                          # [4.1 N m stall at 2.3 A] (N m)
   ax12a:
     # Dynamixel AX-12A (the class of servo robot.yaml's masses assume).
     kp: 30.0              # [assumption: the ideal servo's; no published gain (a compliance slope)]
@@ -86,6 +89,8 @@ servo_models:
     armature: 0.023       # [assumption: the XM430's x (254 / 353.5)^2, its gear ratio's]
     frictionloss: 0.03    # [assumption: as the XM430, Menagerie op3]
     resolution: 0.0051132 # [e-Manual: 1024 steps over 300 deg, 0.29 deg] (rad)
+    effort_resolution: 0.001466 # [e-Manual: present load about 0.1 % of the 1.5 N m stall
+                          # torque a unit, 1023: 100 %] (N m)
 
 standing:
   # Nominal foot-tip position relative to the TC joint of each leg, in the leg's mount frame
