@@ -24,11 +24,13 @@ def _walk(procs, probe, commands, ticks=200, **params):
     procs.start('planner', argv)
     node = probe.node
     got = []
-    node.create_subscription(LegTarget, '/legs/lf/target', got.append, INTERFACE_QOS)
+    sub = node.create_subscription(LegTarget, '/legs/lf/target', got.append, INTERFACE_QOS)
     ticks_pub = node.create_publisher(JointState, '/joint_states', INTERFACE_QOS)
     cmd = node.create_publisher(TwistStamped, '/cmd_vel', 10)
+    # matched both ways: a volatile target published before this reader matched is lost
     assert probe.spin_until(lambda: ticks_pub.get_subscription_count() >= 1 and
-                            cmd.get_subscription_count() >= 1, 30), procs.log_text('planner')
+                            cmd.get_subscription_count() >= 1 and
+                            sub.get_publisher_count() >= 1, 30), procs.log_text('planner')
     for k in range(ticks):
         c = commands(k)
         if c is not None:

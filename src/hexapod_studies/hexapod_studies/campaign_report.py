@@ -17,8 +17,8 @@ MEASURES = ('roll_rms_deg', 'pitch_rms_deg', 'height_rms_mm', 'relative_height_r
             'slippage_mm', 'progress',
             'min_stability_margin_mm', 'early_touchdowns', 'false_touchdowns',
             'touchdown_force_n',
-            'detection_latency_ms', 'cost_of_transport', 'mean_abs_power_w',
-            'odom_drift_pct', 'odom_yaw_deg_per_m', 'odom_height_rms_mm')
+            'detection_latency_ms', 'detection_latency_p95_ms', 'cost_of_transport',
+            'mean_abs_power_w', 'odom_drift_pct', 'odom_yaw_deg_per_m', 'odom_height_rms_mm')
 LABELS = {'roll_rms_deg': 'roll RMS (deg)', 'pitch_rms_deg': 'pitch RMS (deg)',
           'height_rms_mm': 'height RMS (mm)',
           'relative_height_rms_mm': 'height above feet RMS (mm)', 'slippage_mm': 'slippage (mm)',
@@ -26,6 +26,7 @@ LABELS = {'roll_rms_deg': 'roll RMS (deg)', 'pitch_rms_deg': 'pitch RMS (deg)',
           'early_touchdowns': 'early touchdowns', 'false_touchdowns': 'false touchdowns',
           'touchdown_force_n': 'load at detection (N)',
           'detection_latency_ms': 'crossing to detection (ms)',
+          'detection_latency_p95_ms': 'crossing to detection, p95 (ms)',
           'cost_of_transport': 'cost of transport', 'mean_abs_power_w': 'mean |joint power| (W)',
           'mean_roll_deg': 'mean roll (deg)', 'mean_pitch_deg': 'mean pitch (deg)',
           'odom_drift_pct': 'odometry drift (% of path)',

@@ -152,6 +152,7 @@ class RunMetrics:
     path_length: float = 0.0          # m, horizontal path of the torso
     touchdown_force_n: float = float('nan')   # median sampled load at early touchdowns (N)
     detection_latency_ms: float = float('nan')  # median: first crossing -> detecting tick
+    detection_latency_p95_ms: float = float('nan')  # its 95th percentile
     touchdown_peak_n: float = float('nan')    # median peak load in the detecting period (N)
     relative_height_rms_mm: float = float('nan')  # RMS of the height above the stance feet
     cost_of_transport: float = float('nan')   # W+ / (m g distance), from the settle time
@@ -229,6 +230,8 @@ def run_metrics(t: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray,
         progress=progress, path_length=path,
         touchdown_force_n=_median(touchdown_forces),
         detection_latency_ms=_median([d[0] * 1e3 for d in detections]),
+        detection_latency_p95_ms=float(np.percentile([d[0] * 1e3 for d in detections], 95))
+        if len(detections) else float('nan'),
         touchdown_peak_n=_median([d[1] for d in detections]),
         relative_height_rms_mm=rel,
         cost_of_transport=cot, mean_abs_power_w=power,

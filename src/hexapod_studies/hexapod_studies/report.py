@@ -71,11 +71,8 @@ def run_from_messages(bag: Path, config: Dict[str, Any],
               for _, m in data.get(leg_state_topic(leg), []) if m.touchdown_event]
     forces = [f for _, _, f in events]
     touchdowns = len(forces)
-    # what the physics steps saw of each detected touchdown (sim only)
-    loads = {stamp_ns(m.header.stamp): m for _, m in data.get(SIM_FOOT_LOADS, [])}
-    detections = [(ns * 1e-9 - loads[ns].crossing_time[k], loads[ns].peak_load[k])
-                  for ns, k, _ in events
-                  if ns in loads and math.isfinite(loads[ns].crossing_time[k])]
+    detections = touchdown_detections([(ns, k) for ns, k, _ in events],
+                                      data.get(SIM_FOOT_LOADS, []))
     run = RunData(config.get('name', bag.name), bag, config, t, pos, quat, ft, fw, fc,
                   touchdowns)
     work = data.get(SIM_JOINT_WORK, [])
@@ -102,6 +99,31 @@ def run_from_messages(bag: Path, config: Dict[str, Any],
     run.metrics.false_touchdowns = false_touchdowns(
         [(ns, k) for ns, k, _ in events], data.get(SIM_FEET, []))
     return run
+
+
+def touchdown_detections(events: Sequence[Tuple[int, int]],
+                         foot_loads: Sequence[Tuple[int, Any]]) -> List[Tuple[float, float]]:
+    """What the physics steps saw of each detected touchdown (tick ns, leg index): (latency
+    s from the load cell's crossing of the threshold to the detecting tick, the peak load N of
+    the period of that crossing), from /sim/foot_loads (sim only). The crossing is the last
+    one at or before the detecting tick's period with the load above the threshold in every
+    period since (a foot sensor detects it a tick after; an estimate from the servos' torques
+    may take longer); a detection with no such crossing (the foot not on the ground) has none."""
+    loads = {stamp_ns(m.header.stamp): m for _, m in foot_loads}
+    ticks = sorted(loads)
+    index = {ns: i for i, ns in enumerate(ticks)}
+    out = []
+    for ns, k in events:
+        i = index.get(ns)
+        while i is not None and i >= 0:
+            m = loads[ticks[i]]
+            if math.isfinite(m.crossing_time[k]):
+                out.append((ns * 1e-9 - m.crossing_time[k], m.peak_load[k]))
+                break
+            if not m.peak_load[k] > m.threshold:
+                break                   # below the threshold the whole period: no contact
+            i -= 1
+    return out
 
 
 def false_touchdowns(events: Sequence[Tuple[int, int]],
