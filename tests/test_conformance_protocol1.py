@@ -1,6 +1,6 @@
 """The conformance suite on the Protocol 1.0 robot: the Dynamixel driver and the emulator on
-the PhantomX's AX-12A servo config (no foot force, no IMU), and a driver whose capabilities
-claim a sensor it does not publish."""
+the PhantomX's AX-12A servo config (a foot force estimated from the servos' loads, no IMU),
+and a driver whose capabilities claim a sensor it does not publish."""
 from pathlib import Path
 
 from hexapod_conformance.conformance import driver_commands, report, run_suite
@@ -18,7 +18,7 @@ def test_the_phantomx_conforms(tmp_path, capsys):
     text = capsys.readouterr().out
     assert out == 0, text
     claims = next(c for c in checks if c.name == 'capabilities announced')
-    assert 'foot_force none' in claims.detail and 'imu False' in claims.detail, text
+    assert 'foot_force estimated' in claims.detail and 'imu False' in claims.detail, text
 
 
 def test_a_claimed_sensor_that_never_comes_fails(tmp_path):

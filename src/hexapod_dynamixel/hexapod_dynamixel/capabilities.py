@@ -1,7 +1,8 @@
 """What a robot has: the capabilities a driver announces (on /robot/capabilities, latched,
 a std_msgs/String holding this YAML) and an experiment's needs are checked against; no ROS.
 
-    foot_force: measured     # measured (load cells) | estimated (from joint effort) | none
+    foot_force: measured     # measured (load cells) | estimated (from joint effort:
+                             #   hexapod_description.leg_statics) | none
     imu: true                # an IMU on /imu
     effort: measured         # joint effort in /joint_states: measured | estimated | none
     position: measured       # joint positions: measured (encoders) | commanded (no feedback)
@@ -70,7 +71,11 @@ def parse_capabilities(data: Mapping[str, Any], where: str = 'capabilities'
         if key in values and not isinstance(values[key], bool):
             raise ValueError(f'{where}: capabilities.{key} must be true or false, got '
                              f'{values[key]!r}')
-    return Capabilities(**values)
+    caps = Capabilities(**values)
+    if caps.foot_force == 'estimated' and caps.effort == 'none':
+        raise ValueError(f'{where}: capabilities.foot_force estimated is estimated from the '
+                         'joint effort, and effort is none')
+    return caps
 
 
 def parse_announcement(text: str) -> Dict[str, Any]:

@@ -16,18 +16,36 @@ voltage leaves its limits (max_temperature, min_voltage, max_voltage; the model'
 range by default; one servo's health is read each tick, in turn) or when max_failed_ticks
 ticks in a row failed on the bus (CRC errors, timeouts; each failed read is retried once).
 The decisions are faults.py's (Safety); this node reads, acts and reports them.
+
+Touchdown without foot sensors: a servo config whose capabilities say `foot_force:
+estimated` (a PhantomX: servos_phantomx.yaml) has no load cells, and the driver publishes
+every tick's /feet/<leg>/wrench from the joints it read (EstimatedFeet below: the foot force
+
+    F = J^-T (A q'' + b q' + f_c tanh(q' / 0.05 rad/s) - tau - tau_g(q))
+
+of hexapod_description.leg_statics, its eq. S2, in {leg}_foot, torque zero), with the tick's
+stamp and frames, as a sensor board's load cells would be. The servo's A, b and f_c are the
+robot file's `servo` (the ideal servo of the MJCF the emulator simulates; robot.yaml's
+`servo_models.ax12a` differs only in values that are themselves assumptions, not an
+identification). Gravity is taken along the board's IMU orientation when a board gives one,
+else upright. The estimate is exact for a servo that reports its period's mean torque (S3);
+a driver reads each servo once a tick, a point sample, and with it the servo's transients
+inside the period (it chases the stepped goal) are aliased into F: in the simulator at 20 Hz
+a swinging foot then reads more than the 1 N touchdown threshold in about half of its ticks
+(docs/hardware.md, Touchdown without foot sensors, which has the numbers).
 """
 from __future__ import annotations
 
 from collections import Counter
 from pathlib import Path
 import time
-from typing import List, Optional
+from typing import List, Optional, Sequence
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from hexapod_interface.command_filter import CommandFilter
+from hexapod_description.leg_statics import FootForceEstimator, UPRIGHT
 from hexapod_description.parameters import COMMAND_TIMEOUT, CONTROL_RATE, RUN_DURATION
-from hexapod_description.robot import JOINT_NAMES, LEGS, load_robot
+from hexapod_description.robot import JOINT_NAMES, LEGS, load_robot, RobotParams
 from hexapod_interface.ros_interface import COMMAND_READER_QOS, declare, declare_param
 from hexapod_interface.ros_interface import guard_parameters, InterfacePublishers
 from hexapod_interface.ros_interface import LATCHED_QOS, run_node, wait_for_acks
@@ -42,8 +60,36 @@ from std_msgs.msg import String
 from .bus import open_port, ServoBus
 from .faults import fault_names, HealthLimits, Safety
 from .models import PROTOCOL_ERRORS
-from .sensor_board import FLAG_POSE, frame, FrameParser, REQUEST, SAMPLE, Sample
+from .sensor_board import FLAG_IMU, FLAG_POSE, frame, FrameParser, REQUEST, SAMPLE, Sample
 from .units import joint_limits, load_servo_config
+
+
+class EstimatedFeet:
+    """The feet's forces of a robot without load cells (capabilities foot_force: estimated),
+    tick by tick from the joints the driver read: leg_statics.FootForceEstimator (eq. S2,
+    its differences of angles and speeds between ticks, S3) with the robot file's `servo`,
+    gravity along the last IMU orientation a board gave (upright without one)."""
+
+    def __init__(self, robot: RobotParams) -> None:
+        self.estimator = FootForceEstimator(robot, robot.servo)
+        self.imu_quat: Sequence[float] = UPRIGHT
+        self.torque = np.zeros((len(LEGS), 3))     # three joints give a force, no moment
+
+    def orient(self, quat_wxyz: Sequence[float]) -> bool:
+        """Take a board's IMU orientation (w x y z) for gravity; one that is not finite or
+        not near a unit quaternion (|q| <= 0.5: the estimator's refusal) is ignored, the
+        last one kept. Whether it was taken."""
+        q = np.asarray(quat_wxyz, float)
+        if q.shape != (4,) or not np.all(np.isfinite(q)) or not np.linalg.norm(q) > 0.5:
+            return False
+        self.imu_quat = tuple(q)
+        return True
+
+    def forces(self, t: float, q: Sequence[float], dq: Sequence[float],
+               tau: Sequence[float]) -> np.ndarray:
+        """(legs, 3) foot forces (N, {leg}_foot, the load convention) at time t (s, the
+        tick's read) from the 18 joints' angles, speeds and efforts in JOINT_NAMES order."""
+        return self.estimator.update(t, q, dq, tau, self.imu_quat)
 
 
 class DynamixelDriver(Node):
@@ -73,6 +119,7 @@ class DynamixelDriver(Node):
         caps = self.config.capabilities
         self.has_board = caps.foot_force == 'measured' or caps.imu or caps.body_pose
         robot = load_robot(robot_file or self.config.robot or None)
+        self.feet = EstimatedFeet(robot) if caps.foot_force == 'estimated' else None
         self.limits = joint_limits(robot)
         self.filter = CommandFilter(self.limits)
         self.servos = [self.config.servos[j] for j in JOINT_NAMES]
@@ -233,17 +280,31 @@ class DynamixelDriver(Node):
             self.targets = list(q)      # hold the posture found at start
         stamp = self.get_clock().now().to_msg()
         self.out.publish_joints(stamp, q, dq, tau)
-        sample = self._read_board() if self.board is not None else None
-        if sample is not None:
-            self.out.publish_feet(stamp, sample.force, sample.torque)
-            self.out.publish_imu(stamp, sample.imu_quat, sample.gyro, sample.accel)
-            if sample.flags & FLAG_POSE:
-                self.out.publish_pose(stamp, sample.pose[:3], sample.pose[3:])
+        self._publish_sensors(stamp, now, q, dq, tau)
         self._watchdog(now, q)
         if self.torque_on and not self.faulted:
             self._write_goals()
         self._read_health()
         self.stats['ticks'] += 1
+
+    def _publish_sensors(self, stamp, now: float, q, dq, tau) -> None:
+        """The board's sample (what the capabilities claim of it: the load cells' forces
+        when foot_force is measured, the IMU, a pose when flagged) and, foot_force
+        estimated, the feet's forces from this tick's joints (EstimatedFeet), all at the
+        tick's stamp."""
+        caps = self.config.capabilities
+        sample = self._read_board() if self.board is not None else None
+        if sample is not None:
+            if caps.foot_force == 'measured':
+                self.out.publish_feet(stamp, sample.force, sample.torque)
+            self.out.publish_imu(stamp, sample.imu_quat, sample.gyro, sample.accel)
+            if sample.flags & FLAG_POSE:
+                self.out.publish_pose(stamp, sample.pose[:3], sample.pose[3:])
+        if self.feet is not None:
+            if sample is not None and sample.flags & FLAG_IMU and \
+                    not self.feet.orient(sample.imu_quat):
+                self.stats['bad_imu_orientations'] += 1
+            self.out.publish_feet(stamp, self.feet.forces(now, q, dq, tau), self.feet.torque)
 
     def _joints(self, read):
         """(q, dq, tau) of a read, in JOINT_NAMES order; a servo's hardware fault (its
@@ -256,10 +317,10 @@ class DynamixelDriver(Node):
                 bits = self.bus.hardware_error(s.dxl_id, err)
                 self._go_safe(self.safety.hardware_error(
                     s.joint, s.dxl_id, fault_names(self.config.protocol, bits)))
-            pos, vel, effort = s.model.decode(data)
-            q.append(s.to_angle(pos))
-            dq.append(s.velocity(vel))
-            tau.append(self.config.effort(s, effort))
+            angle, speed, effort = self.config.joint(s, data)
+            q.append(angle)
+            dq.append(speed)
+            tau.append(effort)
         return q, dq, tau
 
     def _watchdog(self, now: float, q: List[float]) -> None:

@@ -67,6 +67,12 @@ class ServoConfig:
             return servo.direction * raw * AMP_PER_UNIT * self.torque_per_amp
         return servo.direction * raw / LOAD_FULL_SCALE * self.stall_torque
 
+    def joint(self, servo: ServoMap, data: bytes) -> Tuple[float, float, float]:
+        """(angle rad, speed rad/s, effort N m) of the joint from its servo's present block
+        (the model's decode: ticks, speed and effort units; the driver's side)."""
+        pos, vel, effort = servo.model.decode(data)
+        return servo.to_angle(pos), servo.velocity(vel), self.effort(servo, effort)
+
     def effort_units(self, servo: ServoMap, tau: float) -> int:
         """The raw present current or load that reports `tau` (the emulator's side)."""
         if self.model.effort == 'current':

@@ -1,13 +1,16 @@
 """The Dynamixel driver on the Protocol 1.0 PhantomX (AX-12A) against the emulator: checksum
-errors and lost packets retried, an overload in the status error byte makes it go safe, and
-what it says it has (no foot force, no IMU) on /robot/capabilities, latched."""
+errors and lost packets retried, an overload in the status error byte makes it go safe,
+what it says it has (a foot force estimated from the servos' loads, no IMU) on
+/robot/capabilities, latched, and the feet's forces it estimates where load cells' would be."""
 import sys
 
 from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import WrenchStamped
+from hexapod_description.robot import LEGS, load_robot
 from hexapod_dynamixel.capabilities import parse_announcement
 from hexapod_dynamixel_emulator.links import wait_for_links
 from hexapod_interface.ros_interface import INTERFACE_QOS, LATCHED_QOS
-from hexapod_interface.topics import CAPABILITIES
+from hexapod_interface.topics import CAPABILITIES, wrench_topic
 import pytest
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
@@ -49,8 +52,32 @@ def test_checksum_errors_are_retried_and_the_robot_says_what_it_has(procs, ros_p
     assert int(diag['bus_read_errors']) > 0
     assert diag['message'] == 'ok' and diag['torque_enabled'] == 'True'
     got = parse_announcement(caps[-1].data)
-    assert (got['robot'], got['foot_force'], got['imu']) == ('phantomx', 'none', False)
+    assert (got['robot'], got['foot_force'], got['imu']) == ('phantomx', 'estimated', False)
     assert any(abs(e) > 0 for e in states[-1].effort)        # the AX's present load
+
+
+def test_the_feet_are_estimated_at_the_joints_stamps(procs, ros_probe, tmp_path):
+    """Standing still (the servos hold the standing keyframe), the feet's estimated normal
+    loads carry the robot's weight; every wrench is a tick's: its foot's frame, a
+    /joint_states stamp, no moment."""
+    _, states, _ = _listen(ros_probe)
+    feet = {leg: [] for leg in LEGS}
+    for leg in LEGS:
+        ros_probe.node.create_subscription(WrenchStamped, wrench_topic(leg),
+                                           feet[leg].append, INTERFACE_QOS)
+    _start(procs, tmp_path)
+    assert ros_probe.spin_until(lambda: min(len(f) for f in feet.values()) >= 40, 40), \
+        procs.log_text('driver')
+    stamps = {(m.header.stamp.sec, m.header.stamp.nanosec) for m in states}
+    for leg, msgs in feet.items():
+        assert all(m.header.frame_id == f'{leg}_foot' for m in msgs)
+        assert all((m.header.stamp.sec, m.header.stamp.nanosec) in stamps for m in msgs[:-1])
+        assert not any(m.wrench.torque.x or m.wrench.torque.y or m.wrench.torque.z
+                       for m in msgs)
+    px = load_robot('phantomx')
+    weight = -px.sim['gravity'] * px.total_mass       # 16.7 N; measured 16.3-16.4 N
+    total = [sum(feet[leg][-k].wrench.force.z for leg in LEGS) for k in range(1, 11)]
+    assert all(0.9 * weight < z < 1.1 * weight for z in total), (weight, total)
 
 
 def test_an_ax_overload_makes_the_driver_go_safe(procs, ros_probe, tmp_path):

@@ -1,17 +1,18 @@
 # Servo map of a Trossen PhantomX AX Mark II/III: 18 AX-12A on Protocol 1.0 at 1 Mbps, no
-# foot sensors, no IMU (the stock kit: an ArbotiX-M or a USB2AX / U2D2 adapter, no sensor
-# board). Ids as Trossen's assembly guide numbers them: right legs odd, left even; front legs
-# 1-6, rear 7-12, middle 13-18; coxa, femur, tibia in turn. `hexapod robot scan` and
-# `hexapod robot calibrate` (docs/hardware.md) confirm them on a robot: directions and
-# offsets here match the emulator (the joint angle at the servo's centre, 512, as in
-# servos.yaml).
+# foot sensors (the feet's forces estimated from the servos' loads), no IMU (the stock kit:
+# an ArbotiX-M or a USB2AX / U2D2 adapter, no sensor board). Ids as Trossen's assembly
+# guide numbers them: right legs odd, left even; front legs 1-6, rear 7-12, middle 13-18;
+# coxa, femur, tibia in turn. `hexapod robot scan` and `hexapod robot calibrate`
+# (docs/hardware.md) confirm them on a robot: directions and offsets here match the
+# emulator (the joint angle at the servo's centre, 512, as in servos.yaml).
 robot: phantomx          # the robot file it drives (hexapod_description data/phantomx.yaml)
 protocol: 1.0
 model: ax12a             # control table, 10-bit position over 300 deg (models.py)
 baudrate: 1000000
 stall_torque: 1.5        # N m at 100 % present load [e-Manual AX-12A: stall torque at 12 V]
 capabilities:
-  foot_force: none       # no load cells: case 1 only (the reflexes need a foot force)
+  foot_force: estimated  # no load cells: from the servos' present load through each leg's
+                         # Jacobian (hexapod_description.leg_statics; the driver publishes it)
   imu: false             # no IMU: no posture control, no tip-over guard
   effort: measured       # present load, 10 bits + direction, about 0.1 % a unit
   position: measured
