@@ -1,7 +1,10 @@
 """A robot that says what it has: an experiment that needs what its robot lacks is refused
 at load, naming what is missing (hexapod_dynamixel.capabilities, experiment.py)."""
+from pathlib import Path
+
 from hexapod_experiment.experiment import ConfigError, parse_experiment
 import pytest
+import yaml
 
 
 def _exp(**extra):
@@ -11,9 +14,15 @@ def _exp(**extra):
     return parse_experiment(data)
 
 
-def test_the_reflexes_on_a_robot_without_foot_force_are_refused():
+def test_the_reflexes_on_a_robot_without_foot_force_are_refused(tmp_path):
+    from hexapod_dynamixel.units import servo_config_path
+    data = yaml.safe_load(Path(servo_config_path('phantomx')).read_text())
+    data['capabilities']['foot_force'] = 'none'     # a PhantomX whose driver estimates none
+    path = tmp_path / 'no_feet.yaml'
+    path.write_text(yaml.safe_dump(data))
     with pytest.raises(ConfigError, match=r'lacks foot_force \(legs.adaptive'):
-        _exp(legs=dict(adaptive=True))
+        _exp(legs=dict(adaptive=True), dynamixel=dict(emulate=True, servo_config=str(path)))
+    _exp(legs=dict(adaptive=True))      # the shipped PhantomX's feet are estimated
 
 
 def test_levelling_without_an_imu_is_refused():
@@ -44,7 +53,7 @@ def test_a_servo_config_chooses_the_robot_of_every_node():
     plain = graph_parameters(parse_experiment(d))
     assert all('robot_file' not in params for _, params in plain.values())
     d['dynamixel'] = dict(d['dynamixel'], servo_config='phantomx')
-    d['legs'] = dict(d['legs'], adaptive=False)     # the PhantomX has no foot force
+    d['legs'] = dict(d['legs'], adaptive=False)     # case 1 on the PhantomX
     exp = parse_experiment(d)
     nodes = graph_parameters(exp)
     models = {name for name, (_, params) in nodes.items()

@@ -4,28 +4,30 @@ Where a robot has no foot load cells (a PhantomX, most X-series builds), every s
 reports its torque (an AX/MX's present load, an X-series' present current times its torque
 constant), and a leg's three joint torques are its foot force through the leg's Jacobian.
 The joint-space balance of one leg (its base held by the torso), with the servo's own
-dynamics on the left:
+dynamics and the links' inertia on the left:
 
-    A q'' + b q' = tau + tau_g(q) + J(q)^T F                          (S1)
+    (M(q) + A) q'' + b q' + f_c sgn(q') = tau + tau_g(q) + J(q)^T F       (S1)
 
 tau the servo torques (as reported), tau_g = sum_k m_k J_k(q)^T g the generalized force of
 gravity on the leg's links (each a uniform rod, its mass at its middle: mjcf.segment_inertial),
 g in base_link (the IMU's orientation, or upright), J = dp/dq the foot tip's Jacobian in
 base_link (the derivative of the forward kinematics of eqs. 1-4, `foot_jacobian`), F the force
-of the ground on the foot, A and b the servo's armature (reflected rotor inertia) and damping.
-The links' own inertia is left out: 0.1 kg of tibia at 0.1 m is 1e-3 kg m^2 against the
-rotors' 0.02-0.05. So
+of the ground on the foot, M(q) the links' inertia (`mass_matrix`), A, b and f_c the servo's
+armature (reflected rotor inertia), damping and gears' dry friction (its sign smoothed over
+FRICTION_SPEED; at rest the friction is anywhere in [-f_c, f_c], which no estimate can tell).
+Left out: the Coriolis terms and the torso's own motion (the leg's base accelerates). So
 
-    F = J^-T (A q'' + b q' - tau - tau_g)                              (S2)
+    F = J^-T ((M + A) q'' + b q' + f_c sgn(q') - tau - tau_g)          (S2)
 
 solved as damped least squares, F = J (J^T J + lambda^2 I)^-1 r, which is J^-T r where J is
 well conditioned and stays bounded at the stretched leg (theta3 = 0) and over the TC axis.
 Why the servo's dynamics are in: a swinging leg's servo torque is mostly its rotor's inertia
 and damping (the XM430's 0.045 kg m^2 at 8 rad/s^2 is 0.36 N m, its 1.08 N m s/rad at 2 rad/s
 is 2 N m: 4 to 20 N at a foot 0.1 m away), which a static estimate reads as a touchdown.
-Over a control period T from tick k-1 to tick k, the mean of (S1) is, exactly,
+Over a control period T from tick k-1 to tick k, the mean of (S1) is (M, J and tau_g held at
+their values at tick k: exact for the armature and damping terms)
 
-    A (q'_k - q'_k-1) / T + b (q_k - q_k-1) / T = mean(tau) + mean(tau_g + J^T F)       (S3)
+    (M + A) (q'_k - q'_k-1) / T + b (q_k - q_k-1) / T = mean(tau + tau_g + J^T F - f_c)  (S3)
 
 so the estimate uses the differences of the reported angles and speeds (what a driver has at
 any rate) with the period's mean torque: a servo that reports a filtered load or current

@@ -16,7 +16,7 @@ import numpy as np
 
 from .kinematics import hexapod_kinematics
 from .robot import JOINT_NAMES, LEGS, load_robot, RobotParams, Segment, START_POSES
-from .scenes import make_scene, Scene
+from .scenes import Box, make_scene, Scene
 
 
 def _f(*v: float) -> str:
@@ -92,8 +92,11 @@ def build_mjcf(robot: Optional[RobotParams] = None, scene: str | Scene = 'flat')
     solref = _mjcf_header(root, robot)
     world = ET.SubElement(root, 'worldbody')
     _mjcf_terrain(world, robot, scene, solref)
-    h0 = robot.standing_body_height + scene.start_height   # standing on the terrain
-    base = ET.SubElement(world, 'body', name='base_link', pos=_f(0, 0, h0))
+    start = _start_pose(robot, scene)
+    tilted = dict(quat=_f(*start['standing'][3:])) if scene.start_pitch or \
+        scene.start_roll else {}
+    base = ET.SubElement(world, 'body', name='base_link', pos=_f(*start['standing'][:3]),
+                         **tilted)
     ET.SubElement(base, 'freejoint', name='base_free')
     _inertial_el(base, body_inertial(robot))
     ET.SubElement(base, 'geom', name='torso', type='cylinder',
@@ -103,13 +106,11 @@ def build_mjcf(robot: Optional[RobotParams] = None, scene: str | Scene = 'flat')
         _mjcf_leg(base, robot, leg)
     _mjcf_actuators_and_sensors(root, robot)
     keyframe = ET.SubElement(root, 'keyframe')
-    # standing on the terrain; lying on its belly, each foot on the ground above its foothold
-    heights = dict(standing=h0, lying=robot.lying_body_height + scene.start_height + 1e-4)
     for pose, key in START_POSES.items():
         angles = standing_joint_angles(robot, pose)
         joints = np.concatenate([angles[leg] for leg in LEGS])
-        ET.SubElement(keyframe, 'key', name=key,
-                      qpos=_f(0, 0, heights[pose], 1, 0, 0, 0, *joints), ctrl=_f(*joints))
+        ET.SubElement(keyframe, 'key', name=key, qpos=_f(*start[pose], *joints),
+                      ctrl=_f(*joints))
     ET.indent(root)
     return ET.tostring(root, encoding='unicode')
 
@@ -152,6 +153,28 @@ def _mjcf_terrain(world: ET.Element, robot: RobotParams, scene: Scene, solref: s
                       size=_f(*box.half_size),
                       quat=_f(*box.quat()),
                       rgba=COLOURS['terrain'], **terrain)
+
+
+def _start_pose(robot: RobotParams, scene: Scene) -> Dict[str, Tuple[float, ...]]:
+    """The torso's start (x y z, w x y z) per start pose: standing on the terrain, or lying on
+    its belly, each foot on the ground above its foothold; parallel to the terrain under it
+    (the scene's start tilt, R = Ry(pitch) Rx(roll)), at its height along the terrain's
+    normal above the point under the torso's centre (the feet, in the torso's frame as on
+    flat ground, then lie on the tilted plane)."""
+    if not (scene.start_pitch or scene.start_roll):     # upright: the flat ground's numbers
+        return dict(standing=(0, 0, robot.standing_body_height + scene.start_height, 1, 0, 0, 0),
+                    lying=(0, 0, robot.lying_body_height + scene.start_height + 1e-4,
+                           1, 0, 0, 0))
+    q = Box('start', (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), scene.start_pitch,
+            scene.start_roll).quat()
+    w, x, y, z = q
+    normal = (2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y))   # R e_z
+    out = {}
+    for pose, height in (('standing', robot.standing_body_height),
+                         ('lying', robot.lying_body_height + 1e-4)):
+        out[pose] = (height * normal[0], height * normal[1],
+                     scene.start_height + height * normal[2], *q)
+    return out
 
 
 def _mjcf_leg(base: ET.Element, robot: RobotParams, leg: str) -> None:

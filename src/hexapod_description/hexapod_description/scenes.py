@@ -11,7 +11,11 @@ seed):
 - ``blocks``: randomised blocks (count, size, height range, placement region, seed).
 - ``rough``: a grid of cells with uniform random heights (seed).
 - ``slope``: a ramp ahead of a flat run-in, ``direction`` up (0), down (1: the robot starts on
-  a plateau) or across (2: the lane's left half tilts up sideways).
+  a plateau) or across (2: the lane's left half tilts up sideways); with ``on=1`` the robot
+  starts standing on it, parallel to it (up, down, or the whole lane tilted), and the seed
+  changes the angle (x U(0.9, 1.1)) instead of moving the ramp. ``rough`` and ``blocks`` with
+  ``on=1`` clear only the ground under each standing foot (FOOT_CLEARANCE), not the whole
+  start footprint: the robot starts on them.
 - ``stairs``: steps ahead of a flat run-in, ``direction`` up (0) or down (1: from a landing).
 
 The two fixed families take a seed too: it moves their start on by up to ``jitter`` m, so
@@ -40,6 +44,11 @@ FootXY = Mapping[str, Tuple[float, float]]
 FOOTPRINT_MARGIN = 0.06
 # Terrain starts this far ahead of the front feet (m) in the fixed families: a flat run-in.
 RUN_IN = 0.08
+# A slope the robot starts on (on=1) begins this far behind the start footprint (m).
+ON_BEHIND = 0.05
+# Rough cells and random blocks the robot starts on (on=1) keep this far off each standing
+# foot's centre (m): the foot sphere (0.01) and a cell's worth of room to lift it.
+FOOT_CLEARANCE = 0.03
 
 
 @dataclass(frozen=True)
@@ -65,6 +74,12 @@ class Scene:
     boxes: List[Box] = field(default_factory=list)
     description: str = ''
     start_height: float = 0.0    # m: the terrain under the robot's start
+    # rad: the terrain's tilt under the robot's start (it stands parallel to it): R = Ry Rx
+    start_pitch: float = 0.0
+    start_roll: float = 0.0
+    # the boxes the robot starts on and that are no part of the family's feature (a plateau,
+    # a landing): report.feature_share counts the feet on the others
+    platforms: Tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -130,7 +145,7 @@ def _check(cond: bool, family: str, text: str) -> None:
 
 def _blocks(foot_xy: FootXY, seed: int = 0, count: int = 20, size: float = 0.1,
             min_height: float = 0.005, max_height: float = 0.03, length: float = 0.45,
-            width: float = 0.5) -> Scene:
+            width: float = 0.5, on: int = 0) -> Scene:
     # length: what a 30 s run covers at the paper's stroke (0.015 m/s); width: the feet's
     # tracks (|y| <= 0.2 m) and a little more
     _check(0 < min_height <= max_height <= 0.2, 'blocks', 'need 0 < min_height <= max_height '
@@ -138,30 +153,46 @@ def _blocks(foot_xy: FootXY, seed: int = 0, count: int = 20, size: float = 0.1,
     _check(0 < size <= 0.5 and length > 0 and width > 0, 'blocks',
            'size in (0, 0.5], length and width > 0')
     _check(0 <= count <= 200, 'blocks', 'count in [0, 200]')
+    _check(int(on) in (0, 1), 'blocks', 'on must be 0 or 1')
     rng = random.Random(int(seed))
     clear = Footprint.of(foot_xy)
+    free = _clear_of(foot_xy, int(on))
+    x_from = clear.x0 if int(on) else clear.x1      # on: from the rear feet on
     boxes = []
     for k in range(int(round(count))):
         s = rng.uniform(0.5, 1.0) * size
         h = rng.uniform(min_height, max_height)
-        x = rng.uniform(clear.x1 - s, clear.x1 + length)
+        x = rng.uniform(x_from - s, clear.x1 + length)
         y = rng.uniform(-width / 2, width / 2)
         box = Box(f'block_{k}', (x, y, h / 2), (s / 2, s / 2, h / 2))
-        if not clear.overlaps(box):
+        if free(box):
             boxes.append(box)
     return Scene('blocks', boxes, f'{len(boxes)} random blocks up to {size} m, heights '
-                 f'[{min_height}, {max_height}] m, seed {seed}')
+                 f'[{min_height}, {max_height}] m, seed {seed}'
+                 f'{"; around the standing feet" if int(on) else ""}')
+
+
+def _clear_of(foot_xy: FootXY, on: int) -> Callable[[Box], bool]:
+    """Whether a random box may stand: outside the start footprint, or with on=1 (the robot
+    starts on the terrain) off every standing foot (within FOOT_CLEARANCE of it)."""
+    if not on:
+        clear = Footprint.of(foot_xy)
+        return lambda box: not clear.overlaps(box)
+    feet = [Footprint(x - FOOT_CLEARANCE, x + FOOT_CLEARANCE, y - FOOT_CLEARANCE,
+                      y + FOOT_CLEARANCE) for x, y in foot_xy.values()]
+    return lambda box: not any(f.overlaps(box) for f in feet)
 
 
 def _rough(foot_xy: FootXY, seed: int = 0, max_height: float = 0.02,
            min_height: float = 0.0, cell: float = 0.05, x_start: float = -0.3,
-           length: float = 1.2, width: float = 0.7) -> Scene:
+           length: float = 1.2, width: float = 0.7, on: int = 0) -> Scene:
     _check(0 <= min_height <= max_height <= 0.2, 'rough', 'need 0 <= min_height <= '
            'max_height <= 0.2')
     _check(cell > 0 and length > 0 and width > 0, 'rough', 'cell, length and width must be > 0')
     _check(length / cell * width / cell <= 40000, 'rough', 'at most 40000 cells')
+    _check(int(on) in (0, 1), 'rough', 'on must be 0 or 1')
     rng = random.Random(int(seed))
-    clear = Footprint.of(foot_xy)
+    free = _clear_of(foot_xy, int(on))
     nx, ny = int(round(length / cell)), int(round(width / cell))
     boxes = []
     for i in range(nx):
@@ -172,10 +203,11 @@ def _rough(foot_xy: FootXY, seed: int = 0, max_height: float = 0.02,
             x = x_start + (i + 0.5) * cell
             y = -width / 2 + (j + 0.5) * cell
             box = Box(f'cell_{i}_{j}', (x, y, h / 2), (cell / 2, cell / 2, h / 2))
-            if not clear.overlaps(box):
+            if free(box):
                 boxes.append(box)
     return Scene('rough', boxes, f'random cells of {cell} m, heights in [{min_height}, '
-                 f'{max_height}] m, seed {seed}; start footprint clear')
+                 f'{max_height}] m, seed {seed}; '
+                 f'{"the standing feet" if int(on) else "start footprint"} clear')
 
 
 def _slab(name: str, x0: float, x1: float, z0: float, z1: float, width: float,
@@ -204,13 +236,17 @@ def _start(clear: Footprint, family: str, start: Optional[float], seed: Optional
 
 def _slope(foot_xy: FootXY, angle_deg: float = 10.0, direction: int = 0, length: float = 1.0,
            width: float = 1.0, start: Optional[float] = None, seed: Optional[int] = None,
-           jitter: float = 0.1) -> Scene:
+           jitter: float = 0.1, on: int = 0, angle_jitter: float = 0.1) -> Scene:
     _check(0 < angle_deg < 45, 'slope', 'angle_deg must be in (0, 45)')
     _check(int(direction) in (0, 1, 2), 'slope', 'direction must be 0 (up), 1 (down) or 2 '
            '(across)')
     _check(length > 0 and width > 0, 'slope', 'length and width must be > 0')
     _check(0 <= jitter <= 1, 'slope', 'jitter in [0, 1]')
+    _check(int(on) in (0, 1), 'slope', 'on must be 0 (a run-in first) or 1 (start on it)')
+    _check(0 <= angle_jitter < 1, 'slope', 'angle_jitter in [0, 1)')
     clear = Footprint.of(foot_xy)
+    if int(on):
+        return _slope_on(clear, angle_deg, int(direction), length, width, seed, angle_jitter)
     x0 = _start(clear, 'slope', start, seed, jitter)
     a = math.radians(angle_deg)
     rise = length * math.sin(a)
@@ -224,7 +260,7 @@ def _slope(foot_xy: FootXY, angle_deg: float = 10.0, direction: int = 0, length:
         boxes = [_slab('plateau', back, x0, rise, rise, width),
                  _slab('ramp', x0, x0 + run, rise, 0.0, width)]
         return Scene('slope', boxes, f'{angle_deg:g} deg down from a {rise:.3f} m plateau, '
-                     f'from {x0:.2f} m', start_height=rise)
+                     f'from {x0:.2f} m', start_height=rise, platforms=('plateau',))
     # across: beyond the run-in, the lane's left half (y > 0) rises at angle_deg to the left
     t = 0.05
     half = width / 2
@@ -233,6 +269,35 @@ def _slope(foot_xy: FootXY, angle_deg: float = 10.0, direction: int = 0, length:
               (run / 2, half / 2, t), 0.0, a)
     return Scene('slope', [box], f'{angle_deg:g} deg side slope (left half of the lane), from '
                  f'{x0:.2f} m')
+
+
+def _slope_on(clear: Footprint, angle_deg: float, direction: int, length: float,
+              width: float, seed: Optional[int], angle_jitter: float) -> Scene:
+    """The robot standing on the slope from the start, parallel to it (the whole window on
+    the feature): a ramp from ON_BEHIND m behind the start footprint, up or down along +x, or
+    the whole lane tilted sideways (left up). The seed changes the terrain itself: the angle
+    is angle_deg x U(1 - angle_jitter, 1 + angle_jitter)."""
+    if seed is not None:
+        angle_deg *= random.Random(int(seed)).uniform(1 - angle_jitter, 1 + angle_jitter)
+    a = math.radians(min(angle_deg, 44.9))
+    xb, run, rise = clear.x0 - ON_BEHIND, length * math.cos(a), length * math.sin(a)
+    _check(xb + run > clear.x1 + 0.3, 'slope', f'length must reach 0.3 m past the start '
+           f'footprint ({clear.x1 - xb + 0.3:.2f} m of run at least)')
+    if direction == 2:
+        half = width / 2
+        z0 = half * math.tan(a)         # the lane's right edge at the ground
+        t = 0.05
+        box = Box('side_slope', (xb + run / 2, t * math.sin(a), z0 - t * math.cos(a)),
+                  (run / 2, half / math.cos(a), t), 0.0, a)
+        return Scene('slope', [box], f'{angle_deg:.3g} deg side slope under the start (left '
+                     'up)', start_height=z0, start_roll=a)
+    up = direction == 0
+    z_start, z_end = (0.0, rise) if up else (rise, 0.0)
+    ramp = _slab('ramp', xb, xb + run, z_start, z_end, width)
+    under = z_start + (z_end - z_start) * (0.0 - xb) / run     # the ramp's top at x = 0
+    kind = 'up' if up else 'down'
+    return Scene('slope', [ramp], f'{angle_deg:.3g} deg {kind}, standing on it from the start',
+                 start_height=under, start_pitch=-a if up else a)
 
 
 def _stairs(foot_xy: FootXY, rise: float = 0.03, tread: float = 0.15, steps: int = 4,
@@ -261,7 +326,8 @@ def _stairs(foot_xy: FootXY, rise: float = 0.03, tread: float = 0.15, steps: int
                          ((xb - xa) / 2, width / 2, h / 2)))
     kind = 'up' if up else 'down from a landing'
     return Scene('stairs', boxes, f'{n} steps {kind}, rise {rise} m, tread {tread} m, from '
-                 f'{x0:.2f} m', start_height=0.0 if up else n * rise)
+                 f'{x0:.2f} m', start_height=0.0 if up else n * rise,
+                 platforms=() if up else ('step_0',))
 
 
 def _flat(foot_xy: FootXY) -> Scene:
@@ -273,7 +339,7 @@ SCENES: Dict[str, SceneFactory] = {
     'flat': _flat, 'paper_blocks': _paper_blocks, 'blocks': _blocks, 'rough': _rough,
     'slope': _slope, 'stairs': _stairs,
 }
-INTEGER_PARAMETERS = ('seed', 'count', 'steps', 'direction')
+INTEGER_PARAMETERS = ('seed', 'count', 'steps', 'direction', 'on')
 
 
 def scene_parameters(family: str) -> List[str]:

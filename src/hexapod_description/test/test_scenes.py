@@ -109,3 +109,71 @@ def test_split_difficulty_separates_the_terrain_from_its_difficulty():
     assert split_difficulty('paper_blocks') == ('paper_blocks', None)
     with pytest.raises(ValueError, match='difficulty'):
         split_difficulty('rough:difficulty=2')
+
+
+# ---- families the robot starts on (on=1): the measured window on the feature
+
+def _standing_feet():
+    from hexapod_description.robot import LEGS, load_robot
+    robot = load_robot()
+    return {leg: tuple(robot.standing_foot(leg)[:2]) for leg in LEGS}
+
+
+@pytest.mark.parametrize('direction,pitch,roll', [(0, -1, 0), (1, 1, 0), (2, 0, 1)])
+def test_a_slope_started_on_stands_the_robot_on_it_at_rest(direction, pitch, roll):
+    """Up, down and across: the torso starts parallel to the slope (pitch -a, +a, roll +a),
+    its six feet on it, and a second of physics holding the posture moves it under 2 mm."""
+    import math
+
+    import mujoco
+    from hexapod_description.mjcf import build_mjcf
+    from hexapod_description.scenes import make_scene
+    scene = make_scene(f'slope:direction={direction},angle_deg=15,on=1', _standing_feet())
+    a = math.radians(15)
+    assert math.isclose(scene.start_pitch, pitch * a) and math.isclose(scene.start_roll,
+                                                                        roll * a)
+    m = mujoco.MjModel.from_xml_string(build_mjcf(scene=scene))
+    d = mujoco.MjData(m)
+    mujoco.mj_resetDataKeyframe(m, d, 0)
+    d.ctrl[:] = d.qpos[7:]
+    start = d.qpos[:3].copy()
+    for _ in range(1000):
+        mujoco.mj_step(m, d)
+    feet = {m.geom(f'{leg}_foot_geom').id for leg in ('lf', 'lm', 'lr', 'rf', 'rm', 'rr')}
+    touching = {g for c in d.contact[:d.ncon] for g in (c.geom1, c.geom2)} & feet
+    assert touching == feet and np.linalg.norm(d.qpos[:3] - start) < 0.002
+
+
+def test_a_slope_seed_changes_its_angle_not_where_it_is():
+    from hexapod_description.scenes import make_scene
+    feet = _standing_feet()
+    ramps = [make_scene(f'slope:angle_deg=10,on=1,seed={s}', feet).boxes[0] for s in range(20)]
+    angles = np.degrees([-b.pitch for b in ramps])
+    assert angles.min() >= 9.0 and angles.max() <= 11.0 and np.ptp(angles) > 1.0
+    assert len({round(b.pos[0], 9) for b in ramps}) > 1       # the ramp's run follows it
+    assert make_scene('slope:angle_deg=10,on=1,seed=3', feet) == \
+        make_scene('slope:angle_deg=10,on=1,seed=3', feet)
+
+
+@pytest.mark.parametrize('family', ['rough:difficulty=0.5', 'blocks:difficulty=0.5,count=200'])
+def test_rough_and_blocks_started_on_clear_only_the_standing_feet(family):
+    from hexapod_description.scenes import FOOT_CLEARANCE, Footprint, make_scene
+    feet = _standing_feet()
+    on = make_scene(family + ',on=1', feet)
+    clear = Footprint.of(feet)
+    assert any(clear.overlaps(b) for b in on.boxes)     # terrain under the robot's body
+    for x, y in feet.values():
+        foot = Footprint(x - FOOT_CLEARANCE, x + FOOT_CLEARANCE, y - FOOT_CLEARANCE,
+                         y + FOOT_CLEARANCE)
+        assert not any(foot.overlaps(b) for b in on.boxes)
+    assert not any(clear.overlaps(b) for b in make_scene(family, feet).boxes)
+
+
+def test_platforms_are_named_and_on_is_checked():
+    from hexapod_description.scenes import make_scene
+    feet = _standing_feet()
+    assert make_scene('slope:direction=1', feet).platforms == ('plateau',)
+    assert make_scene('stairs:direction=1', feet).platforms == ('step_0',)
+    assert make_scene('stairs:direction=0', feet).platforms == ()
+    with pytest.raises(ValueError, match='on must be 0'):
+        make_scene('slope:on=2', feet)

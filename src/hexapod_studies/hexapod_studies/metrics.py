@@ -153,6 +153,7 @@ class RunMetrics:
     touchdown_force_n: float = float('nan')   # median sampled load at early touchdowns (N)
     detection_latency_ms: float = float('nan')  # median: first crossing -> detecting tick
     detection_latency_p95_ms: float = float('nan')  # its 95th percentile
+    feature_share: float = float('nan')     # of the feet in contact, those on the feature
     touchdown_peak_n: float = float('nan')    # median peak load in the detecting period (N)
     relative_height_rms_mm: float = float('nan')  # RMS of the height above the stance feet
     cost_of_transport: float = float('nan')   # W+ / (m g distance), from the settle time
@@ -184,7 +185,7 @@ def run_metrics(t: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray,
                 detections: Sequence[Tuple[float, float]] = (),
                 joint_work: Optional[Tuple[np.ndarray, np.ndarray, np.ndarray]] = None,
                 mass: float = 0.0, terrain: Optional[Terrain] = None,
-                lying: bool = False) -> RunMetrics:
+                lying: bool = False, features: Optional[Terrain] = None) -> RunMetrics:
     """The report's row for one run. Measures from `settle` s on (the stand-up transient),
     or with `lying` (a lying start) from when it stood up (falls.stood_up_index).
 
@@ -202,7 +203,7 @@ def run_metrics(t: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray,
     physics steps (/sim/foot_loads). joint_work: (tick stamps s, positive J, absolute J) of
     each control period (/sim/joint_work: the work over the period ending at the stamp), with
     the robot's `mass` (kg): the cost of transport over the distance walked from `settle` on,
-    and the mean absolute joint power."""
+    and the mean absolute joint power. features: the scene's feature (_feature_share)."""
     t = np.asarray(t, float)
     start, never = _measured_from(t, base_pos, settle, lying, criteria)
     sel = t >= start
@@ -228,16 +229,13 @@ def run_metrics(t: np.ndarray, base_pos: np.ndarray, base_quat: np.ndarray,
         min_stability_margin_mm=margin,
         max_tilt_deg=float(np.degrees(tilt(quat)).max()) if len(quat) else 0.0,
         progress=progress, path_length=path,
-        touchdown_force_n=_median(touchdown_forces),
-        detection_latency_ms=_median([d[0] * 1e3 for d in detections]),
-        detection_latency_p95_ms=float(np.percentile([d[0] * 1e3 for d in detections], 95))
-        if len(detections) else float('nan'),
-        touchdown_peak_n=_median([d[1] for d in detections]),
+        touchdown_force_n=_median(touchdown_forces), **_detection_fields(detections),
         relative_height_rms_mm=rel,
         cost_of_transport=cot, mean_abs_power_w=power,
         mean_roll_deg=float(rpy[:, 0].mean()) if len(rpy) else float('nan'),
         mean_pitch_deg=float(rpy[:, 1].mean()) if len(rpy) else float('nan'),
-        measured_from=start, **_verdict_fields(verdict))
+        measured_from=start, feature_share=_feature_share(fw, fc, features),
+        **_verdict_fields(verdict))
 
 
 @functools.lru_cache(maxsize=1)
@@ -305,6 +303,25 @@ def _effort(t: np.ndarray, joint_work: Optional[Tuple[np.ndarray, np.ndarray, np
     span = float(t[-1] - t[0])
     cot = cost_of_transport(float(wpos[window].sum()), mass, distance)
     return cot, float(wabs[window].sum() / span) if span > 0 else float('nan')
+
+
+def _detection_fields(detections: Sequence[Tuple[float, float]]) -> Dict[str, float]:
+    """The detections' latency (median, 95th percentile, ms) and their median peak load."""
+    ms = [d[0] * 1e3 for d in detections]
+    return dict(detection_latency_ms=_median(ms),
+                detection_latency_p95_ms=float(np.percentile(ms, 95)) if ms else float('nan'),
+                touchdown_peak_n=_median([d[1] for d in detections]))
+
+
+def _feature_share(fw: Optional[np.ndarray], fc: Optional[np.ndarray],
+                   features: Optional[Terrain]) -> float:
+    """Of the measured window's (tick, foot in contact) pairs, the share with the foot over
+    the feature (terrain_of(..., features=True)): 0 on flat ground, NaN without feet."""
+    if fw is None or fc is None or not fc.any():
+        return float('nan')
+    if features is None or not len(features.centres):
+        return 0.0
+    return float(features.covers(fw[fc]).mean())
 
 
 def _median(x: Sequence[float]) -> float:

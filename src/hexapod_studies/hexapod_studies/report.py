@@ -80,7 +80,8 @@ def run_from_messages(bag: Path, config: Dict[str, Any],
                               np.array([m.positive_work for _, m in work]),
                               np.array([m.absolute_work for _, m in work])),
                   mass=_robot_mass(config)) if work else {}
-    effort.update(terrain=terrain_of(config), lying=config.get('start_pose') == 'lying')
+    effort.update(terrain=terrain_of(config), features=terrain_of(config, features=True),
+                  lying=config.get('start_pose') == 'lying')
     # align the feet with the poses (both published every tick)
     common = np.intersect1d(np.round(t, 6), np.round(ft, 6)) if len(ft) else np.array([])
     if len(common):

@@ -44,6 +44,10 @@ class Terrain:
     def flat(cls) -> 'Terrain':
         return cls.of_boxes([], 'flat')
 
+    def covers(self, xy: np.ndarray) -> np.ndarray:
+        """Whether each point of xy (..., 2|3) is over some box (a top above the plane)."""
+        return self.height(xy) > 1e-9
+
     def height(self, xy: np.ndarray) -> np.ndarray:
         """The terrain's height (m) under each point of xy (..., 2) (or (..., 3): z ignored)."""
         p = np.asarray(xy, float)
@@ -114,9 +118,11 @@ def rotation_matrices(q: np.ndarray) -> np.ndarray:
         -2)
 
 
-def terrain_of(config: Mapping[str, Any]) -> Optional[Terrain]:
+def terrain_of(config: Mapping[str, Any], features: bool = False) -> Optional[Terrain]:
     """The terrain a run's experiment config simulated (its scene spec with its seed, as the
-    bridge builds it); None when the config names no scene this can build (an MJCF file)."""
+    bridge builds it); None when the config names no scene this can build (an MJCF file).
+    features: only the family's feature, without the boxes the robot starts on (a plateau, a
+    landing: scenes.Scene.platforms)."""
     from hexapod_description.robot import LEGS, load_robot
     from hexapod_description.scenes import make_scene
     from hexapod_experiment.experiment import parse_experiment
@@ -128,4 +134,6 @@ def terrain_of(config: Mapping[str, Any]) -> Optional[Terrain]:
         return None
     robot = load_robot()
     scene = make_scene(spec, {leg: tuple(robot.standing_foot(leg)[:2]) for leg in LEGS})
-    return Terrain.of_boxes(scene.boxes, spec)
+    boxes = [b for b in scene.boxes if b.name not in scene.platforms] if features \
+        else scene.boxes
+    return Terrain.of_boxes(boxes, spec)
