@@ -14,6 +14,7 @@
   <exec_depend>hexapod_dynamixel</exec_depend>
   <exec_depend>hexapod_dynamixel_emulator</exec_depend>
   <exec_depend>hexapod_interface</exec_depend>
+  <exec_depend>hexapod_lx16a</exec_depend>
   <exec_depend>hexapod_sim_bridge</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>

@@ -6,6 +6,8 @@
     hexapod conformance -- <argv of any driver> # yours
     python -m hexapod_conformance.conformance --driver dynamixel --servo-config phantomx
                                                 # the Protocol 1.0 AX-12A robot, emulated
+    python -m hexapod_conformance.conformance --driver lx16a
+                                                # the LX-16A robot, emulated (12.5 Hz)
 
 Checks, in order: what the driver says its robot has (/robot/capabilities, latched; a
 driver that announces nothing, as the sim bridge, claims everything) against what it
@@ -394,15 +396,31 @@ def _error(positions: Sequence[float], goal: Sequence[float]) -> float:
     return max(abs(a - b) for a, b in zip(positions, goal))
 
 
+# shipped drivers that experiments do not start yet (not in graph.DRIVER_NODES), each
+# checked on its emulator: kind -> (the driver's module, the emulator's)
+EMULATED_DRIVERS = {'lx16a': ('hexapod_lx16a.driver_node', 'hexapod_dynamixel_emulator.lx16a')}
+SUITE_DRIVERS = (*DRIVER_NODES, *EMULATED_DRIVERS)
+
+
 def driver_commands(kind: str, links_dir: str, scene: str = 'flat', servo_config: str = ''
                     ) -> Tuple[List[Setup], List[str]]:
     """(setup processes, driver argv) for a shipped driver (an experiment's `driver`:
-    hexapod_experiment DRIVERS, its node graph.DRIVER_NODES) in real-time mode;
-    `servo_config` (dynamixel): the robot's servo config (a path or a packaged name), which
-    the emulator and the driver both take (its robot file too)."""
-    if kind not in DRIVER_NODES:
-        raise ValueError(f'unknown driver {kind!r}; use {", ".join(DRIVER_NODES)} or -- <argv>')
+    hexapod_experiment DRIVERS, its node graph.DRIVER_NODES; or EMULATED_DRIVERS) in
+    real-time mode; `servo_config` (dynamixel, lx16a): the robot's servo config (a path, or
+    for dynamixel a packaged name), which the emulator and the driver both take (its robot
+    file too)."""
+    if kind not in SUITE_DRIVERS:
+        raise ValueError(f'unknown driver {kind!r}; use {", ".join(SUITE_DRIVERS)} or -- '
+                         '<argv>')
     py = sys.executable
+    if kind in EMULATED_DRIVERS:
+        driver, emulator = EMULATED_DRIVERS[kind]
+        link = f'{links_dir}/{kind}'
+        config = ['--servo-config', servo_config] if servo_config else []
+        params = ['-p', f'servo_config:={servo_config}'] if servo_config else []
+        return ([Setup([py, '-m', emulator, '--servo-link', link, '--scene', scene, *config],
+                       (link,))],
+                [py, '-m', driver, '--ros-args', '-p', f'port:={link}', *params])
     node = [py, '-m', NODE_KINDS[driver_node(kind)].module, '--ros-args']
     if kind == 'sim':
         return [], node + ['-p', 'mode:=realtime', '-p', f'scene:={scene}']
@@ -427,17 +445,25 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     --servo-config yet): python -m hexapod_conformance.conformance --driver dynamixel
     --servo-config phantomx."""
     parser = argparse.ArgumentParser(description=__doc__.split('\n')[0])
-    parser.add_argument('--driver', default='dynamixel', choices=tuple(DRIVER_NODES))
+    parser.add_argument('--driver', default='dynamixel', choices=SUITE_DRIVERS)
     parser.add_argument('--scene', default='flat')
     parser.add_argument('--servo-config', default='', help='a path or a packaged name')
-    parser.add_argument('--rate', type=float, default=20.0)
+    parser.add_argument('--rate', type=float, default=None,
+                        help="the rate the driver runs at (Hz; default its own: 20, lx16a 12.5)")
     parser.add_argument('--tolerance', type=float, default=0.05)
     parser.add_argument('--command-timeout', type=float, default=0.5)
     a = parser.parse_args(argv)
-    robot = (load_servo_config(a.servo_config).robot or None) if a.driver != 'sim' else None
+    rate = a.rate or 20.0
+    if a.driver == 'lx16a':
+        from hexapod_lx16a.bus import DEFAULT_RATE
+        from hexapod_lx16a.config import load_config
+        robot, rate = load_config(a.servo_config).robot or None, a.rate or DEFAULT_RATE
+    else:
+        robot = (load_servo_config(a.servo_config).robot or None) if a.driver != 'sim' \
+            else None
     with tempfile.TemporaryDirectory() as tmp:
         setup, driver = driver_commands(a.driver, tmp, a.scene, a.servo_config)
-        checks = run_suite(driver, setup, rate=a.rate, tolerance=a.tolerance,
+        checks = run_suite(driver, setup, rate=rate, tolerance=a.tolerance,
                            command_timeout=a.command_timeout, log_dir=f'{tmp}/logs',
                            robot=robot)
     return report(checks)

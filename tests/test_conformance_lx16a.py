@@ -1,0 +1,23 @@
+"""The conformance suite on the LX-16A robot: the LX-16A driver (hexapod_lx16a) and its
+emulator (hexapod_dynamixel_emulator.lx16a, the wire's time at 115200 baud included) at the
+driver's default rate; position measured, no foot force, no IMU, no effort."""
+from hexapod_conformance.conformance import driver_commands, report, run_suite
+from hexapod_lx16a.bus import DEFAULT_RATE
+from hexapod_lx16a.config import load_config
+import pytest
+
+pytestmark = [pytest.mark.ros, pytest.mark.realtime]
+
+
+def test_the_lx16a_robot_conforms(tmp_path, capsys):
+    setup, driver = driver_commands('lx16a', str(tmp_path))
+    checks = run_suite(driver, setup, rate=DEFAULT_RATE, log_dir=str(tmp_path / 'logs'),
+                       robot=load_config().robot)
+    out = report(checks)
+    log = tmp_path / 'logs' / 'driver.log'
+    text = capsys.readouterr().out + '\ndriver log:\n' + (
+        '\n'.join(log.read_text().splitlines()[-30:]) if log.is_file() else '(none)')
+    assert out == 0, text
+    claims = next(c for c in checks if c.name == 'capabilities announced')
+    for said in ('foot_force none', 'imu False', 'effort none', 'position measured'):
+        assert said in claims.detail, text
