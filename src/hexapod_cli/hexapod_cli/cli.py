@@ -265,16 +265,19 @@ def cmd_tune(args) -> int:
     from hexapod_studies.tune import load_tune, resolve_tune, Tuner
     spec = load_tune(resolve_tune(args.spec))
     trials = args.trials or spec.trials
-    runs = trials * len(spec.training_seeds) + 2 * len(spec.held_out_seeds)
-    whole = tune_seconds(trials, len(spec.training_seeds), len(spec.held_out_seeds),
-                         spec.duration, spec.rate, args.jobs, args.fast)
+    families, rates = spec.validated_on
+    training = len(spec.training_seeds) * len(spec.trained_on)
+    runs = trials * training + 2 * len(spec.held_out_seeds) * len(families) * len(rates)
+    whole = tune_seconds(trials, training, len(spec.held_out_seeds), spec.duration,
+                         spec.rate, args.jobs, args.fast, [(len(families), r) for r in rates],
+                         args.fast_validation)
     if whole > 3600 and not args.yes:
         print(f'tune {spec.name}: {runs} runs, about {minutes(whole)} {args.jobs} at a time: '
               'over an hour; run again with --yes to start it', file=sys.stderr)
         return 2
     out = Path(args.out) if args.out else _bags_root(args) / f'tune_{spec.name}'
     tuner = Tuner(spec, out, jobs=args.jobs, composed=not args.processes,
-                  storage=args.storage, fast=args.fast)
+                  storage=args.storage, fast=args.fast, fast_validation=args.fast_validation)
     try:
         tuner.open()                # the directory's lock first: nothing is written before
         tuner.runner = make_runner(args.ray, args.jobs)
@@ -654,6 +657,9 @@ def _add_tune(sub: _Subcommands) -> None:
     p.add_argument('--fast', action='store_true', help="step the trials' runs in one process "
                    "without DDS (the graph's measures exactly, no bags; the validation runs "
                    'the graph)')
+    p.add_argument('--fast-validation', action='store_true', help='step the validation\'s '
+                   'runs in one process too, where fast.py steps them (it is the graph bit for '
+                   'bit: tests/test_fast_run.py)')
     _yes_option(p)
 
 

@@ -32,7 +32,7 @@ import json
 import math
 from pathlib import Path
 import re
-from typing import Any, Callable, Dict, List, Mapping, Sequence
+from typing import Any, Callable, Dict, List, Mapping, Sequence, Tuple
 
 from hexapod_experiment.experiment import ConfigError, Experiment, load_config, load_experiment
 from hexapod_experiment.experiment import parse_experiment, resolve_experiment, share_directory
@@ -319,15 +319,21 @@ def campaign_seconds(camp: Campaign, jobs: int, fast: bool = False) -> float:
 
 
 def tune_seconds(trials: int, training_seeds: int, held_out_seeds: int, duration: float,
-                 rate: float, jobs: int, fast: bool = False) -> float:
+                 rate: float, jobs: int, fast: bool = False,
+                 validation: Sequence[Tuple[int, float]] = (),
+                 fast_validation: bool = False) -> float:
     """Wall seconds of a tuning study: its trials one after the other, each its training
-    seeds' runs `jobs` at a time (so 3 seeds on 2 jobs take two runs' time), `fast` or on the
-    graph, then the validation: the base and the best on every held-out seed, on the graph."""
-    one = run_seconds(duration, rate)
+    runs (training_seeds: their number) `jobs` at a time (so 3 seeds on 2 jobs take two runs'
+    time), `fast` or on the graph, then the validation: the base and the best on every
+    held-out seed, on the graph unless fast_validation; `validation`: (families, rate) of each
+    validation rate (default: one family at `rate`)."""
     jobs = max(jobs, 1)
     rounds = math.ceil(training_seeds / jobs)
-    return trials * rounds * one / (FAST_SPEEDUP if fast else 1.0) + \
-        math.ceil(2 * held_out_seeds / jobs) * one
+    out = trials * rounds * run_seconds(duration, rate) / (FAST_SPEEDUP if fast else 1.0)
+    for families, r in validation or [(1, rate)]:
+        out += math.ceil(2 * held_out_seeds * families / jobs) * run_seconds(duration, r) / (
+            FAST_SPEEDUP if fast_validation else 1.0)
+    return out
 
 
 def minutes(seconds: float) -> str:

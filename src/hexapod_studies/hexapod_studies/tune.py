@@ -22,6 +22,12 @@ through the orchestrator, as a campaign's do).
       pitch_rms_deg: 1.0
       slippage_mm: 0.01
       cost_of_transport: 0.1
+      progress: -1.0                 # (a negative weight rewards a measure: m walked)
+    training_families: [rough:difficulty=0.25, rough:difficulty=0.75]   # optional: train
+                                     # across these (each seed on each), default [family]
+    validation_families: [rough:difficulty=0.25, rough:difficulty=0.5, rough:difficulty=1.0]
+    validation_rates: [20.0, 100.0]  # optional: validated on every family x rate (default
+                                     # [family] x [rate]), each held-out seed a pair
 
 A trial's score is the mean over the training seeds of sum_m w_m x measure_m; a run that
 fell, failed its outcome check or whose node died scores WORST, and the trial records why
@@ -32,8 +38,8 @@ a trial a kill interrupted (Ctrl-C, or SIGKILL: its Optuna heartbeat stops) is n
 but run again with its parameters, and the --fast workers die with their study.
 A trial's runs record only what the measures read (MEASURED_TOPICS): the same measures as the
 full bag (lockstep is deterministic), a third of its size; with --fast they are stepped in one
-process without DDS (fast.py: the graph's measures exactly, no bag), the validation always on
-the graph.
+process without DDS (fast.py: the graph's measures exactly, no bag), the validation on the
+graph unless asked (`--fast-validation`: fast.py is the graph bit for bit, tests/test_fast_run.py).
 """
 from __future__ import annotations
 
@@ -49,7 +55,8 @@ from hexapod_experiment.experiment import SECTIONS, shipped_file, share_director
 
 SPEC_KEYS = {'name', 'description', 'base', 'family', 'duration', 'rate', 'training_seeds',
              'held_out_seeds', 'trials', 'sampler', 'sampler_seed', 'parameters',
-             'objective', 'storage'}
+             'objective', 'storage', 'training_families', 'validation_families',
+             'validation_rates'}
 SAMPLERS = ('tpe', 'cmaes')
 # the sections a study may tune (the controller's, not the simulated robot's)
 TUNABLE = ('gait', 'legs', 'posture')
@@ -99,17 +106,31 @@ class TuneSpec:
     storage: Optional[str] = None
     description: str = ''
     base_experiment: Optional[Experiment] = field(default=None, repr=False)
+    training_families: List[str] = field(default_factory=list)    # [] : [family]
+    validation_families: List[str] = field(default_factory=list)  # [] : [family]
+    validation_rates: List[float] = field(default_factory=list)   # [] : [rate]
 
-    def experiment(self, values: Mapping[str, Any], seed: int, name: str) -> Experiment:
-        """The base case with `values` (section.key -> value) on the family, at the seed."""
+    @property
+    def trained_on(self) -> List[str]:
+        return self.training_families or [self.family]
+
+    @property
+    def validated_on(self) -> Tuple[List[str], List[float]]:
+        return self.validation_families or [self.family], self.validation_rates or [self.rate]
+
+    def experiment(self, values: Mapping[str, Any], seed: int, name: str,
+                   family: Optional[str] = None, rate: Optional[float] = None) -> Experiment:
+        """The base case with `values` (section.key -> value) on the family (or `family`), at
+        the seed and the rate (or `rate`)."""
         from .report import MEASURED_TOPICS
         d = self.base_experiment.to_dict()
         d.pop('realism_world', None)
         for k, v in values.items():
             section, _, key = k.partition('.')
             d[section] = {**d.get(section, {}), key: v}
-        d.update(name=name, scene=self.family, seed=seed, control_rate=self.rate,
-                 duration=self.duration, record=dict(topics=list(MEASURED_TOPICS)))
+        d.update(name=name, scene=family or self.family, seed=seed,
+                 control_rate=rate or self.rate, duration=self.duration,
+                 record=dict(topics=list(MEASURED_TOPICS)))
         return parse_experiment(d, self.base_experiment.source)
 
 
@@ -215,9 +236,36 @@ def parse_tune(spec: Any, resolve_case: Callable[[str], Path] = resolve_experime
                     _number(spec, 'rate', 20.0), training, held_out,
                     _number(spec, 'trials', 30, int), ranges, weights, sampler,
                     _number(spec, 'sampler_seed', 0, int, positive=False), storage,
-                    description, base_exp)
+                    description, base_exp, _families(spec, 'training_families'),
+                    _families(spec, 'validation_families'), _rates(spec))
     _check_runs(tune)
     return tune
+
+
+def _families(spec: Mapping[str, Any], key: str) -> List[str]:
+    """An optional list of scene specs, each parsed (ConfigError naming the key)."""
+    from hexapod_description.scenes import parse_scene_spec
+    v = spec.get(key, [])
+    if not (isinstance(v, list) and all(isinstance(f, str) and f for f in v)):
+        raise ConfigError(f'{key}: must be a list of scene specs, got {v!r}')
+    if len(set(v)) != len(v):
+        raise ConfigError(f'{key}: a family is listed twice')
+    for f in v:
+        try:
+            parse_scene_spec(f)
+        except ValueError as e:
+            raise ConfigError(f'{key}: {e}') from None
+    return list(v)
+
+
+def _rates(spec: Mapping[str, Any]) -> List[float]:
+    v = spec.get('validation_rates', [])
+    if not (isinstance(v, list) and all(not isinstance(r, bool) and isinstance(r, (int, float))
+                                        and math.isfinite(r) and r > 0 for r in v)):
+        raise ConfigError(f'validation_rates: must be a list of rates (Hz) > 0, got {v!r}')
+    if len(set(v)) != len(v):
+        raise ConfigError('validation_rates: a rate is listed twice')
+    return [float(r) for r in v]
 
 
 def _objective(objective: Any) -> Dict[str, float]:
@@ -255,6 +303,14 @@ def _check_runs(tune: TuneSpec) -> None:
                 tune.experiment({r.name: r.low for r in ranges}, seed, 'check')
             except ConfigError as e:
                 raise ConfigError(f'{key}: seed {seed}: {e}') from None
+    families, rates = tune.validated_on
+    grid = [('training_families', f, tune.rate) for f in tune.trained_on] + [
+        ('validation_families', f, r) for f in families for r in rates]
+    for key, family, rate in grid:
+        try:
+            tune.experiment({r.name: r.low for r in ranges}, training[0], 'check', family, rate)
+        except ConfigError as e:
+            raise ConfigError(f'{key}: {family} at {rate:g} Hz: {e}') from None
 
 
 def load_tune(path: Path) -> TuneSpec:
@@ -286,13 +342,15 @@ class Tuner:
 
     def __init__(self, spec: TuneSpec, out: Path, jobs: int = 1, composed: bool = True,
                  storage: Optional[str] = None, log: Callable[[str], None] = print,
-                 fast: bool = False, runner: Optional[Callable[..., List[Any]]] = None
-                 ) -> None:
+                 fast: bool = False, runner: Optional[Callable[..., List[Any]]] = None,
+                 fast_validation: bool = False) -> None:
         """fast: the trials' runs stepped in one process (fast.py: the graph's measures,
-        exactly, without its bags); the validation always runs the graph. runner: run_many's
-        interface (the local pool by default; distributed.RayRunner), closed with the study."""
+        exactly, without its bags); the validation runs the graph unless fast_validation.
+        runner: run_many's interface (the local pool by default; distributed.RayRunner),
+        closed with the study."""
         from hexapod_bringup.pool import run_many
         self.spec, self.out, self.jobs, self.composed = spec, Path(out), jobs, composed
+        self.fast_validation = fast_validation
         self.fast, self.runner = fast, runner or run_many
         self._pool = None
         self._lock = None
@@ -385,7 +443,8 @@ class Tuner:
                     training_seeds=s.training_seeds, held_out_seeds=s.held_out_seeds,
                     sampler=s.sampler, sampler_seed=s.sampler_seed,
                     parameters={r.name: [r.low, r.high, r.log] for r in s.parameters},
-                    objective=s.objective)
+                    objective=s.objective, **({'training_families': s.training_families}
+                                              if s.training_families else {}))
 
     # -- trials --------------------------------------------------------------------------
     def completed(self) -> int:
@@ -430,10 +489,13 @@ class Tuner:
         from .campaign import execute, fast_row
         from .campaign_spec import PlannedRun
         runs = []
-        for seed in seeds:
-            exp = self.spec.experiment(values, seed, f's{seed}')
-            run = PlannedRun('', exp.name, self.spec.family, seed, 'trial', self.spec.rate, exp)
-            runs.append((run, self._fresh(self.out / where / exp.name)))
+        families = self.spec.trained_on
+        for k, family in enumerate(families):
+            for seed in seeds:
+                name = f's{seed}' if len(families) == 1 else f'f{k}_s{seed}'
+                exp = self.spec.experiment(values, seed, name, family)
+                run = PlannedRun('', exp.name, family, seed, 'trial', self.spec.rate, exp)
+                runs.append((run, self._fresh(self.out / where / exp.name)))
         if self.fast and self.runner is run_many and self.jobs > 1:
             rows = list(self._fast_pool().map(fast_row, *zip(*runs)))
         else:
@@ -497,12 +559,13 @@ class Tuner:
         """The base case and the best on the held-out seeds, a campaign of two cases (its
         directory out/validation, resumable like any campaign's)."""
         from hexapod_bringup.orchestrator import code_revision
-        from .campaign import execute
+        from .campaign import execute, fast_execute
         from .campaign_spec import Campaign
         from .results import append_result, pending, read_results, write_table
         s = self.spec
+        families, rates = s.validated_on
         camp = Campaign(f'{s.name}_{VALIDATION}', s.duration, list(s.held_out_seeds),
-                        [s.family], [s.base, str(best)], [s.rate], '',
+                        families, [s.base, str(best)], rates, '',
                         {s.base: s.base_experiment, str(best): load_experiment(best)})
         root = self.out / VALIDATION
         root.mkdir(parents=True, exist_ok=True)
@@ -515,7 +578,8 @@ class Tuner:
                 self.log(f'validation {row["name"]}: {"ok" if row["ok"] else "FAILED"}'
                          f'{" (fell)" if row.get("fell") else ""}')
         self.runner([(r, root / 'runs' / r.name) for r in todo], self.jobs,
-                    composed=self.composed, progress=False, fn=execute, on_done=done)
+                    composed=self.composed, progress=False,
+                    fn=fast_execute if self.fast_validation else execute, on_done=done)
         results = read_results(root)
         write_table(root, plan, results)
         rows = [dict(results[r.key], case='best' if r.case == str(best) else r.case)
@@ -543,8 +607,10 @@ class Tuner:
         except (RuntimeError, ValueError) as e:
             importances = {f'(not computed: {e})': float('nan')}
         best = study.best_trial
+        families, rates = s.validated_on
+        trained = ', '.join(f'`{f}`' for f in s.trained_on)
         lines = [f'# Tuning study {s.name}', '', s.description, '',
-                 f'`{s.base}` on `{s.family}`, {s.duration:g} s at {s.rate:g} Hz; sampler '
+                 f'`{s.base}` trained on {trained}, {s.duration:g} s at {s.rate:g} Hz; sampler '
                  f'{s.sampler} (seed {s.sampler_seed}); {len(trials)} trials ({len(done)} '
                  f'complete, {len(worst)} of them scored worst: a run fell or failed; '
                  f'{len(failed)} failed; {len(interrupted)} interrupted and run again); '
@@ -561,6 +627,9 @@ class Tuner:
         lines += [f'| {k} | {v:.3f} |' for k, v in importances.items()] or ['| - | - |']
         lines += ['', f'![history]({plot.name})', '',
                   f'## Held out: best against {s.base} on seeds {s.held_out_seeds}', '',
+                  'On ' + ', '.join(f'`{f}`' for f in families) + ' at ' +
+                  ', '.join(f'{r:g}' for r in rates) + ' Hz: where the tuned parameters hold '
+                  f'and where they lose to {s.base} (falls; progress: a stall).', '',
                   f'(on the seed: best - base, {PAIRED_CELL}; falls [Wilson 95 %])', '']
         lines += compare_cases(rows, s.base, 'best', COMPARED + tuple(
             m for m in s.objective if m not in COMPARED)) if rows else ['(not run)']

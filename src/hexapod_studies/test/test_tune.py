@@ -162,3 +162,42 @@ def test_a_study_whose_every_trial_failed_says_so(tmp_path):
     with pytest.raises(RuntimeError, match=r'no trial of the study t finished: 2 failed '
                        r'\(trial 0: RuntimeError: every run dies\)'):
         t.best_experiment()
+
+
+def test_a_study_trains_and_validates_across_families_and_rates(tmp_path):
+    """training_families: every training seed on every family; validation_families x
+    validation_rates: the held-out grid (the validation campaign's plan, run on the fast path
+    here: fast.py is the graph bit for bit)."""
+    spec = parse_tune({**SPEC, 'training_families': ['rough:difficulty=0.25',
+                                                     'rough:difficulty=0.75'],
+                       'validation_families': ['rough:difficulty=0.25',
+                                               'rough:difficulty=1.0'],
+                       'validation_rates': [20.0, 50.0], 'held_out_seeds': [5],
+                       'objective': {'roll_rms_deg': 1.0, 'progress': -5.0}})
+    assert spec.trained_on == ['rough:difficulty=0.25', 'rough:difficulty=0.75']
+    exp = spec.experiment({}, 5, 'x', 'rough:difficulty=1.0', 50.0)
+    assert exp.scene_spec().startswith('rough:') and exp.control_rate == 50.0
+    t = Tuner(spec, tmp_path, log=lambda s: None, fast=True, fast_validation=True)
+    t.open()
+    try:
+        rows = t.run({}, [0], 'one')
+        assert sorted(r['family'] for r in rows) == spec.trained_on
+        t.study.enqueue_trial({'legs.omega_n': 100.0, 'legs.zeta': 0.7})
+        t.optimize(1)
+        done = t.validate(t.best_experiment())
+    finally:
+        t.close()
+    cells = sorted((r['family'], r['rate'], r['case']) for r in done)
+    assert cells == sorted((f, r, c) for f in spec.validation_families
+                           for r in (20.0, 50.0) for c in ('case4', 'best'))
+
+
+@pytest.mark.parametrize('change,words', [
+    ({'training_families': ['moon']}, 'training_families: unknown scene'),
+    ({'validation_families': 'rough'}, 'validation_families: must be a list'),
+    ({'validation_rates': [20.0, 0.0]}, 'validation_rates: must be a list of rates'),
+    ({'validation_rates': [20.0, 20.0]}, 'validation_rates: a rate is listed twice'),
+])
+def test_bad_training_and_validation_grids_are_refused(change, words):
+    with pytest.raises(ConfigError, match=words):
+        parse_tune({**SPEC, **change})
