@@ -19,6 +19,7 @@ LAYERS = (
      'hexapod_state_publisher'),                             # the controllers and the simulator
     ('hexapod_dynamixel', 'hexapod_teleop', 'hexapod_navigation',
      'hexapod_state_estimation'),                # the real driver; teleops; goals; odometry
+    ('hexapod_lx16a',),                 # a second real driver, on the first's safety and caps
     ('hexapod_dynamixel_emulator',),                         # its hardware, on the simulator
     ('hexapod_experiment', 'hexapod_recording'),             # what a run is; its bag
     ('hexapod_viewing',),                                    # a bag or a live run, seen

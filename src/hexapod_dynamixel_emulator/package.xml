@@ -13,6 +13,7 @@
   <exec_depend>hexapod_lx16a</exec_depend>
   <exec_depend>hexapod_sim_bridge</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-serial</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

@@ -10,8 +10,9 @@ links (links.py) and its bring-up stand, with another bus; the driver's package
 (hexapod_lx16a) stays free of MuJoCo. The servos answer the protocol of
 hexapod_lx16a.protocol: MOVE_TIME_WRITE (the goal reached over its time: a linear ramp of
 the joint's target, as the servo's own interpolation), LOAD_OR_UNLOAD_WRITE, and the reads
-POS_READ, TEMP_READ, VIN_READ, ID_READ, ANGLE_OFFSET_READ (0: the config's offset is the
-whole calibration); a packet with a bad checksum is ignored and nothing answers a broadcast,
+POS_READ, TEMP_READ, VIN_READ, ID_READ (to 254 too, answered when one servo is on the bus
+alone), ID_WRITE (one servo), ANGLE_OFFSET_READ (0: the config's offset is the whole
+calibration); a packet with a bad checksum is ignored and nothing answers a broadcast,
 as on a real bus. A MOVE_TIME_WRITE to an unloaded servo loads it (the cautious reading of
 the protocol: a driver must not move a servo it switched off). Positions come from the
 simulated joints through the config's map (a servo pushed past its range reads beyond
@@ -104,9 +105,9 @@ class Lx16aBus:
     def _wire(self, n_bytes: int) -> float:
         return P.wire_seconds(n_bytes, self.args.baud) if self.args.baud else 0.0
 
-    def _answer(self, fd: int, pkt: P.Packet, request_bytes: int) -> None:
+    def _answer(self, fd: int, servo_id: int, cmd: int, request_bytes: int) -> None:
         """The answer, once the request and it would have crossed the wire."""
-        pkt_out = P.answer(pkt.servo_id, pkt.cmd, self._value(pkt.servo_id, pkt.cmd))
+        pkt_out = P.answer(servo_id, cmd, self._value(servo_id, cmd))
         now = time.monotonic()
         due = max(now, self.wire_free) + self._wire(request_bytes) + self.args.reply_delay + \
             self._wire(len(pkt_out))
@@ -128,8 +129,11 @@ class Lx16aBus:
             size = len(pkt.params) + 6
             targets = self.answering if pkt.servo_id == P.BROADCAST_ID else \
                 {pkt.servo_id} & self.answering
-            if pkt.cmd in P.READS and not pkt.params and pkt.servo_id in self.answering:
-                self._answer(fd, pkt, size)
+            if pkt.cmd in P.READS and not pkt.params:
+                if pkt.servo_id in self.answering:
+                    self._answer(fd, pkt.servo_id, pkt.cmd, size)
+                elif pkt.cmd == P.ID_READ and len(targets) == 1:   # the one servo there
+                    self._answer(fd, next(iter(targets)), pkt.cmd, size)
                 continue
             self.wire_free = max(time.monotonic(), self.wire_free) + self._wire(size)
             if pkt.cmd == P.MOVE_TIME_WRITE and len(pkt.params) == 4:
@@ -142,6 +146,15 @@ class Lx16aBus:
             elif pkt.cmd == P.LOAD_OR_UNLOAD_WRITE and len(pkt.params) == 1:
                 for i in targets:
                     self._load(i, bool(pkt.params[0]))
+            elif pkt.cmd == P.ID_WRITE and len(pkt.params) == 1 and len(targets) == 1 and \
+                    pkt.params[0] <= P.MAX_ID and pkt.params[0] not in self.by_id:
+                self._rename(next(iter(targets)), pkt.params[0])
+
+    def _rename(self, old: int, new: int) -> None:
+        """ID_WRITE: the servo answers to `new` from now on."""
+        for table in (self.by_id, self.index, self.loaded, self.ramp):
+            table[new] = table.pop(old)
+        self.answering = (self.answering - {old}) | {new}
 
     def _load(self, servo_id: int, on: bool) -> None:
         self.loaded[servo_id] = on
@@ -169,7 +182,9 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument('--limp', action='store_true', help='servos start unloaded')
     p.add_argument('--corrupt-every', type=int, default=0)
     p.add_argument('--drop-every', type=int, default=0)
-    p.add_argument('--missing-id', type=int, action='append', default=[], metavar='ID')
+    p.add_argument('--missing-id', type=int, action='append', default=[], metavar='ID',
+                   help='a servo that does not answer (repeatable; all but one: one servo '
+                   'alone on the bus, to set its id)')
     p.add_argument('--reverse-id', type=int, action='append', default=[], metavar='ID')
     p.add_argument('--temperature', type=_id_value(float), action='append', default=[],
                    metavar='ID:C')

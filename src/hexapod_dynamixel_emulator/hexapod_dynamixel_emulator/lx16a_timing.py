@@ -42,8 +42,11 @@ def time_ticks(ticks: int, baud: int, rate: float = DEFAULT_RATE) -> str:
                 raise SystemExit('lx16a_timing: the emulator did not start')
             port = serial.Serial(link, cfg.baudrate, timeout=0.002)
             bus = Bus(port, 0.02, cfg.baudrate)
-            held = bus.positions(ids)
-            goals = [(i, p) for i, p in held.items() if p is not None]
+            held = bus.positions(ids, retries=5)
+            if None in held.values():
+                raise SystemExit(f'lx16a_timing: servos not answering: {held}')
+            goals = list(held.items())
+            read_errors, exchanges = bus.read_errors, bus.exchanges
             times: List[float] = []
             bytes0 = bus.bytes
             for k in range(ticks):
@@ -63,7 +66,8 @@ def time_ticks(ticks: int, baud: int, rate: float = DEFAULT_RATE) -> str:
     return (f'LX-16A x {len(ids)}, emulator wire {baud or "none"}: reads + writes a tick '
             f'median {statistics.median(times):.2f} ms, p95 {times[int(0.95 * len(times))]:.2f}'
             f' ms, max {times[-1]:.2f} ms; {per_tick:.0f} bytes a tick ({wire:.1f} ms at '
-            f'{cfg.baudrate} baud); failed reads {bus.read_errors}/{bus.exchanges}')
+            f'{cfg.baudrate} baud); failed reads {bus.read_errors - read_errors}/'
+            f'{bus.exchanges - exchanges}')
 
 
 def main(argv: Sequence[str] = None) -> int:

@@ -65,7 +65,8 @@ class Bus:
         self._dirty = False     # a read failed: clear the input first
 
     def read(self, servo_id: int, cmd: int) -> Optional[int]:
-        """One servo's answer to the read `cmd` (its value), None if none came in time."""
+        """One servo's answer to the read `cmd` (its value), None if none came in time. An
+        ID_READ to 254 takes any servo's answer (the one servo on the bus)."""
         if self._dirty:
             self.port.reset_input_buffer()
             self.parser.reset()
@@ -78,7 +79,8 @@ class Bus:
         while True:
             data = self.port.read(max(1, self.port.in_waiting))
             for pkt in self.parser.feed(data):
-                value = pkt.value() if (pkt.servo_id, pkt.cmd) == (servo_id, cmd) else None
+                mine = pkt.servo_id == servo_id or servo_id == P.BROADCAST_ID
+                value = pkt.value() if mine and pkt.cmd == cmd else None
                 if value is not None:
                     self.bytes += P.answer_length(cmd)
                     return value
@@ -114,6 +116,10 @@ class Bus:
     def load(self, ids: Sequence[int], on: bool) -> None:
         """Torque on or off (LOAD_OR_UNLOAD_WRITE) for each servo, in one write."""
         self._write(b''.join(P.load_or_unload(i, on) for i in ids))
+
+    def set_id(self, servo_id: int, new_id: int) -> None:
+        """ID_WRITE (to 254: the one servo on the bus)."""
+        self._write(P.id_write(servo_id, new_id))
 
     def _write(self, data: bytes) -> None:
         self.port.write(data)

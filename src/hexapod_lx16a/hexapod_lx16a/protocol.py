@@ -17,7 +17,9 @@ The commands the driver uses: MOVE_TIME_WRITE (position 0-1000 over 0-240 deg, 5
 centre, and the time in ms the servo takes to get there, 0-30000), LOAD_OR_UNLOAD_WRITE
 (0: unload, the motor free, torque off; 1: load), POS_READ (a signed 16-bit position: it can
 leave 0-1000 slightly when pushed beyond the range), TEMP_READ (deg C), VIN_READ (mV),
-ID_READ, ANGLE_OFFSET_READ (signed, -125..125 of 0.24 deg each). Wire time of a packet:
+ID_READ (sent to 254, the broadcast, it is answered by the one servo on the bus: how an
+unknown servo's id is found, connected alone), ID_WRITE (a new id, kept across power-offs),
+ANGLE_OFFSET_READ (signed, -125..125 of 0.24 deg each). Wire time of a packet:
 len x 10 bits / baud (8N1: a start and a stop bit a byte).
 """
 from __future__ import annotations
@@ -38,6 +40,7 @@ OFFSET_DEG_PER_UNIT = 0.24  # ANGLE_OFFSET_READ
 MAX_LENGTH = 7              # the longest LEN of the protocol's commands (MOVE_TIME_WRITE's)
 
 MOVE_TIME_WRITE = 1
+ID_WRITE = 13
 ID_READ = 14
 ANGLE_OFFSET_READ = 19
 TEMP_READ = 26
@@ -48,7 +51,7 @@ LOAD_OR_UNLOAD_WRITE = 31
 # a read command -> the struct format of its answer's parameters
 READS: Dict[int, str] = {ID_READ: '<B', ANGLE_OFFSET_READ: '<b', TEMP_READ: '<B',
                          VIN_READ: '<H', POS_READ: '<h'}
-WRITES: Dict[int, int] = {MOVE_TIME_WRITE: 4, LOAD_OR_UNLOAD_WRITE: 1}    # -> params
+WRITES: Dict[int, int] = {MOVE_TIME_WRITE: 4, ID_WRITE: 1, LOAD_OR_UNLOAD_WRITE: 1}  # params
 
 
 def checksum(servo_id: int, length: int, cmd: int, params: bytes = b'') -> int:
@@ -89,12 +92,20 @@ def load_or_unload(servo_id: int, load: bool) -> bytes:
     return encode(servo_id, LOAD_OR_UNLOAD_WRITE, bytes([1 if load else 0]))
 
 
+def id_write(servo_id: int, new_id: int) -> bytes:
+    """Give a servo (or, to 254, the one servo on the bus) the id `new_id` (0-253)."""
+    if not 0 <= new_id <= MAX_ID:
+        raise ValueError(f'new id {new_id}: 0-{MAX_ID}')
+    return encode(servo_id, ID_WRITE, bytes([new_id]))
+
+
 def read_request(servo_id: int, cmd: int) -> bytes:
-    """A read command (READS) to one servo: no parameters."""
+    """A read command (READS) to one servo (no parameters); ID_READ may go to 254."""
     if cmd not in READS:
         raise ValueError(f'command {cmd} is not a read this module knows: {sorted(READS)}')
-    if servo_id == BROADCAST_ID:
-        raise ValueError('a read goes to one servo: a broadcast gets no answer')
+    if servo_id == BROADCAST_ID and cmd != ID_READ:
+        raise ValueError('a read goes to one servo: only ID_READ may be broadcast (the one '
+                         'servo on the bus answers)')
     return encode(servo_id, cmd)
 
 

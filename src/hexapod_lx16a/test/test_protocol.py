@@ -25,6 +25,7 @@ def test_a_move_carries_position_and_time_little_endian():
                                   lambda: P.move_time_write(1, 500, 30001),
                                   lambda: P.encode(255, 1),
                                   lambda: P.read_request(P.BROADCAST_ID, P.POS_READ),
+                                  lambda: P.id_write(1, 254),
                                   lambda: P.read_request(1, P.MOVE_TIME_WRITE)])
 def test_out_of_range_packets_are_refused(call):
     with pytest.raises(ValueError):
