@@ -72,7 +72,7 @@ def _inertial_el(parent: ET.Element, inertial: Inertial) -> None:
 ROBOT_CONTYPE, TERRAIN_CONAFFINITY = 1, 1   # robot geoms collide with terrain, not each other
 # colours (r g b a) of the MJCF geoms and the URDF materials alike
 COLOURS = {'torso': '0.2 0.4 0.7 1', 'leg': '0.25 0.3 0.35 1', 'foot': '0.1 0.1 0.1 1',
-           'terrain': '0.6 0.45 0.3 1'}
+           'terrain': '0.6 0.45 0.3 1', 'ice': '0.75 0.9 1 1'}
 
 
 def leg_segments(robot: RobotParams) -> Tuple[Tuple[str, Segment, str, str], ...]:
@@ -149,10 +149,14 @@ def _mjcf_terrain(world: ET.Element, robot: RobotParams, scene: Scene, solref: s
     ET.SubElement(world, 'geom', name='ground', type='plane', size='5 5 0.1', material='grid',
                   **terrain)
     for box in scene.boxes:
+        own = terrain
+        if box.friction:    # its own surface: above the feet's priority, so it is the one
+            own = dict(terrain, friction=_f(box.friction, *robot.foot_friction[1:]),
+                       priority='2')
         ET.SubElement(world, 'geom', name=box.name, type='box', pos=_f(*box.pos),
                       size=_f(*box.half_size),
                       quat=_f(*box.quat()),
-                      rgba=COLOURS['terrain'], **terrain)
+                      rgba=COLOURS['ice' if box.friction else 'terrain'], **own)
 
 
 def _start_pose(robot: RobotParams, scene: Scene) -> Dict[str, Tuple[float, ...]]:

@@ -60,6 +60,7 @@ class Box:
     half_size: Vec3
     pitch: float = 0.0
     roll: float = 0.0
+    friction: float = 0.0     # sliding friction of its surface (0: the robot's feet's)
 
     def quat(self) -> Tuple[float, float, float, float]:
         """w x y z of R = Ry(pitch) Rx(roll)."""
@@ -112,7 +113,32 @@ DIFFICULTY: Dict[str, Dict[str, Tuple[float, float]]] = {
     'rough': {'max_height': (0.01, 0.05)},
     'slope': {'angle_deg': (3.0, 20.0)},
     'stairs': {'rise': (0.01, 0.05)},
+    # the frontier (FRONTIER below): beyond what the paper's gait steps on
+    'stones': {'size': (0.07, 0.035), 'gap': (0.01, 0.05)},
+    'gaps': {'gap': (0.01, 0.06)},
+    'obstacles': {'min_height': (0.02, 0.08), 'max_height': (0.04, 0.14)},
+    'steep': {'angle_deg': (15.0, 35.0)},
+    'ice': {'mu': (0.5, 0.05), 'cover': (0.3, 0.8)},
 }
+# The frontier families, scaled to this robot (robot.yaml; the paper's gait): a swing lifts a
+# foot 0.06 m (step_height) and moves it 0.015 m (stroke) a step; the foot is a 0.01 m sphere;
+# the torso's underside stands 0.106 m above the feet; the legs reach 0.122 m out from the TC
+# joint. legged_gym's curriculum (terrain.py: stepping stones, gaps, pits, discrete obstacles,
+# slopes) scaled so that difficulty 0 is within that and 1 beyond it:
+# - stones: square stones on a lattice, 0.1 m above pits: stones 0.07 -> 0.035 m (3.5 foot
+#   diameters), gaps 0.01 -> 0.05 m (a foot fits in from 0.02: it falls 0.1 m, above the
+#   step height);
+# - gaps: trenches 0.1 m deep across the lane every 0.12 m, 0.01 -> 0.06 m wide (a stride
+#   is 0.015 m: a foot reaches every trench);
+# - obstacles: 12 blocks 0.04-0.08 m wide, 0.02-0.04 m high at 0 to 0.08-0.14 m at 1 (the
+#   step height 0.06 m is passed at difficulty 0.3; the torso's clearance at 0.8);
+# - steep: the slope the robot stands on (on=1), 15 -> 35 deg (slope's own curriculum
+#   stops at 20);
+# - ice: low-friction patches 2 mm thick, mu 0.5 -> 0.05 (the feet's is 1.0), covering 30 ->
+#   80 % of the lane.
+FRONTIER = ('stones', 'gaps', 'obstacles', 'steep', 'ice')
+PLATFORM_HEIGHT = 0.1        # m: the raised ground of stones and gaps (its pits' depth)
+ICE_FLOOR = 0.002            # m: the floor of ice's cells (iced or not)
 
 
 # Paper scene layout. The robot starts at the origin facing +x and walks along +x at
@@ -330,6 +356,104 @@ def _stairs(foot_xy: FootXY, rise: float = 0.03, tread: float = 0.15, steps: int
                  platforms=() if up else ('step_0',))
 
 
+def _start_pad(clear: Footprint, height: float, x1: float, width: float) -> Box:
+    """The solid ground the robot starts on at `height`: from behind the start footprint to
+    x1 (just past the front feet), `width` wide."""
+    x0 = clear.x0 - 0.05
+    return Box('start_pad', ((x0 + x1) / 2, 0.0, height / 2),
+               ((x1 - x0) / 2, width / 2, height / 2))
+
+
+def _front(foot_xy: FootXY) -> float:
+    """Just past the front feet (m): where a frontier feature begins (the front feet on it
+    in their first step)."""
+    return max(p[0] for p in foot_xy.values()) + 0.02
+
+
+def _stones(foot_xy: FootXY, size: float = 0.05, gap: float = 0.03, length: float = 0.6,
+            width: float = 0.6, seed: int = 0, jitter: float = 0.005) -> Scene:
+    _check(0.02 <= size <= 0.3 and 0 <= gap <= 0.2, 'stones', 'size in [0.02, 0.3], gap in '
+           '[0, 0.2]')
+    _check(length > 0 and width > 0 and 0 <= jitter <= gap / 2 + 1e-12, 'stones',
+           'length, width > 0 and jitter in [0, gap / 2]')
+    rng = random.Random(int(seed))
+    clear, x1, h = Footprint.of(foot_xy), _front(foot_xy), PLATFORM_HEIGHT
+    boxes = [_start_pad(clear, h, x1, width)]
+    pitch = size + gap
+    for i in range(int(length / pitch)):
+        for j in range(int(width / pitch)):
+            x = x1 + gap + (i + 0.5) * pitch - gap / 2 + rng.uniform(-jitter, jitter)
+            y = -width / 2 + (j + 0.5) * pitch + rng.uniform(-jitter, jitter)
+            boxes.append(Box(f'stone_{i}_{j}', (x, y, h / 2), (size / 2, size / 2, h / 2)))
+    return Scene('stones', boxes, f'stones of {size:.3g} m, gaps {gap:.3g} m, {h} m above '
+                 f'pits, from {x1:.2f} m, seed {seed}', start_height=h,
+                 platforms=('start_pad',))
+
+
+def _gaps(foot_xy: FootXY, gap: float = 0.03, spacing: float = 0.12, length: float = 0.6,
+          width: float = 0.8, seed: int = 0, jitter: float = 0.02) -> Scene:
+    _check(0 <= gap < spacing and spacing > 0, 'gaps', 'need 0 <= gap < spacing')
+    _check(length > 0 and width > 0 and 0 <= jitter < spacing - gap, 'gaps',
+           'length, width > 0, jitter in [0, spacing - gap)')
+    rng = random.Random(int(seed))
+    clear, x, h = Footprint.of(foot_xy), _front(foot_xy), PLATFORM_HEIGHT
+    boxes = [_start_pad(clear, h, x, width)]
+    end = x + length
+    k = 0
+    while x < end:
+        run = spacing - gap + rng.uniform(-jitter, jitter)      # ground, then a trench
+        boxes.append(Box(f'ground_{k}', (x + gap + run / 2, 0.0, h / 2),
+                         (run / 2, width / 2, h / 2)))
+        x += gap + run
+        k += 1
+    return Scene('gaps', boxes, f'trenches {gap:.3g} m wide and {h} m deep every about '
+                 f'{spacing} m, seed {seed}', start_height=h, platforms=('start_pad',))
+
+
+def _obstacles(foot_xy: FootXY, min_height: float = 0.04, max_height: float = 0.08,
+               count: int = 12, seed: int = 0, length: float = 0.45,
+               width: float = 0.5) -> Scene:
+    """Blocks taller than the paper's: `blocks` with its own curriculum (min to max height),
+    0.04-0.08 m wide."""
+    scene = _blocks(foot_xy, seed, count, 0.08, min_height, max_height, length, width)
+    text = scene.description.replace('random blocks', 'obstacles')
+    return Scene('obstacles', scene.boxes, text)
+
+
+def _steep(foot_xy: FootXY, angle_deg: float = 25.0, direction: int = 0, seed: int = 0,
+           angle_jitter: float = 0.05) -> Scene:
+    """The slope the robot stands on (slope on=1) beyond the slope family's 20 deg."""
+    _check(0 < angle_deg < 45, 'steep', 'angle_deg must be in (0, 45)')
+    _check(int(direction) in (0, 1, 2), 'steep', 'direction must be 0, 1 or 2')
+    scene = _slope_on(Footprint.of(foot_xy), angle_deg, int(direction), 1.3, 1.0, seed,
+                      angle_jitter)
+    return Scene('steep', scene.boxes, scene.description, scene.start_height,
+                 scene.start_pitch, scene.start_roll)
+
+
+def _ice(foot_xy: FootXY, mu: float = 0.2, cover: float = 0.5, patch: float = 0.12,
+         length: float = 0.6, width: float = 0.6, seed: int = 0) -> Scene:
+    """A floor ICE_FLOOR thick of `patch` m cells from behind the start footprint on, each
+    cell iced (sliding friction mu) with probability `cover`, the others of the feet's own
+    friction; the robot starts on it (the cells under its feet may be iced)."""
+    _check(0.01 <= mu <= 2 and 0 <= cover <= 1 and 0.02 <= patch <= 1, 'ice',
+           'mu in [0.01, 2], cover in [0, 1], patch in [0.02, 1]')
+    _check(length > 0 and width > 0, 'ice', 'length and width must be > 0')
+    rng = random.Random(int(seed))
+    clear, t = Footprint.of(foot_xy), ICE_FLOOR / 2
+    boxes, dry = [], []
+    for i in range(int(math.ceil((length + clear.x1 - clear.x0 + 0.1) / patch))):
+        for j in range(int(math.ceil(width / patch))):
+            iced = rng.random() < cover
+            name = f'{"ice" if iced else "floor"}_{i}_{j}'
+            boxes.append(Box(name, (clear.x0 - 0.05 + (i + 0.5) * patch,
+                                    -width / 2 + (j + 0.5) * patch, t), (patch / 2, patch / 2, t),
+                             friction=mu if iced else 0.0))
+            dry += [] if iced else [name]
+    return Scene('ice', boxes, f'ice patches of {patch} m, mu {mu:.3g}, cover {cover:.2g}, '
+                 f'seed {seed}', start_height=ICE_FLOOR, platforms=tuple(dry))
+
+
 def _flat(foot_xy: FootXY) -> Scene:
     return Scene('flat', [], 'ground plane only')
 
@@ -337,7 +461,8 @@ def _flat(foot_xy: FootXY) -> Scene:
 SceneFactory = Callable[..., Scene]
 SCENES: Dict[str, SceneFactory] = {
     'flat': _flat, 'paper_blocks': _paper_blocks, 'blocks': _blocks, 'rough': _rough,
-    'slope': _slope, 'stairs': _stairs,
+    'slope': _slope, 'stairs': _stairs, 'stones': _stones, 'gaps': _gaps,
+    'obstacles': _obstacles, 'steep': _steep, 'ice': _ice,
 }
 INTEGER_PARAMETERS = ('seed', 'count', 'steps', 'direction', 'on')
 

@@ -15,7 +15,14 @@ SEEDS = range(50)
 FAMILIES = ['blocks:seed={s},difficulty={d}', 'rough:seed={s},difficulty={d}',
             'slope:direction=0,seed={s},difficulty={d}', 'slope:direction=1,difficulty={d}',
             'slope:direction=2,difficulty={d}', 'stairs:direction=0,difficulty={d}',
-            'stairs:direction=1,seed={s},difficulty={d}']
+            'stairs:direction=1,seed={s},difficulty={d}',
+            # started on the feature (on=1) and the frontier's families
+            'slope:direction=0,on=1,seed={s},difficulty={d}', 'slope:direction=1,on=1,seed={s}',
+            'slope:direction=2,on=1,difficulty={d}', 'rough:on=1,seed={s},difficulty={d}',
+            'blocks:on=1,seed={s},difficulty={d}', 'stones:seed={s},difficulty={d}',
+            'gaps:seed={s},difficulty={d}', 'obstacles:seed={s},difficulty={d}',
+            'steep:seed={s},difficulty={d}', 'steep:direction=2,seed={s},difficulty={d}',
+            'ice:seed={s},difficulty={d}']
 
 
 def _keyframe(spec):
@@ -130,8 +137,8 @@ def test_a_slope_started_on_stands_the_robot_on_it_at_rest(direction, pitch, rol
     from hexapod_description.scenes import make_scene
     scene = make_scene(f'slope:direction={direction},angle_deg=15,on=1', _standing_feet())
     a = math.radians(15)
-    assert math.isclose(scene.start_pitch, pitch * a) and math.isclose(scene.start_roll,
-                                                                        roll * a)
+    assert math.isclose(scene.start_pitch, pitch * a)
+    assert math.isclose(scene.start_roll, roll * a)
     m = mujoco.MjModel.from_xml_string(build_mjcf(scene=scene))
     d = mujoco.MjData(m)
     mujoco.mj_resetDataKeyframe(m, d, 0)
@@ -177,3 +184,28 @@ def test_platforms_are_named_and_on_is_checked():
     assert make_scene('stairs:direction=0', feet).platforms == ()
     with pytest.raises(ValueError, match='on must be 0'):
         make_scene('slope:on=2', feet)
+
+
+def test_ice_is_slippery_where_it_is_and_only_there():
+    """Every foot on ice (cover 1): each contact's sliding friction is the ice's mu, above
+    the feet's own priority; with no ice (cover 0), the feet's."""
+    for cover, mu in ((1.0, 0.05), (0.0, ROBOT.foot_friction[0])):
+        m = mujoco.MjModel.from_xml_string(build_mjcf(ROBOT, f'ice:cover={cover},mu=0.05'))
+        d = mujoco.MjData(m)
+        mujoco.mj_resetDataKeyframe(m, d, m.key('stand').id)
+        for _ in range(200):
+            mujoco.mj_step(m, d)
+        feet = [c for c in d.contact[:d.ncon]
+                if m.geom(c.geom1).name.endswith('_foot_geom') or
+                m.geom(c.geom2).name.endswith('_foot_geom')]
+        assert len(feet) >= 6 and all(np.isclose(c.friction[0], mu) for c in feet), cover
+
+
+@pytest.mark.parametrize('family', ['stones', 'gaps', 'obstacles', 'steep', 'ice'])
+def test_a_frontier_family_grows_harder_with_its_difficulty(family):
+    from hexapod_description.scenes import DIFFICULTY
+    easy = parse_scene_spec(f'{family}:difficulty=0')[1]
+    hard = parse_scene_spec(f'{family}:difficulty=1')[1]
+    assert easy.keys() == hard.keys() == DIFFICULTY[family].keys()
+    assert easy != hard
+    make_scene(f'{family}:difficulty=1,seed=4', FEET)        # and it builds
