@@ -10,13 +10,13 @@ links (links.py) and its bring-up stand, with another bus; the driver's package
 (hexapod_lx16a) stays free of MuJoCo. The servos answer the protocol of
 hexapod_lx16a.protocol: MOVE_TIME_WRITE (the goal reached over its time: a linear ramp of
 the joint's target, as the servo's own interpolation), LOAD_OR_UNLOAD_WRITE, and the reads
-POS_READ, TEMP_READ, VIN_READ, ID_READ (to 254 too, answered when one servo is on the bus
-alone), ID_WRITE (one servo), ANGLE_OFFSET_READ (0: the config's offset is the whole
-calibration); a packet with a bad checksum is ignored and nothing answers a broadcast,
-as on a real bus. A MOVE_TIME_WRITE to an unloaded servo loads it (the cautious reading of
-the protocol: a driver must not move a servo it switched off). Positions come from the
-simulated joints through the config's map (a servo pushed past its range reads beyond
-0-1000, as the signed POS_READ does).
+POS_READ, TEMP_READ, VIN_READ, LOAD_OR_UNLOAD_READ, ID_READ (to 254 too, answered when one
+servo is on the bus alone), ID_WRITE (one servo), ANGLE_OFFSET_READ (0: the config's offset
+is the whole calibration); a packet with a bad checksum is ignored and nothing answers a
+broadcast, as on a real bus. A MOVE_TIME_WRITE to an unloaded servo loads it (the cautious
+reading of the protocol: a driver must not move a servo it switched off). Positions come
+from the simulated joints through the config's map (a servo pushed past its range reads
+beyond 0-1000, as the signed POS_READ does).
 
 The wire: by default each answer leaves when the request and the answer would have crossed
 a real wire at the config's baud rate (bytes x 10 / baud, the bus a shared resource, so an
@@ -100,6 +100,8 @@ class Lx16aBus:
             return int(round(1000 * (self.args.voltage if late else NOMINAL_VOLTAGE)))
         if cmd == P.ID_READ:
             return servo_id
+        if cmd == P.LOAD_OR_UNLOAD_READ:
+            return int(self.loaded[servo_id])
         return 0        # ANGLE_OFFSET_READ
 
     def _wire(self, n_bytes: int) -> float:

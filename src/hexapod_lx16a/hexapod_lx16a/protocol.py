@@ -15,8 +15,9 @@ failed only by what it reads afterwards.
 
 The commands the driver uses: MOVE_TIME_WRITE (position 0-1000 over 0-240 deg, 500 the
 centre, and the time in ms the servo takes to get there, 0-30000), LOAD_OR_UNLOAD_WRITE
-(0: unload, the motor free, torque off; 1: load), POS_READ (a signed 16-bit position: it can
-leave 0-1000 slightly when pushed beyond the range), TEMP_READ (deg C), VIN_READ (mV),
+(0: unload, the motor free, torque off; 1: load; LOAD_OR_UNLOAD_READ reads it back),
+POS_READ (a signed 16-bit position: it can leave 0-1000 slightly when pushed beyond the
+range), TEMP_READ (deg C), VIN_READ (mV),
 ID_READ (sent to 254, the broadcast, it is answered by the one servo on the bus: how an
 unknown servo's id is found, connected alone), ID_WRITE (a new id, kept across power-offs),
 ANGLE_OFFSET_READ (signed, -125..125 of 0.24 deg each). Wire time of a packet:
@@ -47,10 +48,11 @@ TEMP_READ = 26
 VIN_READ = 27
 POS_READ = 28
 LOAD_OR_UNLOAD_WRITE = 31
+LOAD_OR_UNLOAD_READ = 32
 
 # a read command -> the struct format of its answer's parameters
 READS: Dict[int, str] = {ID_READ: '<B', ANGLE_OFFSET_READ: '<b', TEMP_READ: '<B',
-                         VIN_READ: '<H', POS_READ: '<h'}
+                         VIN_READ: '<H', POS_READ: '<h', LOAD_OR_UNLOAD_READ: '<B'}
 WRITES: Dict[int, int] = {MOVE_TIME_WRITE: 4, ID_WRITE: 1, LOAD_OR_UNLOAD_WRITE: 1}  # params
 
 
