@@ -124,3 +124,14 @@ def test_one_servo_alone_is_found_and_renumbered_by_broadcast():
     bus.set_id(P.BROADCAST_ID, 30)
     assert bus.read(P.BROADCAST_ID, P.ID_READ) == 30
     assert bus.read(30, P.POS_READ) is not None and bus.read(7, P.POS_READ) is None
+
+
+def test_a_timed_move_ramps_from_the_last_goal_to_the_new_one():
+    bus, emu, _, cfg = rig()
+    i = cfg.servos['rf_tc'].servo_id
+    start = emu.goal(i, 0.0)
+    bus.move([(i, 900)], time_ms=200)
+    a, b, t0, duration = emu.ramp[i]
+    assert (a, b, duration) == (start, 900, 0.2)
+    assert emu.goal(i, t0 + 0.05) == pytest.approx(start + (900 - start) / 4)
+    assert emu.goal(i, t0 + 0.3) == 900
