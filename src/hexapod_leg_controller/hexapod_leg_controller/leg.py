@@ -25,6 +25,7 @@ from hexapod_description.kinematics import LegKinematics
 import numpy as np
 
 from .contact import ContactParams, ContactStateMachine, STANCE, SWING
+from .elevator import ElevatorParams, ElevatorReflex
 from .impedance import ImpedanceFilter
 
 NORMAL_AXES = ('tibia', 'base_z')
@@ -43,9 +44,11 @@ class LegParams:
     normal_axis: str = 'tibia'       # 'tibia': force z of the foot sensor; 'base_z': vertical
     ground_search_depth: float = 0.0  # m; 0 disables the late-touchdown ground search
     ground_search_speed: float = 0.05  # m/s
+    elevator: ElevatorParams = field(default_factory=ElevatorParams)   # elevator.py; off
 
     def validate(self) -> 'LegParams':
         self.contact.validate()
+        self.elevator.validate()
         if self.normal_axis not in NORMAL_AXES:
             raise ValueError(f'normal_axis must be one of {NORMAL_AXES}')
         if not (math.isfinite(self.ground_search_depth) and self.ground_search_depth >= 0):
@@ -124,6 +127,7 @@ class LegController:
         self.params = params.validate()
         self.dt = dt
         self.contact = ContactStateMachine(params.contact, params.adaptive)
+        self.elevator = ElevatorReflex(params.elevator)
         self.impedance = ImpedanceFilter(params.virtual_mass, params.omega_n, params.zeta, dt)
         self._index: Optional[int] = None
         self._offset_start = np.zeros(3)
@@ -175,6 +179,17 @@ class LegController:
             return float(force[2])
         return float((self.kin.foot_rotation(joints) @ force)[2])
 
+    def _normal_and_lift(self, tick: LegTick, force: np.ndarray, joints: np.ndarray
+                         ) -> tuple:
+        """The normal load the contact machine sees (0 on an elevator strike: elevator.py)
+        and the elevator's lift of this tick (0 when it is off, or in case 1)."""
+        normal = self.normal_load(force, joints)
+        if not (self.elevator.enabled and self.params.adaptive):
+            return normal, 0.0
+        load = self.kin.foot_rotation(joints) @ force          # base_link (E1)
+        lift, strike = self.elevator.update(tick.phase, tick.index, tick.progress, load)
+        return (0.0 if strike else normal), lift
+
     def step(self, tick: LegTick, force: np.ndarray, joints: np.ndarray,
              checked: bool = False) -> LegOutput:
         """One control tick. force: foot sensor force (3,) in {leg}_foot; joints (3,);
@@ -184,7 +199,7 @@ class LegController:
         problem = '' if checked else self.input_problem(tick, force, joints)
         if problem:
             raise ValueError(f'leg input refused: {problem}')
-        normal = self.normal_load(force, joints)
+        normal, lift = self._normal_and_lift(tick, force, joints)
         ev = self.contact.update(tick.phase, tick.index, tick.progress, normal)
         nominal = np.asarray(tick.position, float)
         dt = self.dt if self._prev_time is None else max(tick.time - self._prev_time, 1e-9)
@@ -210,6 +225,8 @@ class LegController:
                 react = self._prev + np.asarray(tick.stance_velocity, float) * dt
             elif tick.phase == SWING:
                 react = nominal + self._offset_start * (1.0 - smoothstep(tick.progress))
+                if lift:
+                    react = react + np.array([0.0, 0.0, lift])     # the elevator (E2)
             else:
                 if self._searching:
                     if ev.contact:

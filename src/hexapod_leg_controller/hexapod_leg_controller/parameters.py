@@ -7,6 +7,7 @@ from typing import Any, Mapping, Tuple
 from hexapod_description.parameters import defaults, FORCE_THRESHOLD, Param
 
 from .contact import ContactParams
+from .elevator import ElevatorParams
 from .impedance import ImpedanceFilter
 from .leg import LegParams, NORMAL_AXES
 
@@ -29,6 +30,10 @@ LEG_PARAMETERS: Tuple[Param, ...] = (
           '0 off', (0.0, 0.1)),
     Param('ground_search_speed', _D.ground_search_speed, 'late-touchdown search speed (m/s)',
           (1e-3, 1.0)),
+    Param('elevator_height', _D.elevator.height, 'elevator reflex: how much higher a swing '
+          'that struck an obstacle goes (m); 0 off', (0.0, 0.2)),
+    Param('elevator_force', _D.elevator.force, 'elevator reflex: the horizontal load of a '
+          'strike (N)', (1e-3, 1000.0)),
     Param('input_timeout', 0.25, "wall seconds to wait for a tick's missing inputs before "
           'holding', (1e-3, 60.0)),
 )
@@ -47,7 +52,8 @@ def leg_params(values: Mapping[str, Any], dt: float) -> LegParams:
         contact=ContactParams(force_threshold=v['force_threshold'], hysteresis=v['hysteresis'],
                               min_swing_progress=v['min_swing_progress']),
         normal_axis=v['normal_axis'], ground_search_depth=v['ground_search_depth'],
-        ground_search_speed=v['ground_search_speed'])
+        ground_search_speed=v['ground_search_speed'],
+        elevator=ElevatorParams(v['elevator_height'], v['elevator_force']))
     params.validate()
     ImpedanceFilter(params.virtual_mass, params.omega_n, params.zeta, dt)
     return params
