@@ -1,6 +1,6 @@
 """The conformance suite on the Protocol 1.0 robot: the Dynamixel driver and the emulator on
-the PhantomX's AX-12A servo config (a foot force estimated from the servos' loads, no IMU),
-and a driver whose capabilities claim a sensor it does not publish."""
+the PhantomX's AX-12A servo config with its foot force estimated from the servos' loads
+(no IMU), and a driver whose capabilities claim a sensor it does not publish."""
 from pathlib import Path
 
 from hexapod_conformance.conformance import driver_commands, report, run_suite
@@ -12,7 +12,11 @@ pytestmark = [pytest.mark.ros, pytest.mark.realtime]
 
 
 def test_the_phantomx_conforms(tmp_path, capsys):
-    setup, driver = driver_commands('dynamixel', str(tmp_path), servo_config='phantomx')
+    data = yaml.safe_load(Path(servo_config_path('phantomx')).read_text())
+    data['capabilities']['foot_force'] = 'estimated'     # the estimate published, checked
+    config = tmp_path / 'phantomx_estimated.yaml'
+    config.write_text(yaml.safe_dump(data))
+    setup, driver = driver_commands('dynamixel', str(tmp_path), servo_config=str(config))
     checks = run_suite(driver, setup, log_dir=str(tmp_path / 'logs'), robot='phantomx')
     out = report(checks)
     text = capsys.readouterr().out

@@ -15,14 +15,14 @@ def _exp(**extra):
 
 
 def test_the_reflexes_on_a_robot_without_foot_force_are_refused(tmp_path):
+    with pytest.raises(ConfigError, match=r'lacks foot_force \(legs.adaptive'):
+        _exp(legs=dict(adaptive=True))          # the stock PhantomX: none
     from hexapod_dynamixel.units import servo_config_path
     data = yaml.safe_load(Path(servo_config_path('phantomx')).read_text())
-    data['capabilities']['foot_force'] = 'none'     # a PhantomX whose driver estimates none
-    path = tmp_path / 'no_feet.yaml'
+    data['capabilities']['foot_force'] = 'estimated'    # its driver estimates them
+    path = tmp_path / 'estimated.yaml'
     path.write_text(yaml.safe_dump(data))
-    with pytest.raises(ConfigError, match=r'lacks foot_force \(legs.adaptive'):
-        _exp(legs=dict(adaptive=True), dynamixel=dict(emulate=True, servo_config=str(path)))
-    _exp(legs=dict(adaptive=True))      # the shipped PhantomX's feet are estimated
+    _exp(legs=dict(adaptive=True), dynamixel=dict(emulate=True, servo_config=str(path)))
 
 
 def test_levelling_without_an_imu_is_refused():

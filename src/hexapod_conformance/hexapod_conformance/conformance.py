@@ -77,7 +77,8 @@ def stamp_rate(stamps: Sequence[float]) -> Tuple[float, float]:
     (1 / the median period, the messages per second over the stamps' span); (0, 0) from
     fewer than 3. The publisher's own clock, not the listener's: a probe starved for a
     moment (a busy machine, a network) does not read as a slow driver, a driver whose ticks
-    overrun does (the median), and one that skips half of them (the span)."""
+    overrun does (the median), and one that skips some (the count over the span; a stall
+    shortens the span itself, which the suite checks against its window)."""
     if len(stamps) < 3:
         return 0.0, 0.0
     periods = sorted(b - a for a, b in zip(stamps, stamps[1:]))
@@ -242,14 +243,19 @@ class _Suite:
                   for t in want}
         bad = [f'{t}: {frames[t]!r} != {w!r}' for t, w in want.items() if frames[t] != w]
         self.check('frames', not bad, '; '.join(bad) or 'every header frame as documented')
-        n0 = len(probe.states)
+        n0, t0 = len(probe.states), time.monotonic()
         probe.spin(2.0)
+        window = time.monotonic() - t0
         stamps = [stamp_seconds(m.header.stamp) for _, m in probe.states[n0:]]
-        median, span = stamp_rate(stamps)
+        median, count = stamp_rate(stamps)
+        covered = stamps[-1] - stamps[0] if len(stamps) > 1 else 0.0
+        # every period near the rate, none skipped, and no stall: the stamps span the window
         self.check(f'{topics.JOINT_STATES} at {rate:g} Hz (+-15%)',
-                   abs(median - rate) <= 0.15 * rate and span >= 0.5 * rate,
+                   abs(median - rate) <= 0.15 * rate and count >= 0.85 * rate and
+                   covered >= window - 2.0 / rate - 0.25,
                    f'by the stamps: 1 / median period {median:.1f} Hz, {len(stamps)} '
-                   f'messages over their span: {span:.1f} Hz')
+                   f'messages over their span: {count:.1f} Hz, the span {covered:.2f} s of '
+                   f'a {window:.2f} s window')
         js = probe.states[-1][1]
         self.check('all 18 joints, finite', list(js.name) == list(JOINT_NAMES) and
                    len(js.position) == len(js.velocity) == len(js.effort) == 18 and
@@ -463,6 +469,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
             else None
     with tempfile.TemporaryDirectory() as tmp:
         setup, driver = driver_commands(a.driver, tmp, a.scene, a.servo_config)
+        if a.rate:                      # the driver runs at the rate the suite checks
+            driver = driver + ['-p', f'control_rate:={a.rate}']
         checks = run_suite(driver, setup, rate=rate, tolerance=a.tolerance,
                            command_timeout=a.command_timeout, log_dir=f'{tmp}/logs',
                            robot=robot)

@@ -27,7 +27,8 @@ is 2 N m: 4 to 20 N at a foot 0.1 m away), which a static estimate reads as a to
 Over a control period T from tick k-1 to tick k, the mean of (S1) is (M, J and tau_g held at
 their values at tick k: exact for the armature and damping terms)
 
-    (M + A) (q'_k - q'_k-1) / T + b (q_k - q_k-1) / T = mean(tau + tau_g + J^T F - f_c)  (S3)
+    (M + A) (q'_k - q'_k-1) / T + b (q_k - q_k-1) / T
+        = mean(tau + tau_g + J^T F - f_c sgn(q'))                                    (S3)
 
 so the estimate uses the differences of the reported angles and speeds (what a driver has at
 any rate) with the period's mean torque: a servo that reports a filtered load or current
@@ -49,6 +50,7 @@ from typing import Dict, Optional, Sequence, Tuple
 import numpy as np
 
 from .kinematics import hexapod_kinematics, LegKinematics
+from .mjcf import segment_inertial
 from .robot import LEGS, RobotParams, Servo
 
 DAMPING_LAMBDA = 1e-3      # m: the damped least squares' lambda (a tenth of the foot's size)
@@ -91,8 +93,7 @@ def link_jacobians(robot: RobotParams, kin: LegKinematics, angles: Sequence[floa
         j = np.array([[-rho * s1, dr2 * c1, dr3 * c1],
                       [rho * c1, dr2 * s1, dr3 * s1],
                       [0.0, dz2, dz3]])
-        transverse = seg.mass * (3 * seg.radius ** 2 + seg.length ** 2) / 12
-        out.append((seg.mass, j, transverse, elevation))
+        out.append((seg.mass, j, segment_inertial(seg).diag[1], elevation))
     return tuple(out)
 
 
@@ -110,8 +111,7 @@ def mass_matrix(robot: RobotParams, kin: LegKinematics, angles: Sequence[float])
     m_q = np.zeros((3, 3))
     for k, (m, j, transverse, elevation) in enumerate(link_jacobians(robot, kin, angles)):
         m_q += m * (j.T @ j)
-        seg = (robot.coxa, robot.femur, robot.tibia)[k]
-        axial = seg.mass * seg.radius ** 2 / 2
+        axial = segment_inertial((robot.coxa, robot.femur, robot.tibia)[k]).diag[0]
         m_q[0, 0] += transverse * math.cos(elevation) ** 2 + axial * math.sin(elevation) ** 2
         pitch = np.array([0.0, 1.0 if k >= 1 else 0.0, 1.0 if k == 2 else 0.0])
         m_q += transverse * np.outer(pitch, pitch)

@@ -305,7 +305,9 @@ def _slope_on(clear: Footprint, angle_deg: float, direction: int, length: float,
     is angle_deg x U(1 - angle_jitter, 1 + angle_jitter)."""
     if seed is not None:
         angle_deg *= random.Random(int(seed)).uniform(1 - angle_jitter, 1 + angle_jitter)
-    a = math.radians(min(angle_deg, 44.9))
+    _check(angle_deg < 45, 'slope', f'angle_deg with its jitter must stay below 45 (the seed '
+           f'drew {angle_deg:.3g})')
+    a = math.radians(angle_deg)
     xb, run, rise = clear.x0 - ON_BEHIND, length * math.cos(a), length * math.sin(a)
     _check(xb + run > clear.x1 + 0.3, 'slope', f'length must reach 0.3 m past the start '
            f'footprint ({clear.x1 - xb + 0.3:.2f} m of run at least)')

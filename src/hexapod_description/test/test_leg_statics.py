@@ -105,3 +105,42 @@ def test_bad_inputs_are_refused():
         est.update(0.0, np.zeros(17), z, z)
     with pytest.raises(ValueError, match='unit quaternion'):
         est.update(0.0, z, z, z, (0.0, 0.0, 0.0, 0.0))
+
+
+def test_the_period_mean_form_recovers_a_known_force_on_a_moving_leg():
+    """S3 on a synthetic leg: joints on a sinusoid, the torque of each of 50 sub-steps from
+    S1 with a known foot force, reported as the period's mean; the estimate is that force to
+    0.5 N (the links' inertia and gravity held at the tick's angles) for the XM430's large
+    rotor and the ideal servo's small one. The first tick (no last speeds) and a repeated
+    stamp (dt 0) use the speeds as they are."""
+    from hexapod_description.leg_statics import FRICTION_SPEED
+    kin, leg = KIN['lf'], 'lf'
+    home = kin.ik(ROBOT.standing_foot(leg)).angles
+    force = np.array([0.5, -0.3, 3.0])                      # the ground's, base_link
+    g = gravity_in_base((1.0, 0.0, 0.0, 0.0), -9.81)
+    for servo in (ROBOT.servo_model('xm430_w350'), ROBOT.servo):
+        est = FootForceEstimator(ROBOT, servo, legs=(leg,))
+
+        def state(t):
+            w = 2 * np.pi * 1.0
+            return home + 0.2 * np.sin(w * t + np.arange(3)), 0.2 * w * np.cos(
+                w * t + np.arange(3)), -0.2 * w * w * np.sin(w * t + np.arange(3))
+
+        def torque(t):                                      # S1 solved for tau
+            q, dq, ddq = state(t)
+            inertia = mass_matrix(ROBOT, kin, q) + servo.armature * np.eye(3)
+            return (inertia @ ddq + servo.damping * dq +
+                    servo.frictionloss * np.tanh(dq / FRICTION_SPEED) -
+                    gravity_torques(ROBOT, kin, q, g) - foot_jacobian(kin, q).T @ force)
+
+        errors = []
+        for k in range(1, 40):
+            t = 0.05 * k
+            tau = np.mean([torque(t - 0.05 + 0.05 * (i + 1) / 50) for i in range(50)], axis=0)
+            q, dq, _ = state(t)
+            got = est.update(t, q, dq, tau)[0]
+            if k > 1:
+                errors.append(np.linalg.norm(KIN[leg].foot_rotation(q) @ got - force))
+        assert max(errors) < 0.5, (servo, max(errors))
+        again = est.update(t, q, dq, tau)                   # the same stamp: dt 0
+        assert np.all(np.isfinite(again))

@@ -18,10 +18,11 @@ ticks in a row failed on the bus (CRC errors, timeouts; each failed read is retr
 The decisions are faults.py's (Safety); this node reads, acts and reports them.
 
 Touchdown without foot sensors: a servo config whose capabilities say `foot_force:
-estimated` (a PhantomX: servos_phantomx.yaml) has no load cells, and the driver publishes
-every tick's /feet/<leg>/wrench from the joints it read (EstimatedFeet below: the foot force
+estimated` (a PhantomX's, set so: the stock servos_phantomx.yaml says none) has no load
+cells, and the driver publishes every tick's /feet/<leg>/wrench from the joints it read
+(EstimatedFeet below: the foot force
 
-    F = J^-T (A q'' + b q' + f_c tanh(q' / 0.05 rad/s) - tau - tau_g(q))
+    F = J^-T ((M(q) + A) q'' + b q' + f_c tanh(q' / 0.05 rad/s) - tau - tau_g(q))
 
 of hexapod_description.leg_statics, its eq. S2, in {leg}_foot, torque zero), with the tick's
 stamp and frames, as a sensor board's load cells would be. The servo's A, b and f_c are the

@@ -96,8 +96,24 @@ def test_the_boards_orientation_tilts_gravity_and_a_bad_one_is_ignored():
     assert feet.imu_quat == pytest.approx(TILT)               # the last good one kept
 
 
-def test_the_phantomx_claims_an_estimated_foot_force_from_its_effort():
+def test_the_stock_phantomx_claims_no_foot_force_and_an_estimate_needs_effort():
     caps = load_servo_config('phantomx').capabilities
-    assert (caps.foot_force, caps.effort, caps.imu) == ('estimated', 'measured', False)
+    assert (caps.foot_force, caps.effort, caps.imu) == ('none', 'measured', False)
+    assert parse_capabilities(dict(foot_force='estimated', effort='measured')).foot_force == \
+        'estimated'
     with pytest.raises(ValueError, match='estimated from the joint effort'):
         parse_capabilities(dict(foot_force='estimated', effort='none'))
+
+
+def test_the_simulated_servos_report_their_torque_in_the_drivers_units():
+    """robot.yaml's effort_resolution of each servo model is one unit of what its driver
+    decodes: the XM430's present current (AMP_PER_UNIT x torque_per_amp), the AX-12A's present
+    load (stall_torque / LOAD_FULL_SCALE)."""
+    from hexapod_dynamixel.units import AMP_PER_UNIT
+    from hexapod_dynamixel.models import LOAD_FULL_SCALE
+    robot = load_robot()
+    xm, ax = load_servo_config(''), load_servo_config('phantomx')
+    assert robot.servo_model('xm430_w350').effort_resolution == pytest.approx(
+        AMP_PER_UNIT * xm.torque_per_amp, rel=2e-3)
+    assert robot.servo_model('ax12a').effort_resolution == pytest.approx(
+        ax.stall_torque / LOAD_FULL_SCALE, rel=2e-3)

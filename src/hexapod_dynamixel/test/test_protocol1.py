@@ -97,7 +97,7 @@ def test_packaged_phantomx_servo_config():
     assert (c.protocol, c.model.name, c.robot) == (1.0, 'ax12a', 'phantomx')
     assert c.baudrate == 1_000_000
     assert set(c.servos) == set(JOINT_NAMES) and len({s.dxl_id for s in c.servos.values()}) == 18
-    assert c.capabilities.foot_force == 'estimated' and not c.capabilities.imu
+    assert c.capabilities.foot_force == 'none' and not c.capabilities.imu
     s = c.servos['lm_ctr']
     assert c.effort(s, 1023) == pytest.approx(s.direction * 1.5)     # 100 % of stall torque
     assert c.effort(s, c.effort_units(s, 0.4)) == pytest.approx(0.4, abs=1.5 / 1023)

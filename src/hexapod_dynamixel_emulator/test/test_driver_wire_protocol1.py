@@ -1,7 +1,7 @@
 """The Dynamixel driver on the Protocol 1.0 PhantomX (AX-12A) against the emulator: checksum
 errors and lost packets retried, an overload in the status error byte makes it go safe,
-what it says it has (a foot force estimated from the servos' loads, no IMU) on
-/robot/capabilities, latched, and the feet's forces it estimates where load cells' would be."""
+what it says it has (no foot force, no IMU) on /robot/capabilities, latched, and, with the
+config's foot_force estimated, the feet's forces it estimates where load cells' would be."""
 import sys
 
 from diagnostic_msgs.msg import DiagnosticArray
@@ -19,15 +19,26 @@ pytestmark = pytest.mark.ros
 PY = sys.executable
 
 
-def _start(procs, tmp_path, *faults):
+def estimated_phantomx(tmp_path) -> str:
+    """The PhantomX's servo config with its foot force estimated (capabilities.foot_force)."""
+    import yaml
+    from hexapod_dynamixel.units import servo_config_path
+    data = yaml.safe_load(servo_config_path('phantomx').read_text())
+    data['capabilities']['foot_force'] = 'estimated'
+    path = tmp_path / 'phantomx_estimated.yaml'
+    path.write_text(yaml.safe_dump(data))
+    return str(path)
+
+
+def _start(procs, tmp_path, *faults, config='phantomx'):
     servo, board = tmp_path / 'dxl', tmp_path / 'board'
     procs.start('emulator', [PY, '-m', 'hexapod_dynamixel_emulator.emulator', '--servo-link',
                              str(servo), '--sensor-link', str(board), '--servo-config',
-                             'phantomx', *faults])
+                             config, *faults])
     assert wait_for_links([servo, board], lambda: procs.procs['emulator'].poll() is None), \
         procs.log_text('emulator')
     procs.start('driver', [PY, '-m', 'hexapod_dynamixel.driver_node', '--ros-args', '-p',
-                           f'port:={servo}', '-p', 'servo_config:=phantomx'])
+                           f'port:={servo}', '-p', f'servo_config:={config}'])
 
 
 def _listen(probe):
@@ -52,7 +63,7 @@ def test_checksum_errors_are_retried_and_the_robot_says_what_it_has(procs, ros_p
     assert int(diag['bus_read_errors']) > 0
     assert diag['message'] == 'ok' and diag['torque_enabled'] == 'True'
     got = parse_announcement(caps[-1].data)
-    assert (got['robot'], got['foot_force'], got['imu']) == ('phantomx', 'estimated', False)
+    assert (got['robot'], got['foot_force'], got['imu']) == ('phantomx', 'none', False)
     assert any(abs(e) > 0 for e in states[-1].effort)        # the AX's present load
 
 
@@ -65,7 +76,7 @@ def test_the_feet_are_estimated_at_the_joints_stamps(procs, ros_probe, tmp_path)
     for leg in LEGS:
         ros_probe.node.create_subscription(WrenchStamped, wrench_topic(leg),
                                            feet[leg].append, INTERFACE_QOS)
-    _start(procs, tmp_path)
+    _start(procs, tmp_path, config=estimated_phantomx(tmp_path))
     assert ros_probe.spin_until(lambda: min(len(f) for f in feet.values()) >= 40, 40), \
         procs.log_text('driver')
     stamps = {(m.header.stamp.sec, m.header.stamp.nanosec) for m in states}

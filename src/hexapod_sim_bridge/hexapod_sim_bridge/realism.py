@@ -107,6 +107,9 @@ class Realism:
             if getattr(self, name) not in choices:
                 raise ValueError(f'{name} must be one of {", ".join(choices)}, got '
                                  f'{getattr(self, name)!r}')
+        if self.foot_force == 'estimated' and (self.force_noise_n or self.force_bias_n):
+            raise ValueError('force_noise_n, force_bias_n: a load cell\'s; with foot_force '
+                             'estimated there is none (the estimate replaces its reading)')
         return self
 
     @property

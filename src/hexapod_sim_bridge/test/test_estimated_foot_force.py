@@ -82,3 +82,8 @@ def test_a_load_cell_robot_is_untouched_and_names_are_checked():
         _core(foot_force='guessed')
     with pytest.raises(ValueError, match='effort_filter'):
         _core(effort_filter='boxcar')
+
+
+def test_a_load_cells_noise_with_no_load_cell_is_refused():
+    with pytest.raises(ValueError, match='force_noise_n, force_bias_n: a load cell'):
+        _core(foot_force='estimated', force_noise_n=0.3)

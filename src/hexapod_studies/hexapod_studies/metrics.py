@@ -317,9 +317,9 @@ def _feature_share(fw: Optional[np.ndarray], fc: Optional[np.ndarray],
                    features: Optional[Terrain]) -> float:
     """Of the measured window's (tick, foot in contact) pairs, the share with the foot over
     the feature (terrain_of(..., features=True)): 0 on flat ground, NaN without feet."""
-    if fw is None or fc is None or not fc.any():
-        return float('nan')
-    if features is None or not len(features.centres):
+    if fw is None or fc is None or not fc.any() or features is None:   # (None: unknown,
+        return float('nan')                                             # an MJCF file)
+    if not len(features.centres):
         return 0.0
     return float(features.covers(fw[fc]).mean())
 

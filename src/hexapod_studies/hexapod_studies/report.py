@@ -102,6 +102,10 @@ def run_from_messages(bag: Path, config: Dict[str, Any],
     return run
 
 
+# a detection later than this after the crossing is a missed touchdown's, not a latency
+MAX_DETECTION_NS = 500_000_000
+
+
 def touchdown_detections(events: Sequence[Tuple[int, int]],
                          foot_loads: Sequence[Tuple[int, Any]]) -> List[Tuple[float, float]]:
     """What the physics steps saw of each detected touchdown (tick ns, leg index): (latency
@@ -109,14 +113,15 @@ def touchdown_detections(events: Sequence[Tuple[int, int]],
     the period of that crossing), from /sim/foot_loads (sim only). The crossing is the last
     one at or before the detecting tick's period with the load above the threshold in every
     period since (a foot sensor detects it a tick after; an estimate from the servos' torques
-    may take longer); a detection with no such crossing (the foot not on the ground) has none."""
+    may take longer, up to MAX_DETECTION_NS); a detection with no such crossing (the foot not
+    on the ground, or a foot dragged on since an earlier stance) has none."""
     loads = {stamp_ns(m.header.stamp): m for _, m in foot_loads}
     ticks = sorted(loads)
     index = {ns: i for i, ns in enumerate(ticks)}
     out = []
     for ns, k in events:
         i = index.get(ns)
-        while i is not None and i >= 0:
+        while i is not None and i >= 0 and ns - ticks[i] <= MAX_DETECTION_NS:
             m = loads[ticks[i]]
             if math.isfinite(m.crossing_time[k]):
                 out.append((ns * 1e-9 - m.crossing_time[k], m.peak_load[k]))

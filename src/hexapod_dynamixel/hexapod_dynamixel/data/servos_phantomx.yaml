@@ -11,8 +11,11 @@ model: ax12a             # control table, 10-bit position over 300 deg (models.p
 baudrate: 1000000
 stall_torque: 1.5        # N m at 100 % present load [e-Manual AX-12A: stall torque at 12 V]
 capabilities:
-  foot_force: estimated  # no load cells: from the servos' present load through each leg's
-                         # Jacobian (hexapod_description.leg_statics; the driver publishes it)
+  foot_force: none       # no load cells. `estimated`: the driver publishes each foot's force
+                         # from the servos' present load through the leg's Jacobian
+                         # (hexapod_description.leg_statics), and the reflexes may run on it;
+                         # read once a tick it reads a touchdown in half of a swing's ticks
+                         # (docs/hardware.md), so the stock config leaves it none
   imu: false             # no IMU: no posture control, no tip-over guard
   effort: measured       # present load, 10 bits + direction, about 0.1 % a unit
   position: measured
