@@ -28,6 +28,7 @@ RUNS = [(name, None, {}, {}) for name in sorted(LOCKSTEP, key=lambda n: n not in
                                                    push_duration=0.2),
      dict(guard=dict(tip_over_guard=True))),
     ('case4_posture', 'flat', {}, dict(start_pose='lying', duration=8.0)),
+    ('case4_reflexes', 'obstacles:difficulty=1.0', {}, dict(duration=8.0, seed=1)),  # a strike
 ]
 SWEEP_S = 3           # the sweep's runs, seconds
 COMPARED = ['/body/pose', '/diagnostics', '/odom'] + [
