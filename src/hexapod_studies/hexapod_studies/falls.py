@@ -9,11 +9,15 @@ boxes), per tick:
   and of its upper legs (coxa and femur capsules, radius below their axis at each link's
   middle and end; the joint angles from the feet by the paper's IK, eqs. 1-4). The tibia
   is the foot's link: it brushes step edges while the robot walks on, and is left out;
-- the tilt: the angle between the torso's z axis and the world's (robot_state.tilt).
+- the tilt: the angle between the torso's z axis and the world's (robot_state.tilt), less
+  the inclination of the terrain under the torso (terrain.Terrain.inclination: a ramp's
+  slope, 0 on level ground): a robot standing parallel to a 35 deg slope is not tilted 35
+  deg from where it stands, and one that levels itself there is not tilted the other way.
 
 The verdicts (thresholds in FallCriteria, their reasons in docs/falls.md):
 
-- **upside down**: tilt beyond 90 deg at any tick: a fall at that tick;
+- **upside down**: the tilt from the world's z axis beyond 90 deg at any tick: a fall at
+  that tick;
 - **tilt**: a tilt beyond `tilt_deg` starts an excursion; it is a stumble (its peak
   counted) if the tilt comes back within `upright_deg` of the tilt the robot walked at
   before (the median over `baseline_s` before the excursion; at most `tilt_deg`) within
@@ -212,14 +216,17 @@ def clearance_events(t: np.ndarray, clear_mm: np.ndarray, c: FallCriteria = Fall
 
 
 def assess(t: np.ndarray, base_quat: np.ndarray, clearance: Optional[np.ndarray],
-           criteria: FallCriteria = FallCriteria()) -> Verdict:
+           criteria: FallCriteria = FallCriteria(),
+           incline_deg: Optional[np.ndarray] = None) -> Verdict:
     """The run's verdict from its ticks' times, torso attitude and body clearance (m; None
-    when the terrain is not known: the tilt alone)."""
+    when the terrain is not known: the tilt alone), the tilt less the terrain's inclination
+    under the torso (deg per tick; None: level)."""
     t = np.asarray(t, float)
     if not len(t):
         return Verdict(float('nan'), '', (), float('nan'))
     ang = np.degrees(tilt(np.asarray(base_quat, float)))
-    tilts, tilt_fall = tilt_events(t, ang, criteria)
+    rel = ang if incline_deg is None else ang - np.asarray(incline_deg, float)
+    tilts, tilt_fall = tilt_events(t, rel, criteria)
     flips = np.flatnonzero(ang > criteria.upside_down_deg)
     flip = int(flips[0]) if len(flips) else None
     falls = [(tilt_fall, 1, 'tilt'), (flip, 0, 'upside down')]

@@ -262,8 +262,9 @@ def _verdict(t: np.ndarray, pos: np.ndarray, quat: np.ndarray, fw: Optional[np.n
     first measured tick."""
     if not len(t):
         return Verdict(float('nan'), '', (), float('nan'))
-    clear = body_clearance(_robot(), terrain or Terrain.flat(), pos, quat, fw)
-    verdict = assess(t, quat, clear, criteria)
+    ground = terrain or Terrain.flat()
+    clear = body_clearance(_robot(), ground, pos, quat, fw)
+    verdict = assess(t, quat, clear, criteria, np.degrees(ground.inclination(pos)))
     if never:
         return Verdict(float(t[0]), 'never stood up', (), verdict.min_clearance_mm)
     return verdict

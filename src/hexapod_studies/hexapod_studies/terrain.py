@@ -61,6 +61,24 @@ class Terrain:
                 out[k:k + _CHUNK] = self._tops(flat[k:k + _CHUNK])
         return out.reshape(p.shape[:-1])
 
+    def inclination(self, xy: np.ndarray) -> np.ndarray:
+        """The terrain's inclination (rad) under each point of xy (..., 2|3): the angle
+        between the world's z axis and the normal of the surface that is the terrain's top
+        there (a tilted box's top face: a ramp's slope; 0 on the plane and on level boxes)."""
+        p = np.asarray(xy, float)
+        flat = p[..., :2].reshape(-1, 2)
+        out = np.zeros(len(flat))
+        tilted = np.flatnonzero(~self._level) if len(self.centres) else []
+        if len(tilted) and len(flat):
+            top = self.height(flat)
+            for b in tilted:
+                one = np.zeros(len(self.centres), bool)
+                one[b] = True
+                mine = self._slab_tops(flat, one)
+                here = (mine > 0) & (np.abs(mine - top) < 1e-9)
+                out[here] = np.arccos(np.clip(self.rotations[b, 2, 2], -1.0, 1.0))
+        return out.reshape(p.shape[:-1])
+
     def _tops(self, xy: np.ndarray) -> np.ndarray:
         """max(0, the highest box top over each point (N, 2)): the slab method per box; an
         unrotated box's is its top face over its footprint (the same, at a tenth the cost)."""

@@ -214,3 +214,21 @@ def test_a_lying_start_is_measured_from_when_it_stood_up():
 def test_bad_points_are_refused_by_name():
     with pytest.raises(ValueError, match='terrain height: points'):
         Terrain.flat().height(np.zeros((3, 4)))
+
+
+def test_standing_parallel_to_a_steep_slope_is_no_fall_and_tipping_off_it_is():
+    """A 35 deg side slope stood on (steep, across): the torso rolled 35 deg all run, parallel
+    to it, walks on (tilted from the world, not from where it stands); rolled 35 + 40 deg, it
+    is down. The inclination under it is the ramp's, 0 beside it."""
+    terrain = _terrain('steep:direction=2,angle_deg=35,angle_jitter=0,seed=0')
+    a = math.radians(35.0)
+    assert terrain.inclination(np.array([[0.0, 0.0]]))[0] == pytest.approx(a)
+    assert terrain.inclination(np.array([[5.0, 0.0]]))[0] == 0.0      # off it: the plane
+    t = np.arange(0, 20, DT)
+    pos, quat, feet, fc = _run(t, terrain, 0.015 * t, 0.0, 0.126, a * np.ones_like(t))
+    m = run_metrics(t, pos, quat, feet, fc, terrain=terrain)
+    assert not m.fell and m.max_tilt_deg == pytest.approx(35.0, abs=0.1)
+    roll = a + np.clip((t - 5.0) * 1.0, 0.0, math.radians(40))
+    pos, quat, feet, fc = _run(t, terrain, 0.015 * t, 0.0, 0.126, roll)
+    m = run_metrics(t, pos, quat, feet, fc, terrain=terrain)    # (its side meets the slope
+    assert m.fell and 5.0 < m.fell_at <= 5.0 + math.radians(30) + DT   # first, or it tilted)
