@@ -1,5 +1,5 @@
 name: tune_slope_best
-scene: slope:direction=0,difficulty=0.5
+scene: slope:direction=0,difficulty=0.5,on=1
 duration: 20.0
 seed: 100
 driver: sim
@@ -10,18 +10,18 @@ gait:
   gait: tripod
   swing_period: 1.0
   stance_period: 1.0
-  step_height: 0.030088473844027016
+  step_height: 0.030013397361203044
   stroke: 0.015
   start_time: 0.5
 legs:
   adaptive: true
-  omega_n: 76.13264764065855
-  zeta: 1.0573604400998424
-  force_threshold: 0.8993430706805503
-  min_swing_progress: 0.7063982579573412
+  omega_n: 281.28046347148694
+  zeta: 1.39505176610791
+  force_threshold: 1.9228284441382248
+  min_swing_progress: 0.39257593427281845
 bridge: {}
 dynamixel: {}
-description: 'case4 tuned by the study tune_slope on slope:direction=0,difficulty=0.5
-  (trial 30, score 0.9605 over seeds [0, 1, 2]): legs.omega_n 76.1326, legs.zeta 1.05736,
-  legs.force_threshold 0.899343, legs.min_swing_progress 0.706398, gait.step_height
-  0.0300885'
+description: 'case4 tuned by the study tune_slope on slope:direction=0,difficulty=0.5,on=1
+  (trial 26, score -0.6599 over seeds [0, 1, 2]): legs.omega_n 281.28, legs.zeta 1.39505,
+  legs.force_threshold 1.92283, legs.min_swing_progress 0.392576, gait.step_height
+  0.0300134'

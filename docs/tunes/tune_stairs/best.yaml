@@ -22,6 +22,6 @@ legs:
 bridge: {}
 dynamixel: {}
 description: 'case4 tuned by the study tune_stairs on stairs:direction=0,difficulty=0.5
-  (trial 31, score 1.325 over seeds [0, 1, 2]): legs.omega_n 193.178, legs.zeta 1.35039,
-  legs.force_threshold 1.64037, legs.min_swing_progress 0.624854, gait.step_height
+  (trial 31, score -0.1478 over seeds [0, 1, 2]): legs.omega_n 193.178, legs.zeta
+  1.35039, legs.force_threshold 1.64037, legs.min_swing_progress 0.624854, gait.step_height
   0.0381677'

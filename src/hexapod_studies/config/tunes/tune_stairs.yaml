@@ -1,9 +1,10 @@
-# Tune case 4's impedance, touchdown detection and step height on one terrain family (issue
-# 23.2, 23.6): 40 trials of TPE on 3 training seeds, the best validated against case 4 on 10
-# held-out seeds. Objective: roll and pitch RMS (deg), slippage (1 per 100 mm) and cost of
-# transport (1 per 20), summed: about equal shares for case 4.
+# Tune case 4's impedance, touchdown detection and step height on one terrain family:
+# 40 trials of TPE on 3 training seeds at difficulty 0.5, the best validated against
+# case 4 on 10 held-out seeds at difficulty 0.25, 0.5, 0.75 and 1 and at 20 and 100 Hz.
+# Objective: roll and pitch RMS (deg), slippage (1 per 100 mm), cost of transport (1 per
+# 20) and progress (-1 per 0.2 m: a walk that stalls is no cheaper walk), summed.
 name: tune_stairs
-description: "Case 4 tuned on stairs:direction=0,difficulty=0.5: omega_n 2-300 rad/s (log), zeta 0.3-1.5, force threshold 0.5-3 N, min swing progress 0-0.8, step height 0.03-0.08 m; 20 s at 20 Hz."
+description: "Case 4 tuned on stairs:direction=0,difficulty=0.5: omega_n 2-300 rad/s (log), zeta 0.3-1.5, force threshold 0.5-3 N, min swing progress 0-0.8, step height 0.03-0.08 m; 20 s at 20 Hz; validated at difficulty 0.25-1 and at 20 and 100 Hz."
 base: case4
 family: stairs:direction=0,difficulty=0.5
 duration: 20.0
@@ -24,3 +25,10 @@ objective:
   pitch_rms_deg: 1.0
   slippage_mm: 0.01
   cost_of_transport: 0.05
+  progress: -5.0
+validation_families:
+  - stairs:direction=0,difficulty=0.25
+  - stairs:direction=0,difficulty=0.5
+  - stairs:direction=0,difficulty=0.75
+  - stairs:direction=0,difficulty=1.0
+validation_rates: [20.0, 100.0]
