@@ -87,6 +87,7 @@ NONSENSE = {
     'legs.virtual_mass': [0.0, -0.4491], 'legs.force_threshold': [0.0, -1.0],
     'legs.hysteresis': [-0.5], 'legs.min_swing_progress': [1.0, -0.1],
     'legs.ground_search_depth': [-0.01, 1.0], 'legs.ground_search_speed': [0.0, -0.05],
+    'legs.elevator_height': [-0.01, 0.5], 'legs.elevator_force': [0.0, -1.0],
     'legs.input_timeout': [0.0, -1.0],
     'posture.height_gain': [-1.0, 100.0], 'posture.level_gain': [-1.0, 100.0],
     'posture.max_height_rate': [0.0, 5.0],      # the torso thrown up at 5 m/s
