@@ -11,6 +11,10 @@ pytestmark = [pytest.mark.ros, pytest.mark.realtime]
 
 def test_the_lx16a_robot_conforms(tmp_path, capsys):
     setup, driver = driver_commands('lx16a', str(tmp_path))
+    # a read waits 30 ms for its answer, not 10: the emulator shares a loaded machine (CI saw
+    # 5 ticks in a row time out beside the other lane); on a robot the wire's time is the
+    # bound, 2 ms a servo at 115200 baud
+    driver = driver + ['-p', 'bus_timeout:=0.03']
     checks = run_suite(driver, setup, rate=DEFAULT_RATE, log_dir=str(tmp_path / 'logs'),
                        robot=load_config().robot)
     out = report(checks)

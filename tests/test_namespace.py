@@ -57,7 +57,11 @@ def _ticks(bag: Path):
 @pytest.mark.ros
 def test_two_namespaced_graphs_share_a_domain(tmp_path, ros_env):
     cfg = tmp_path / 'ns.yaml'
-    cfg.write_text(yaml.safe_dump(dict(name='ns', scene='paper_blocks', duration=3.0)))
+    # (a tick waits up to 10 s for its commands and the recorder, not 1 s: three graphs and
+    # the other lane share 2 cores, and CI saw the recorder 1 s late once; this test is of the
+    # namespaces; the timeouts' are test_outcome.py's and test_bridge_node.py's)
+    cfg.write_text(yaml.safe_dump(dict(name='ns', scene='paper_blocks', duration=3.0,
+                                       bridge=dict(lockstep_timeout=10.0))))
     # robot1 a process per node, robot2 composed in one (its namespace a global remapping)
     runs = {ns: subprocess.Popen([*CLI, 'run', str(cfg), '--bag', str(tmp_path / ns),
                                   '--namespace', ns, *extra], env=ros_env,
