@@ -19,9 +19,9 @@ def test_ticks_that_overrun_read_slow():
 def test_skipped_ticks_show_in_the_count_not_the_median():
     stamps = [0.05 * k for k in range(41) if k % 4 != 3]   # every fourth tick skipped
     median, count = stamp_rate(stamps)
-    assert math.isclose(median, 20.0) and count < 0.85 * 20.0
+    assert math.isclose(median, 20.0) and count < 0.8 * 20.0
     bursts = [0.05 * k for k in range(41) if (k // 3) % 2 == 0]   # three on, three off
-    assert stamp_rate(bursts)[1] < 0.85 * 20.0
+    assert stamp_rate(bursts)[1] < 0.8 * 20.0
 
 
 def test_too_few_or_repeated_stamps():

@@ -49,9 +49,12 @@ def _finish(proc):
 
 def test_a_sim_reset_from_the_domain_fails_the_run_by_name(tmp_path, ros_env, ros_probe):
     from std_srvs.srv import Trigger
-    proc, bag = _start(tmp_path, ros_env)
+    # 40 s of sim, not 12: in lockstep the run outpaces the wall clock (12 s in 4.4 s on CI)
+    # and the call, found by discovery on a busy machine, came after its end
+    proc, bag = _start(tmp_path, ros_env, duration=40.0)
+    client = ros_probe.node.create_client(Trigger, '/sim/reset')     # discovered meanwhile
     _await_sim_time(ros_probe, 3.0, proc)
-    call(ros_probe, ros_probe.node.create_client(Trigger, '/sim/reset'), Trigger.Request())
+    call(ros_probe, client, Trigger.Request(), lambda: proc.poll() is None)
     rc, text = _finish(proc)
     assert rc == 1 and 'not the configured run' in text and '/sim/reset' in text, text
     assert (bag / 'metadata.yaml').exists()          # the bag is kept, whole

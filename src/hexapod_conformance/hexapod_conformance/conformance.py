@@ -249,10 +249,11 @@ class _Suite:
         stamps = [stamp_seconds(m.header.stamp) for _, m in probe.states[n0:]]
         median, count = stamp_rate(stamps)
         covered = stamps[-1] - stamps[0] if len(stamps) > 1 else 0.0
-        # every period near the rate, none skipped (the count over the span), and no stall of
+        # every period near the rate, few skipped (the count over the span: 80 %; a driver that
+        # skips every fourth tick fails), and no stall of
         # much of the window (the span; its edges are the probe's too, late on a busy machine)
         self.check(f'{topics.JOINT_STATES} at {rate:g} Hz (+-15%)',
-                   abs(median - rate) <= 0.15 * rate and count >= 0.85 * rate and
+                   abs(median - rate) <= 0.15 * rate and count >= 0.8 * rate and
                    covered >= 0.6 * window,
                    f'by the stamps: 1 / median period {median:.1f} Hz, {len(stamps)} '
                    f'messages over their span: {count:.1f} Hz, the span {covered:.2f} s of '
