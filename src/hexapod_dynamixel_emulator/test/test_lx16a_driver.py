@@ -20,7 +20,9 @@ from sensor_msgs.msg import JointState
 import serial
 from std_msgs.msg import String
 
-pytestmark = pytest.mark.ros
+# the bus's reads time out on the wall clock: the real-time lane (CI saw 5 ticks in a row
+# time out in the niced lane)
+pytestmark = [pytest.mark.ros, pytest.mark.realtime]
 PY = sys.executable
 
 
@@ -30,8 +32,10 @@ def _start(procs, tmp_path, *faults, params=()):
                              str(link), *faults])
     assert wait_for_links([link], lambda: procs.procs['emulator'].poll() is None), \
         procs.log_text('emulator')
+    # a read waits 30 ms for its answer (10 by default): the emulator shares 2 busy cores
     procs.start('driver', [PY, '-m', 'hexapod_lx16a.driver_node', '--ros-args', '-p',
-                           f'port:={link}', *[a for p in params for a in ('-p', p)]])
+                           f'port:={link}', '-p', 'bus_timeout:=0.03',
+                           *[a for p in params for a in ('-p', p)]])
     return link
 
 
