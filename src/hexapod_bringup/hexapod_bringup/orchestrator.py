@@ -26,6 +26,7 @@ from hexapod_interface.topics import CLOCK, CMD_BODY_POSE, CMD_VEL, DIAGNOSTICS,
 from hexapod_interface.topics import JOINT_STATES
 from hexapod_interface.topics import qualified, relative
 from hexapod_navigation.route import describe_route, FOLLOWER_STATUS, parse_route_record
+from hexapod_recording.ticks import format_counts
 import yaml
 
 from hexapod_experiment.experiment import Experiment
@@ -583,7 +584,11 @@ class Run:
         exp = self.exp
         ready = self.logs / 'foxglove.url'
         argv = [sys.executable, '-m', 'hexapod_viewing.foxglove_view', '--scene',
-                exp.scene_spec(), '--port', str(self.foxglove), '--ready-file', str(ready)]
+                exp.scene_spec(), '--port', str(self.foxglove), '--ready-file', str(ready),
+                # ready once it hears every writer of the tick: the client sees the first
+                '--wait-publishers', *format_counts(
+                    {t: pubs for t, (pubs, _) in expected_endpoints(0, self.sim).items()
+                     if pubs and t in topics.types()})]
         if self.wait_client:
             argv += ['--client-file', str(self.logs / 'foxglove.client')]
         if exp.namespace:

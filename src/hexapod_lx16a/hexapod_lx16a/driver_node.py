@@ -97,7 +97,7 @@ class Lx16aDriver(Node):
         self._health_next = 0       # the reading the next tick takes: servo k // 2, k % 2
         self._readings = {}         # joint -> {TEMP_READ: deg C, VIN_READ: V}, the latest
         self.bus_ms: List[float] = []   # the last ticks' bus time (ms)
-        self.wire_ms = 0.0      # the last tick's bytes at the config's baud rate (ms)
+        self.wire_ms: List[float] = []  # the last ticks' bytes at the config's baud (ms)
         self._open_port()
         self.out = InterfacePublishers(self, LEGS, JOINT_NAMES)
         self._announce(robot_file or self.config.robot or 'hexapod')
@@ -228,7 +228,8 @@ class Lx16aDriver(Node):
         self.stats['ticks'] += 1
         self.bus_ms.append((time.monotonic() - start) * 1e3)
         del self.bus_ms[:-200]
-        self.wire_ms = P.wire_seconds(self.bus.bytes - bytes0, self.config.baudrate) * 1e3
+        self.wire_ms.append(P.wire_seconds(self.bus.bytes - bytes0, self.config.baudrate) * 1e3)
+        del self.wire_ms[:-200]
 
     def _watchdog(self, now: float, q: List[float]) -> None:
         since = None if self._last_cmd is None else now - self._last_cmd
@@ -260,7 +261,8 @@ class Lx16aDriver(Node):
             return {}
         return dict(bus_ms_median=f'{statistics.median(times):.2f}',
                     bus_ms_p95=f'{times[int(0.95 * (len(times) - 1))]:.2f}',
-                    bus_ms_max=f'{times[-1]:.2f}', wire_ms_per_tick=f'{self.wire_ms:.2f}')
+                    bus_ms_max=f'{times[-1]:.2f}',
+                    wire_ms_per_tick=f'{statistics.median(self.wire_ms):.2f}')
 
     def publish_stats(self) -> None:
         st = DiagnosticStatus(name='lx16a_driver', hardware_id=self.port_name)

@@ -24,6 +24,7 @@ from hexapod_description.stamps import sec_nanosec
 from hexapod_interface import topics as interface
 
 from hexapod_recording.bag import stamp_reader, typestore
+from hexapod_recording.ticks import parse_counts
 from .render import CONTACT_RGBA, EARLY_RGBA, FORCE_RGBA, FORCE_SCALE
 
 TERRAIN_TOPIC, FEET_TOPIC = '/scene/terrain', '/scene/feet'
@@ -244,19 +245,23 @@ def _write_atomically(path: str, text: str) -> None:
 
 def live(scene_spec: str, robot_file: Optional[str], host: str, port: int,
          args: Optional[list] = None, ready_file: Optional[str] = None,
-         client_file: Optional[str] = None) -> int:
+         client_file: Optional[str] = None,
+         publishers: Optional[Dict[str, int]] = None) -> int:
     """The live view: a node (`foxglove`) that takes every topic of the interface as raw CDR
     (latched ones with transient local durability) and serves it; runs until shut down.
-    Once it serves, `ready_file` (if given) holds its ws:// address, written atomically: the
-    condition an orchestrator waits for; once a client subscribed, so does `client_file`
-    (`run --foxglove --wait-client` starts the clock then).
+    Once it serves and each topic of `publishers` (topic -> n) has n matched publishers,
+    `ready_file` (if given) holds its ws:// address, written atomically: the condition an
+    orchestrator waits for (a tick sent before the view's reader matched the writer would
+    never reach it); once a client subscribed after that, so does `client_file` (`run
+    --foxglove --wait-client` starts the clock then).
 
     A message without a stamp of its own (/robot_description) is logged at the run's time,
     the latest stamp seen (0 before the first tick), not at the wall clock's: Foxglove's
     timeline is the run's."""
     import rclpy
     from hexapod_interface.ros_interface import die_with_parent, INTERFACE_QOS, LATCHED_QOS
-    from hexapod_interface.ros_interface import import_message, make_executor, spin
+    from hexapod_interface.ros_interface import import_message, make_executor, matched, spin
+    from rclpy.clock import Clock, ClockType
     rclpy.init(args=args)
     die_with_parent()
     view = FoxgloveView(scene_spec, robot_file, host, port)
@@ -269,19 +274,27 @@ def live(scene_spec: str, robot_file: Optional[str], host: str, port: int,
         read = stamps[topic]
         stamp = read(data) if read else None
         view.log_raw(topic, types[topic], data, view.now if stamp is None else stamp)
+    subs = {}
     for topic, msgtype in types.items():
         # relative: in the graph's namespace (the ROS arguments may set one)
-        node.create_subscription(import_message(msgtype), interface.relative(topic),
-                                 lambda data, topic=topic: forward(topic, data),
-                                 LATCHED_QOS if topic in interface.latched() else INTERFACE_QOS,
-                                 raw=True)
+        subs[topic] = node.create_subscription(
+            import_message(msgtype), interface.relative(topic),
+            lambda data, topic=topic: forward(topic, data),
+            LATCHED_QOS if topic in interface.latched() else INTERFACE_QOS, raw=True)
     url = f'ws://{host}:{view.port}'
     print(f'foxglove: serving {url}', flush=True)
-    if ready_file:
-        _write_atomically(ready_file, url + '\n')
-    if client_file:
-        threading.Thread(target=lambda: view.subscribed.wait() and _write_atomically(
-            client_file, 'subscribed\n'), daemon=True).start()
+    wanted = [(subs.get(t), n) for t, n in (publishers or {}).items()]
+
+    def announce() -> None:
+        if not matched(wanted):
+            return
+        timer.cancel()
+        if ready_file:
+            _write_atomically(ready_file, url + '\n')
+        if client_file:
+            threading.Thread(target=lambda: view.subscribed.wait() and _write_atomically(
+                client_file, 'subscribed\n'), daemon=True).start()
+    timer = node.create_timer(0.05, announce, clock=Clock(clock_type=ClockType.STEADY_TIME))
     executor = make_executor()
     executor.add_node(node)
     try:
@@ -308,9 +321,18 @@ def main(argv: Optional[list] = None) -> int:
                    help='once serving, write the ws:// address to this file')
     p.add_argument('--client-file', default=None,
                    help='once a client subscribed, write this file')
+    p.add_argument('--wait-publishers', nargs='*', default=[], metavar='TOPIC:N',
+                   help='ready once each TOPIC has N matched publishers')
     a, ros_args = p.parse_known_args(sys.argv[1:] if argv is None else argv)
+    try:
+        publishers = parse_counts(a.wait_publishers)
+    except ValueError as e:
+        p.error(f'--wait-publishers: {e}')
+    unknown = sorted(set(publishers) - set(interface.types()))
+    if unknown:
+        p.error(f'--wait-publishers: not a topic of the interface: {", ".join(unknown)}')
     return live(a.scene, a.robot_file, a.host, a.port, ros_args, a.ready_file,
-                a.client_file)
+                a.client_file, publishers)
 
 
 if __name__ == '__main__':
