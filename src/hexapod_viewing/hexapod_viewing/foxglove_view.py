@@ -243,6 +243,25 @@ def _write_atomically(path: str, text: str) -> None:
     os.replace(f'{path}.tmp', path)
 
 
+def _announce_when_matched(node: Any, view: FoxgloveView, wanted: list, url: str,
+                           ready_file: Optional[str], client_file: Optional[str]) -> None:
+    """Once every (subscription, n) of `wanted` is matched (ros_interface.matched): write
+    `ready_file`, then `client_file` once a client subscribed (checked every 50 ms)."""
+    from hexapod_interface.ros_interface import matched
+    from rclpy.clock import Clock, ClockType
+
+    def check() -> None:
+        if not matched(wanted):
+            return
+        timer.cancel()
+        if ready_file:
+            _write_atomically(ready_file, url + '\n')
+        if client_file:
+            threading.Thread(target=lambda: view.subscribed.wait() and _write_atomically(
+                client_file, 'subscribed\n'), daemon=True).start()
+    timer = node.create_timer(0.05, check, clock=Clock(clock_type=ClockType.STEADY_TIME))
+
+
 def live(scene_spec: str, robot_file: Optional[str], host: str, port: int,
          args: Optional[list] = None, ready_file: Optional[str] = None,
          client_file: Optional[str] = None,
@@ -260,8 +279,7 @@ def live(scene_spec: str, robot_file: Optional[str], host: str, port: int,
     timeline is the run's."""
     import rclpy
     from hexapod_interface.ros_interface import die_with_parent, INTERFACE_QOS, LATCHED_QOS
-    from hexapod_interface.ros_interface import import_message, make_executor, matched, spin
-    from rclpy.clock import Clock, ClockType
+    from hexapod_interface.ros_interface import import_message, make_executor, spin
     rclpy.init(args=args)
     die_with_parent()
     view = FoxgloveView(scene_spec, robot_file, host, port)
@@ -283,18 +301,8 @@ def live(scene_spec: str, robot_file: Optional[str], host: str, port: int,
             LATCHED_QOS if topic in interface.latched() else INTERFACE_QOS, raw=True)
     url = f'ws://{host}:{view.port}'
     print(f'foxglove: serving {url}', flush=True)
-    wanted = [(subs.get(t), n) for t, n in (publishers or {}).items()]
-
-    def announce() -> None:
-        if not matched(wanted):
-            return
-        timer.cancel()
-        if ready_file:
-            _write_atomically(ready_file, url + '\n')
-        if client_file:
-            threading.Thread(target=lambda: view.subscribed.wait() and _write_atomically(
-                client_file, 'subscribed\n'), daemon=True).start()
-    timer = node.create_timer(0.05, announce, clock=Clock(clock_type=ClockType.STEADY_TIME))
+    _announce_when_matched(node, view, [(subs.get(t), n) for t, n in (publishers or {}).items()],
+                           url, ready_file, client_file)
     executor = make_executor()
     executor.add_node(node)
     try:
