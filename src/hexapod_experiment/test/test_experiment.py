@@ -110,6 +110,7 @@ NONSENSE = {
     'estimator.slip_tolerance': [0.0, 2.0],     # a foot sliding 2 m a tick is not standing
     'estimator.tilt_gain': [-1.0, 1000.0], 'estimator.leg_rate_gain': [-0.1, 1.5],
     'estimator.bias_gain': [-1.0, 1000.0], 'estimator.still_bias_gain': [-1.0, 1000.0],
+    'estimator.bias_prior': [-0.1, 100.0], 'estimator.leg_rate_noise': [0.0, 100.0],
     'estimator.accel_gate': [-1.0, 1000.0], 'estimator.accel_std': [0.0, 1e6],
     'estimator.leg_velocity_std': [0.0, 100.0], 'estimator.innovation_gate': [0.0, 1e12],
     'estimator.tilt_std': [0.0, 10.0], 'estimator.yaw_drift': [-0.1, 10.0],

@@ -27,6 +27,12 @@ complementary filters on the special orthogonal group") with the legs as a secon
     e_a = (a / |a|) x (R^T e_z)   the tilt error, when | |a| - g | < accel_gate        (O3)
     w = w_g + k_l (w_l - w_g) + k_a e_a                                                (O4)
     b <- b - k_b (w_l - w_g) T     the legs observe every axis of the gyro's bias      (O5)
+    k = max(P / (P + s_l^2), k_b T),  b <- b - k (w_l - w_g),  P <- (1 - k) P          (O5b)
+          with bias_prior s_b > 0: P starts at s_b^2, so the first ticks average the
+          difference (a Kalman gain for a constant bias measured with noise s_l, the
+          leg_rate_noise) down to O5's gain: the bias is learnt in about (s_l / s_b)^2
+          ticks, not in 1 / k_b s (an unknown 0.005 rad/s bias cost 0.3 deg of yaw in
+          O5's first 3 s)
 
 The legs miss the turns of a stance that slides (the tripods' hand-over: in the simulator the
 legs saw -0.1 deg of a 1.7 deg turn over 30 s that the gyro saw to 0.01 deg), so while walking
@@ -242,6 +248,7 @@ class StateEstimator:
         self._start = None                              # the first tick's stamp (ns)
         self.rotation = np.eye(3)                       # odom <- base_link
         self.bias = np.zeros(3)                         # the gyro's (rad/s)
+        self._bias_var = self._bias_prior()             # P of O5b (None: O5 alone)
         self._yaw0: Optional[np.ndarray] = None         # attitude imu: the start's yaw
         self._feet: Optional[np.ndarray] = None         # last tick's feet (6, 3), base_link
         self._loaded = [False] * len(LEGS)
@@ -320,6 +327,7 @@ class StateEstimator:
         on = [i for i, yes in enumerate(loaded) if yes]
         height = -float(np.mean((self.rotation @ feet[on].T)[2])) if on else 0.0
         self.bias = np.zeros(3)
+        self._bias_var = self._bias_prior()
         kf = self.kf
         kf.x = np.array([0.0, 0.0, height, 0.0, 0.0, 0.0])
         kf.P = np.diag([1e-6] * 3 + [1e-4] * 3)
@@ -385,8 +393,14 @@ class StateEstimator:
             still = self._still(log)
             if np.linalg.norm(difference) > v['bias_gate'] and not still:
                 return self._tilt(w, imu, tilt)     # slip, not a bias: the gyro alone
-            self.bias = self.bias - (v['still_bias_gain'] if still else v['bias_gain']) \
-                * difference * T                                                # (O5)
+            gain = v['still_bias_gain'] if still else v['bias_gain']
+            if self._bias_var is None:
+                self.bias = self.bias - gain * difference * T                   # (O5)
+            else:
+                k = max(self._bias_var / (self._bias_var + v['leg_rate_noise'] ** 2),
+                        gain * T)
+                self.bias = self.bias - k * difference                          # (O5b)
+                self._bias_var *= 1.0 - k
             self.bias = np.clip(self.bias, -v['bias_gate'], v['bias_gate'])
             w = w + (1.0 if still else v['leg_rate_gain']) * difference
         return self._tilt(w, imu, tilt)
@@ -398,6 +412,11 @@ class StateEstimator:
             w = w + v['tilt_gain'] * cross(a / np.linalg.norm(a),
                                            self.rotation.T @ [0.0, 0.0, 1.0])     # (O3)
         return w
+
+    def _bias_prior(self) -> Optional[float]:
+        """P of O5b at the start: bias_prior^2, None when it is 0 (O5's gain alone)."""
+        prior = self.values['bias_prior']
+        return prior * prior if prior > 0 else None
 
     def _still(self, log: np.ndarray) -> bool:
         """All six feet on the ground and none moved (the legs' turn, its rotation vector

@@ -79,7 +79,7 @@ def test_the_legs_hold_the_yaw_against_a_gyro_bias():
 
 
 def _walk(est: StateEstimator, ticks: int, v: np.ndarray, yaw_rate: float,
-          slip_at: int = -1):
+          slip_at: int = -1, bias=(0.0, 0.0, 0.0)):
     """A torso moving at v (odom) and turning at yaw_rate over three feet of a tripod fixed
     on level ground, the other three in the air (no load); the estimate of each tick."""
     feet0 = _standing()
@@ -95,7 +95,7 @@ def _walk(est: StateEstimator, ticks: int, v: np.ndarray, yaw_rate: float,
         feet = feet0.copy()
         feet[tripod] = body[tripod]
         loads = [LOAD if i in tripod else 0.0 for i in range(6)]
-        imu = _level_imu(yaw_rate, quat=matrix_quat(r))
+        imu = _level_imu(yaw_rate, bias, quat=matrix_quat(r))
         out.append((p, r, est.tick(k * T_NS, _joints(feet), loads, imu)))
     return out
 
@@ -112,6 +112,22 @@ def test_walking_on_fixed_feet_is_followed():
     assert np.linalg.norm(moved[:2] - p[:2]) < 0.002, (moved, p)
     assert abs(yaw_of(quat_matrix(e.quat)) - yaw_of(r)) < math.radians(0.05)
     assert est.counts.updates == 20
+
+
+def test_a_bias_prior_learns_an_unknown_bias_while_walking_in_a_second():
+    """Walking on a tripod (never still), the gyro reads 0.004 rad/s of yaw that is not
+    there: O5's gain alone (1/k_b = 3.3 s) has learnt a quarter of it after 1 s, and the yaw
+    went on by what it missed; with a prior (O5b) it is learnt within 5 % in that second and
+    the yaw kept to a fifth of that."""
+    v, w, bias = np.array([0.02, 0.0, 0.0]), math.radians(2), (0.0, 0.0, 0.004)
+    errors = {}
+    for prior in (0.0, 0.01):
+        est = StateEstimator(ROBOT, dict(bias_prior=prior))
+        *_, (_, r, e) = _walk(est, 21, v, w, bias=bias)
+        errors[prior] = abs(yaw_of(quat_matrix(e.quat)) - yaw_of(r))
+        learnt = est.bias[2] / bias[2]
+        assert (0.95 < learnt < 1.05) if prior else (0.15 < learnt < 0.35), (prior, learnt)
+    assert errors[0.01] < errors[0.0] / 5, errors
 
 
 def test_a_slipping_foot_is_left_out():

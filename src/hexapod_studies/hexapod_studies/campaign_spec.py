@@ -41,7 +41,7 @@ from hexapod_experiment.experiment import check_name, shipped_file
 SPEC_KEYS = {'name', 'duration', 'seeds', 'families', 'cases', 'rates', 'description',
              'conditions'}
 # the experiment sections a condition may change (merged into each case's)
-CONDITION_SECTIONS = ('gait', 'legs', 'posture', 'guard', 'realism', 'bridge')
+CONDITION_SECTIONS = ('gait', 'legs', 'posture', 'guard', 'realism', 'bridge', 'estimator')
 
 
 def campaigns_dir() -> Path:
