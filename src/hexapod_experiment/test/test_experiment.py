@@ -94,6 +94,10 @@ NONSENSE = {
     'posture.max_tilt_rate': [0.0, 50.0], 'posture.max_tilt': [-0.1, 2.0],
     'posture.min_plane_area': [0.0, 1.0],       # a square metre of feet on a 0.4 m robot
     'posture.plane_load': [-1.0, 1000.0],
+    'posture.height_offset': [-0.05, 0.05],     # beyond the pose bounds (+-0.03 m)
+    'posture.relief_memory': [0.0, 1e4], 'posture.relief_deadband': [-0.01, 1.0],
+    'posture.step_height_gain': [-1.0, 10.0], 'posture.max_step_rise': [-0.01, 0.5],
+    'posture.body_rise_gain': [-1.0, 10.0], 'posture.max_body_rise': [-0.01, 0.05],
     'guard.guard_max_tilt': [0.0, 3.0], 'guard.guard_max_tilt_rate': [0.0, 1000.0],
     'realism.force_noise_n': [-0.1, 1000.0], 'realism.force_bias_n': [-0.1, 1000.0],
     'realism.gyro_noise': [-0.01, 100.0], 'realism.accel_noise': [-0.1, 1000.0],

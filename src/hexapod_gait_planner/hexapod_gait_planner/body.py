@@ -18,7 +18,8 @@ import numpy as np
 
 from .gait import GaitPlanner
 from .guard import TipOverGuard, Trip
-from .posture import BodyPose, plane_height, PostureController
+from .adaptation import StrideAdaptation
+from .posture import BodyPose, plane_height, POSE_BOUNDS, PostureController
 
 
 @dataclass
@@ -48,9 +49,10 @@ class BodyController:
 
     def __init__(self, planner: GaitPlanner, kinematics: Mapping[str, LegKinematics],
                  posture: Optional[PostureController] = None,
-                 guard: Optional[TipOverGuard] = None) -> None:
+                 guard: Optional[TipOverGuard] = None,
+                 adaptation: Optional[StrideAdaptation] = None) -> None:
         self.planner, self.kin = planner, kinematics
-        self.posture, self.guard = posture, guard
+        self.posture, self.guard, self.adaptation = posture, guard, adaptation
 
     def command_pose(self, pose: BodyPose) -> None:
         """A body pose command: the posture's reference from now on. ValueError with the reason
@@ -87,9 +89,20 @@ class BodyController:
             return
         feet = np.array([self.kin[leg].fk(np.asarray(senses.joints[leg], float))
                          for leg in LEGS])
+        if self.adaptation is not None:
+            self._adapt(dt, feet)
         twist = self.posture.update(feet, senses.loads, senses.imu_quat, dt)
         self.planner.footprint_yaw = self.posture.yaw
         plane = self.posture.plane
         self.planner.set_walk_plane(
             None if plane is None else lambda x, y: plane_height(plane, x, y))
         self.planner.move_feet(twist.foot_velocity, dt)
+
+    def _adapt(self, dt: float, feet: np.ndarray) -> None:
+        """Stride adaptation (adaptation.py) from this tick's feet and the last targets: the
+        rise of the swings that start from now, and of the torso's height reference (within
+        the pose bounds over a commanded height)."""
+        self.adaptation.update(dt, feet, self.planner.last_swing_ends())
+        self.planner.swing_rise = self.adaptation.step_rise
+        room = max(POSE_BOUNDS['height'] - self.posture.reference.height, 0.0)
+        self.posture.rise = min(self.adaptation.body_rise, room)

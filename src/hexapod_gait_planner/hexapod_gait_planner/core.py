@@ -29,7 +29,8 @@ from .body import BodyController, Senses
 from .gait import FootTarget, GaitPlanner, HALT_SETTLE, STANCE
 from .guard import TipOverGuard
 from .parameters import CORE_PARAMETERS, GAIT_PARAMETERS, gait_params, GUARD_PARAMETERS
-from .parameters import guard_params, POSTURE_PARAMETERS, posture_params
+from .adaptation import StrideAdaptation
+from .parameters import adaptation_params, guard_params, POSTURE_PARAMETERS, posture_params
 from .posture import BodyPose, euler_zyx, PostureController
 from .standup import StandSit
 from .velocity import VelocityCommand, VelocityLimits
@@ -89,8 +90,20 @@ class PlannerCore:
             if v['posture_control'] else None
         guard = TipOverGuard(guard_params(_section(GUARD_PARAMETERS, v))) \
             if v['tip_over_guard'] else None
-        self.body = BodyController(self.planner, self.kin, posture, guard) \
+        if v['stride_adaptation'] and posture is None:
+            raise ValueError('stride_adaptation needs posture_control (the walk plane, the '
+                             'height loop)')
+        adaptation = StrideAdaptation(adaptation_params(_section(POSTURE_PARAMETERS, v))) \
+            if v['stride_adaptation'] else None
+        self.body = BodyController(self.planner, self.kin, posture, guard, adaptation) \
             if posture or guard else None
+        if v['height_offset']:
+            if posture is None:
+                raise ValueError('height_offset needs posture_control (the height loop)')
+            try:
+                self.body.command_pose(BodyPose(float(v['height_offset'])))
+            except ValueError as e:
+                raise ValueError(f'height_offset {v["height_offset"]:g}: {e}') from None
         lying = v['start_pose'] == 'lying'
         self.standsit = StandSit(self.kin, np.array([home[leg] for leg in LEGS]),
                                  float(robot.lying_foot(LEGS[0])[2]), v['max_joint_speed'],

@@ -185,6 +185,7 @@ class GaitPlanner:
         self._plane: Optional[Callable[[float, float], float]] = None
         self.halted_at: Optional[float] = None
         self.footprint_yaw = 0.0     # rad: new footholds turned by -yaw (a yawed body pose)
+        self.swing_rise = 0.0        # m: new swings lift this much more (stride adaptation)
         self.switch: Optional[Tuple[str, float]] = None    # (gait, at t) requested
         self._index_base = 0         # phase indices of the gaits before a switch
         self.reset()
@@ -193,7 +194,7 @@ class GaitPlanner:
         """Forget every leg's phase (e.g. after the clock went backwards)."""
         self._legs: Dict[str, dict] = {
             leg: dict(index=-1, start=h.copy(), end=h.copy(), stroke=self._stroke_of(leg),
-                      shift=np.zeros(3), position=h.copy(), phase=STANCE)
+                      shift=np.zeros(3), position=h.copy(), phase=STANCE, rise=0.0)
             for leg, h in self.home.items()}
 
     def request_gait(self, gait: str, now: float) -> float:
@@ -334,6 +335,7 @@ class GaitPlanner:
             st['shift'] = np.zeros(3)
             if ph.phase == SWING:
                 st['stroke'] = self._stroke_of(leg)
+                st['rise'] = self.swing_rise        # latched: a swing keeps its height
             st['index'] = ph.index
             v, _ = self._stance_velocity(st, p)
             if ph.phase == SWING:
@@ -358,13 +360,19 @@ class GaitPlanner:
             pos = st['start'] + v * elapsed
             if moving:
                 pos = pos + st['shift']
-        else:
-            ctrl = swing_control_points(st['start'], end, p.step_height, v, p.swing_period)
+        height = p.step_height + st['rise']         # (x + 0.0 is x: the paper's, bit for bit)
+        if ph.phase == SWING:
+            ctrl = swing_control_points(st['start'], end, height, v, p.swing_period)
             pos = bezier(ctrl, ph.progress)
         v = v + self._foot_velocity(pos) if moving else v.copy()
-        st['position'], st['phase'] = pos, ph.phase
+        st['position'], st['phase'], st['target_end'] = pos, ph.phase, end
         return FootTarget(ph.phase, ph.progress, self._index_base + ph.index, ph.duration, pos,
-                          end.copy(), v, p.step_height, stroke_length)
+                          end.copy(), v, height, stroke_length)
+
+    def last_swing_ends(self) -> Dict[str, Optional[np.ndarray]]:
+        """Each leg's foothold (base_link) when its last target was a swing, else None."""
+        return {leg: st.get('target_end') if st['phase'] == SWING else None
+                for leg, st in self._legs.items()}
 
     @staticmethod
     def _stance_velocity(st: dict, p: GaitParams) -> Tuple[np.ndarray, float]:

@@ -8,9 +8,10 @@ from hexapod_description.parameters import defaults, Param
 
 from hexapod_description.robot import START_POSES
 
+from .adaptation import AdaptationParams, BOUNDS as ADAPTATION_BOUNDS
 from .gait import GaitParams, GAITS, MAX_STROKE
 from .guard import GUARD_BOUNDS, GuardParams
-from .posture import BOUNDS, PostureParams
+from .posture import BOUNDS, POSE_BOUNDS, PostureParams
 from .velocity import VelocityLimits
 
 _D = GaitParams()
@@ -48,6 +49,15 @@ _POSTURE_DOC = {
     'plane_load': 'load from which a foot counts for the walk plane (N; below the touchdown '
                   'threshold)',
 }
+_A = AdaptationParams()
+_ADAPTATION_DOC = {
+    'relief_memory': 'stride adaptation: tau of (A2), how long a felt relief is remembered (s)',
+    'relief_deadband': 'stride adaptation: d_0 of (A2), relief below this changes nothing (m)',
+    'step_height_gain': 'stride adaptation: k_s of (A3), swing rise per metre of relief',
+    'max_step_rise': 'stride adaptation: the largest swing rise of (A3) (m)',
+    'body_rise_gain': 'stride adaptation: k_b of (A4), body rise per metre of relief',
+    'max_body_rise': 'stride adaptation: the largest body rise of (A4) (m)',
+}
 # the experiment config's `posture:` section (posture.py, docs/posture.md); off in Table 1
 POSTURE_PARAMETERS: Tuple[Param, ...] = (
     Param('posture_control', False, 'body posture control: height above the walk plane of '
@@ -55,7 +65,22 @@ POSTURE_PARAMETERS: Tuple[Param, ...] = (
           'controller', read_only=True),
     *(Param(name, getattr(_P, name), doc, BOUNDS[name], read_only=True)
       for name, doc in _POSTURE_DOC.items()),
+    Param('height_offset', 0.0, 'the torso\'s height reference over its standing clearance '
+          'from the start (m; a /cmd_body_pose replaces it)', (-POSE_BOUNDS['height'],
+                                                               POSE_BOUNDS['height']),
+          read_only=True),
+    Param('stride_adaptation', False, 'stride adaptation online (adaptation.py): swing and '
+          'body heights from the relief the feet felt; needs posture_control', read_only=True),
+    *(Param(name, getattr(_A, name), doc, ADAPTATION_BOUNDS[name], read_only=True)
+      for name, doc in _ADAPTATION_DOC.items()),
 )
+
+
+def adaptation_params(values: Mapping[str, Any]) -> AdaptationParams:
+    """AdaptationParams from parameter values (missing ones at their defaults), validated;
+    ValueError names the parameter."""
+    v = {**defaults(POSTURE_PARAMETERS), **values}
+    return AdaptationParams(**{k: v[k] for k in _ADAPTATION_DOC}).validate()
 
 
 def posture_params(values: Mapping[str, Any]) -> PostureParams:

@@ -26,7 +26,8 @@ errors, each clamped to its rate limit:
 
 with roll, pitch the torso's attitude from /imu (gravity-referenced), yaw its rotation over
 its footprint (integrated from w_z: the stance feet do not slip), h_ref the standing
-clearance plus the commanded height offset, and the attitude reference the commanded pose
+clearance plus the commanded height offset (plus stride adaptation's rise, adaptation.py
+A4), and the attitude reference the commanded pose
 (level without one), bounded to within max_tilt of the walk plane's own tilt
 (roll_t = roll - roll_rel, pitch_t = pitch - pitch_rel), so that on a slope steeper than
 max_tilt the torso follows the ground beyond it rather than folding its legs:
@@ -218,6 +219,7 @@ class PostureController:
             raise ValueError('nominal_clearance must be > 0')
         self.nominal_clearance = nominal_clearance
         self.reference = BodyPose()                # the commanded pose offset
+        self.rise = 0.0                            # m on h_ref: stride adaptation's (A4)
         self.yaw = 0.0                             # the torso's yaw over its footprint (rad)
         self.plane: Optional[Plane] = None
         self.clearance: Optional[float] = None     # the last estimate of (P1)
@@ -240,8 +242,8 @@ class PostureController:
         self.clearance = None if self.plane is None else clearance(self.plane)
         vz = wx = wy = 0.0
         if self.clearance is not None:
-            vz = _clamp(p.height_gain * (self.nominal_clearance + ref.height - self.clearance),
-                        p.max_height_rate)
+            vz = _clamp(p.height_gain * (self.nominal_clearance + ref.height + self.rise
+                                         - self.clearance), p.max_height_rate)
         if imu_quat is not None:
             roll, pitch = roll_pitch(imu_quat)
             ref_roll, ref_pitch = ref.roll, ref.pitch

@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 from hexapod_description.robot import LEGS, load_robot
+from hexapod_gait_planner.adaptation import AdaptationParams
 from hexapod_gait_planner.gait import GaitParams, GaitPlanner, STANCE, SWING
 from hexapod_gait_planner.parameters import POSTURE_PARAMETERS, posture_params
 from hexapod_gait_planner.posture import (BodyTwist, clearance, plane_height,
@@ -117,8 +118,9 @@ def test_posture_parameters_are_refused_out_of_range_naming_the_key():
         PostureParams(max_tilt=float('nan')).validate()
     with pytest.raises(ValueError, match='level_gain'):
         PostureParams(level_gain=True).validate()
-    fields = set(PostureParams.__dataclass_fields__)
-    assert {p.name for p in POSTURE_PARAMETERS} == {'posture_control', *fields}
+    fields = set(PostureParams.__dataclass_fields__) | set(AdaptationParams.__dataclass_fields__)
+    assert {p.name for p in POSTURE_PARAMETERS} == {'posture_control', 'height_offset',
+                                                    'stride_adaptation', *fields}
 
 
 def test_the_planner_without_posture_calls_is_the_papers_bit_for_bit():
