@@ -40,18 +40,20 @@ VARIANTS = [
 
 
 def runs(duration: float) -> List[Any]:
-    """(label, experiment) of every run digested."""
+    """(label, experiment) of every run digested: a shipped experiment with its own seed,
+    labelled by its name; variant j with seed 9 + j (the seeds digests before had), labelled
+    by its case and scene. A label and a seed do not move when an experiment is shipped."""
     lockstep = [n for n in shipped_names(experiments_dir())
                 if load_experiment(resolve_experiment(n)).mode == 'lockstep']
     out = []
     for k, (case, scene, realism, change) in enumerate(
             [(n, None, {}, {}) for n in lockstep] + VARIANTS):
         d = load_experiment(resolve_experiment(case)).to_dict()
-        d.update(name=f'{case}_{k}', seed=k, duration=duration, realism=realism)
+        d.update(name=case, duration=duration, realism=realism)
         if scene:
-            d['scene'] = scene
+            d.update(scene=scene, seed=9 + k - len(lockstep))
         d.update(change)
-        out.append((f'{case}_{k} {scene or ""}'.strip(), parse_experiment(d)))
+        out.append((f'{case} {scene or ""}'.strip(), parse_experiment(d)))
     return out
 
 
