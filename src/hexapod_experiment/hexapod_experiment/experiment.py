@@ -41,7 +41,7 @@ from hexapod_description.robot import LEGS, load_robot, physics_substeps, START_
 from hexapod_description.scenes import make_scene
 from hexapod_gait_planner.parameters import GAIT_PARAMETERS, gait_params
 from hexapod_gait_planner.parameters import GUARD_PARAMETERS, guard_params
-from hexapod_gait_planner.parameters import POSTURE_PARAMETERS, posture_params
+from hexapod_gait_planner.parameters import check_posture, POSTURE_PARAMETERS
 from hexapod_interface.topics import check_namespace, graph_types as interface_types
 from hexapod_leg_controller.parameters import LEG_PARAMETERS, leg_params
 from hexapod_navigation.follower import FollowerParams
@@ -391,7 +391,7 @@ def _driven(data: Mapping[str, Any], exp: Experiment) -> None:
 SECTION_CHECKS: Dict[str, Callable[[Experiment], Any]] = {
     'gait': lambda exp: gait_params(exp.gait),
     'legs': lambda exp: leg_params(exp.legs, 1.0 / exp.control_rate),
-    'posture': lambda exp: posture_params(exp.posture),
+    'posture': lambda exp: check_posture(exp.posture),
     'guard': lambda exp: guard_params(exp.guard),
     'realism': _check_realism,
 }

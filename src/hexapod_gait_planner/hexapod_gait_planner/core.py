@@ -30,7 +30,7 @@ from .gait import FootTarget, GaitPlanner, HALT_SETTLE, STANCE
 from .guard import TipOverGuard
 from .parameters import CORE_PARAMETERS, GAIT_PARAMETERS, gait_params, GUARD_PARAMETERS
 from .adaptation import StrideAdaptation
-from .parameters import adaptation_params, guard_params, POSTURE_PARAMETERS, posture_params
+from .parameters import adaptation_params, check_posture, guard_params, POSTURE_PARAMETERS
 from .posture import BodyPose, euler_zyx, PostureController
 from .standup import StandSit
 from .velocity import VelocityCommand, VelocityLimits
@@ -85,21 +85,17 @@ class PlannerCore:
         self.planner = GaitPlanner(gait_params(_section(GAIT_PARAMETERS, v)), home)
         self.kin = {leg: LegKinematics(robot, leg) for leg in LEGS}
         self.cmd_vel_timeout = float(v['cmd_vel_timeout'])
-        posture = PostureController(posture_params(_section(POSTURE_PARAMETERS, v)),
-                                    -float(np.mean([h[2] for h in home.values()]))) \
+        section = _section(POSTURE_PARAMETERS, v)
+        checked = check_posture(section)
+        posture = PostureController(checked, -float(np.mean([h[2] for h in home.values()]))) \
             if v['posture_control'] else None
         guard = TipOverGuard(guard_params(_section(GUARD_PARAMETERS, v))) \
             if v['tip_over_guard'] else None
-        if v['stride_adaptation'] and posture is None:
-            raise ValueError('stride_adaptation needs posture_control (the walk plane, the '
-                             'height loop)')
-        adaptation = StrideAdaptation(adaptation_params(_section(POSTURE_PARAMETERS, v))) \
+        adaptation = StrideAdaptation(adaptation_params(section)) \
             if v['stride_adaptation'] else None
         self.body = BodyController(self.planner, self.kin, posture, guard, adaptation) \
             if posture or guard else None
         if v['height_offset']:
-            if posture is None:
-                raise ValueError('height_offset needs posture_control (the height loop)')
             try:
                 self.body.command_pose(BodyPose(float(v['height_offset'])))
             except ValueError as e:

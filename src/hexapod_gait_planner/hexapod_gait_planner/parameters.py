@@ -83,6 +83,17 @@ def adaptation_params(values: Mapping[str, Any]) -> AdaptationParams:
     return AdaptationParams(**{k: v[k] for k in _ADAPTATION_DOC}).validate()
 
 
+def check_posture(values: Mapping[str, Any]) -> PostureParams:
+    """The `posture:` section's values as the planner takes them (PostureParams,
+    AdaptationParams) and what needs posture control; ValueError names the key."""
+    v = {**defaults(POSTURE_PARAMETERS), **values}
+    for key in ('height_offset', 'stride_adaptation'):
+        if v[key] and not v['posture_control']:
+            raise ValueError(f'{key} needs posture_control (the walk plane, the height loop)')
+    adaptation_params(values)
+    return posture_params(values)
+
+
 def posture_params(values: Mapping[str, Any]) -> PostureParams:
     """PostureParams from parameter values (missing ones at their defaults; posture_control
     itself is not one), validated; ValueError names the parameter."""
