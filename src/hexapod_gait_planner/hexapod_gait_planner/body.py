@@ -53,6 +53,7 @@ class BodyController:
                  adaptation: Optional[StrideAdaptation] = None) -> None:
         self.planner, self.kin = planner, kinematics
         self.posture, self.guard, self.adaptation = posture, guard, adaptation
+        self.reach_holds = 0            # ticks whose twist was held (a foot beyond reach)
 
     def command_pose(self, pose: BodyPose) -> None:
         """A body pose command: the posture's reference from now on. ValueError with the reason
@@ -91,12 +92,22 @@ class BodyController:
                          for leg in LEGS])
         if self.adaptation is not None:
             self._adapt(dt, feet)
-        twist = self.posture.update(feet, senses.loads, senses.imu_quat, dt)
+        twist = self.posture.update(feet, senses.loads, senses.imu_quat, dt,
+                                    hold=self._beyond_reach())
         self.planner.footprint_yaw = self.posture.yaw
         plane = self.posture.plane
         self.planner.set_walk_plane(
             None if plane is None else lambda x, y: plane_height(plane, x, y))
         self.planner.move_feet(twist.foot_velocity, dt)
+
+    def _beyond_reach(self) -> bool:
+        """A stance foot's last target is outside its leg's reach (IK's out_of_reach: the
+        shell of the femur and tibia): counted in `reach_holds`."""
+        for leg, p in self.planner.last_stance_positions().items():
+            if bool(self.kin[leg].ik(p).out_of_reach):
+                self.reach_holds += 1
+                return True
+        return False
 
     def _adapt(self, dt: float, feet: np.ndarray) -> None:
         """Stride adaptation (adaptation.py) from this tick's feet and the last targets: the

@@ -369,6 +369,11 @@ class GaitPlanner:
         return FootTarget(ph.phase, ph.progress, self._index_base + ph.index, ph.duration, pos,
                           end.copy(), v, height, stroke_length)
 
+    def last_stance_positions(self) -> Dict[str, np.ndarray]:
+        """Each leg's last target position (base_link) of the legs whose last target was a
+        stance."""
+        return {leg: st['position'] for leg, st in self._legs.items() if st['phase'] == STANCE}
+
     def last_swing_ends(self) -> Dict[str, Optional[np.ndarray]]:
         """Each leg's foothold (base_link) when its last target was a swing, else None."""
         return {leg: st.get('target_end') if st['phase'] == SWING else None

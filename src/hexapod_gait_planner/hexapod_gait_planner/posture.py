@@ -233,9 +233,12 @@ class PostureController:
         self.reference = pose
 
     def update(self, feet: np.ndarray, loads: Sequence[float],
-               imu_quat: Optional[Sequence[float]], dt: float = 0.0) -> BodyTwist:
+               imu_quat: Optional[Sequence[float]], dt: float = 0.0,
+               hold: bool = False) -> BodyTwist:
         """The torso's twist from this tick's feet (6, 3) in base_link, their normal loads (N)
-        and the IMU's orientation (None: no levelling); dt s since the last tick."""
+        and the IMU's orientation (None: no levelling); dt s since the last tick. `hold`: a
+        stance foot is beyond its leg's reach, the twist is zero this tick (the loops'
+        anti-windup: a height error the legs cannot close does not drive the feet on)."""
         p, ref = self.params, self.reference
         standing = np.asarray(loads, float) > p.plane_load
         self.plane = walk_plane(np.asarray(feet, float)[standing], p.min_plane_area)
@@ -257,6 +260,8 @@ class PostureController:
             wx = _clamp(p.level_gain * (ref_roll - roll), p.max_tilt_rate)
             wy = _clamp(p.level_gain * (ref_pitch - pitch), p.max_tilt_rate)
         wz = _clamp(p.level_gain * (ref.yaw - self.yaw), p.max_tilt_rate)
+        if hold:
+            vz = wx = wy = wz = 0.0
         self.yaw += wz * max(dt, 0.0)
         self.twist = BodyTwist(vz, wx, wy, wz)
         return self.twist

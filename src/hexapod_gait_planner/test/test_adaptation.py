@@ -100,3 +100,15 @@ def test_the_core_refuses_what_needs_posture_control_and_takes_a_height_offset()
                                    stride_adaptation=True))
     assert core.body.posture.reference.height == 0.02 and core.body.adaptation is not None
     assert PlannerCore(ROBOT, dict(posture_control=True)).body.adaptation is None
+
+
+def test_a_stance_foot_beyond_reach_holds_the_body_twist():
+    """The height loop's anti-windup: a raised torso over a foot in a pit would push the
+    stance feet on down, past the leg's reach; with `hold` the twist is zero (and the
+    footprint's yaw not moved), without it the loop drives on."""
+    from hexapod_gait_planner.posture import PostureController, PostureParams
+    feet, loads = FEET.copy(), [5.0] * 6
+    for hold in (False, True):
+        c = PostureController(PostureParams(), nominal_clearance=0.2)    # 9 cm too low
+        twist = c.update(feet, loads, (1.0, 0.0, 0.0, 0.0), 0.05, hold=hold)
+        assert (twist.vz == 0.0 and c.yaw == 0.0) if hold else twist.vz > 0.0
