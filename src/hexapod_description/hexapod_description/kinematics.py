@@ -21,6 +21,10 @@ from .robot import check_leg, JOINT_SUFFIXES, LEGS, RobotParams
 # the arccos arguments stay strictly inside [-1, 1].
 _REACH_MARGIN = 1e-9
 _EDGE_TOLERANCE = 1e-9     # m
+# How far beyond a leg's workspace sphere (l1 + l2 + l3 around its mount) a foot target is
+# still taken (IK's nearest reachable point) rather than refused as absurd (the leg's input
+# check, hexapod_leg_controller.leg.InputLimits)
+TARGET_REACH_MARGIN = 0.1  # m
 
 
 @dataclass(frozen=True)
@@ -83,6 +87,7 @@ class LegKinematics:
         self.lower = np.array([robot.limits[j].lower for j in JOINT_SUFFIXES])
         self.upper = np.array([robot.limits[j].upper for j in JOINT_SUFFIXES])
         self.r_max = self.l2 + self.l3
+        self.target_radius = self.l1 + self.r_max + TARGET_REACH_MARGIN    # (m, from mount)
         self.r_min = abs(self.l2 - self.l3)
         # _ik_one's constants: the same operations as the batch path's, done once
         self._r_lo, self._r_hi = self.r_min * (1 + _REACH_MARGIN), self.r_max * (1 - _REACH_MARGIN)

@@ -54,6 +54,10 @@ class BodyController:
         self.planner, self.kin = planner, kinematics
         self.posture, self.guard, self.adaptation = posture, guard, adaptation
         self.reach_holds = 0            # ticks whose twist was held (a foot beyond reach)
+        if posture is not None:         # a walk plane's foothold a leg would refuse: at the
+            self.planner.reach = {      # edge of what it takes (1 mm inside)
+                leg: (np.asarray(k.mount, float), k.target_radius - 1e-3)
+                for leg, k in kinematics.items()}
 
     def command_pose(self, pose: BodyPose) -> None:
         """A body pose command: the posture's reference from now on. ValueError with the reason

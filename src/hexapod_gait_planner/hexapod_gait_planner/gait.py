@@ -127,6 +127,13 @@ def bezier(points: np.ndarray, s: float) -> np.ndarray:
     return w @ points
 
 
+def _within(p: np.ndarray, centre: np.ndarray, radius: float) -> np.ndarray:
+    """p, or the point of the sphere (centre, radius) on the way to it when p is outside."""
+    d = p - centre
+    n = math.sqrt(float(d @ d))
+    return p if n <= radius else centre + d * (radius / n)
+
+
 def swing_control_points(lift_off: np.ndarray, touchdown: np.ndarray, step_height: float,
                          stance_velocity: np.ndarray, swing_period: float) -> np.ndarray:
     """Degree-5 Bezier control points of a swing.
@@ -186,6 +193,8 @@ class GaitPlanner:
         self.halted_at: Optional[float] = None
         self.footprint_yaw = 0.0     # rad: new footholds turned by -yaw (a yawed body pose)
         self.swing_rise = 0.0        # m: new swings lift this much more (stride adaptation)
+        # leg -> (mount, radius): a foothold on the walk plane kept within it (body.py)
+        self.reach: Dict[str, Tuple[np.ndarray, float]] = {}
         self.switch: Optional[Tuple[str, float]] = None    # (gait, at t) requested
         self._index_base = 0         # phase indices of the gaits before a switch
         self.reset()
@@ -346,6 +355,8 @@ class GaitPlanner:
                     st['end'][0], st['end'][1] = c * x + s_ * y, -s_ * x + c * y
                 if self._plane is not None:
                     st['end'][2] = self._plane(st['end'][0], st['end'][1])
+                    if leg in self.reach:
+                        st['end'] = _within(st['end'], *self.reach[leg])
             elif ph.index == 0:
                 st['end'] = st['start'] + v * max(0.0, ph.duration - p.start_time)
             else:

@@ -112,3 +112,26 @@ def test_a_stance_foot_beyond_reach_holds_the_body_twist():
         c = PostureController(PostureParams(), nominal_clearance=0.2)    # 9 cm too low
         twist = c.update(feet, loads, (1.0, 0.0, 0.0, 0.0), 0.05, hold=hold)
         assert (twist.vz == 0.0 and c.yaw == 0.0) if hold else twist.vz > 0.0
+
+
+def test_a_foothold_the_leg_would_refuse_is_kept_at_the_edge_of_its_reach():
+    """A walk plane tilted far from the body (a steep slope) put a swing's foothold 0.36 m
+    below: a target the leg refuses (beyond l1 + l2 + l3 + 0.1 m of its mount). With the
+    body controller's reach the foothold stops at that sphere, on the way to the plane's."""
+    from hexapod_description.kinematics import hexapod_kinematics
+    from hexapod_gait_planner.body import BodyController
+    from hexapod_gait_planner.posture import PostureController, PostureParams
+    params = GaitParams(swing_period=1.0, stance_period=1.0, step_height=0.06,
+                        stroke=0.015, start_time=0.0)
+    home = {leg: ROBOT.standing_foot(leg) for leg in LEGS}
+    kin = hexapod_kinematics(ROBOT)
+    for reach in (False, True):
+        planner = GaitPlanner(params, home)
+        if reach:
+            BodyController(planner, kin, PostureController(PostureParams(), 0.1))
+        planner.set_walk_plane(lambda x, y: -0.5)
+        leg = next(leg for leg in LEGS if planner.target(leg, 0.0).phase == SWING)
+        end = planner.target(leg, 0.5).phase_end
+        far = float(np.linalg.norm(end - kin[leg].mount))
+        assert (far == pytest.approx(kin[leg].target_radius - 1e-3) and end[2] > -0.5) \
+            if reach else (end[2] == -0.5 and far > kin[leg].target_radius)

@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 import math
 from typing import Optional
 
-from hexapod_description.kinematics import LegKinematics
+from hexapod_description.kinematics import LegKinematics, TARGET_REACH_MARGIN
 import numpy as np
 
 from .contact import ContactParams, ContactStateMachine, STANCE, SWING
@@ -117,7 +117,7 @@ class InputLimits:
     max_speed: float = 1.0
     max_force: float = 1000.0
     max_angle: float = 2 * math.pi
-    reach_margin: float = 0.1
+    reach_margin: float = TARGET_REACH_MARGIN
 
 
 class LegController:
