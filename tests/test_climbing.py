@@ -7,8 +7,8 @@ from hexapod_studies.fast import FastRun
 
 def test_the_climbing_walk_holds_where_a_foot_reaches_into_a_pit():
     """case4_climbing on stepping stones (0.75, seed 1): at 5 s a stance foot's target left
-    the leg's reach (0.33 m from its mount) while the height loop raised the torso over a
-    foot in a gap; held, the walk goes on."""
+    what the leg takes (0.34 m from its mount) while the height loop raised the torso over a
+    foot in a gap, and the walk ended; held, and kept at the edge, it goes on."""
     d = load_experiment(resolve_experiment('case4_climbing')).to_dict()
     d.update(seed=1, duration=7.0, scene='stones:difficulty=0.75')
     run = FastRun(parse_experiment(d), every_state=False)

@@ -22,6 +22,11 @@ from .adaptation import StrideAdaptation
 from .posture import BodyPose, plane_height, POSE_BOUNDS, PostureController
 
 
+# m inside a leg's target radius from which a stance foot holds the body's twist: more than a
+# tick's motion of a stance foot (the height loop's 0.03 m/s, the stroke, a tilt)
+HOLD_MARGIN = 0.005
+
+
 @dataclass
 class Senses:
     """One tick's inputs: each leg's joint angles (3,), each foot's normal load (N, LEGS
@@ -105,10 +110,15 @@ class BodyController:
         self.planner.move_feet(twist.foot_velocity, dt)
 
     def _beyond_reach(self) -> bool:
-        """A stance foot's last target is outside its leg's reach (IK's out_of_reach: the
-        shell of the femur and tibia): counted in `reach_holds`."""
+        """A stance foot's last target is within HOLD_MARGIN of what its leg takes
+        (kinematics.target_radius from its mount; beyond it the leg refuses the target and the
+        walk ends): counted in `reach_holds`. Holding at the femur and tibia's own shell
+        instead would change walks that succeed (case4_posture on gaps, 0.75, seed 1: 0.45 m
+        instead of 0.30), and every campaign published with them."""
         for leg, p in self.planner.last_stance_positions().items():
-            if bool(self.kin[leg].ik(p).out_of_reach):
+            k = self.kin[leg]
+            d = p - k.mount
+            if math.sqrt(float(d @ d)) > k.target_radius - HOLD_MARGIN:
                 self.reach_holds += 1
                 return True
         return False

@@ -193,7 +193,8 @@ class GaitPlanner:
         self.halted_at: Optional[float] = None
         self.footprint_yaw = 0.0     # rad: new footholds turned by -yaw (a yawed body pose)
         self.swing_rise = 0.0        # m: new swings lift this much more (stride adaptation)
-        # leg -> (mount, radius): a foothold on the walk plane kept within it (body.py)
+        # leg -> (mount, radius): every target, and a foothold on the walk plane, kept within
+        # it (body.py: what the leg takes)
         self.reach: Dict[str, Tuple[np.ndarray, float]] = {}
         self.switch: Optional[Tuple[str, float]] = None    # (gait, at t) requested
         self._index_base = 0         # phase indices of the gaits before a switch
@@ -375,6 +376,8 @@ class GaitPlanner:
         if ph.phase == SWING:
             ctrl = swing_control_points(st['start'], end, height, v, p.swing_period)
             pos = bezier(ctrl, ph.progress)
+        if leg in self.reach:           # (a target the leg would refuse: at the edge)
+            pos = _within(pos, *self.reach[leg])
         v = v + self._foot_velocity(pos) if moving else v.copy()
         st['position'], st['phase'], st['target_end'] = pos, ph.phase, end
         return FootTarget(ph.phase, ph.progress, self._index_base + ph.index, ph.duration, pos,
