@@ -87,6 +87,10 @@ class StrideAdaptation:
                     self.touchdowns += 1
             self._holds[leg] = None if hold is None else np.array(hold, float)
 
+    def forget(self) -> None:
+        """The swings followed so far end unread (the gait restarted, a tick without inputs)."""
+        self._holds = {leg: None for leg in LEGS}
+
     @property
     def excess(self) -> float:
         """r of (A2): the relief beyond the dead band (m)."""

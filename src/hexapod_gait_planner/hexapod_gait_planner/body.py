@@ -16,15 +16,17 @@ from hexapod_description.kinematics import LegKinematics
 from hexapod_description.robot import LEGS
 import numpy as np
 
+from .adaptation import StrideAdaptation
 from .gait import GaitPlanner
 from .guard import TipOverGuard, Trip
-from .adaptation import StrideAdaptation
 from .posture import BodyPose, plane_height, POSE_BOUNDS, PostureController
 
 
-# m inside a leg's target radius from which a stance foot holds the body's twist: more than a
-# tick's motion of a stance foot (the height loop's 0.03 m/s, the stroke, a tilt)
+# m inside a leg's target radius (what it takes, kinematics.target_radius) from which a stance
+# foot holds the body's twist: more than a tick's motion of a stance foot (the height loop's
+# 0.03 m/s, the stroke, a tilt); and inside which every target is kept
 HOLD_MARGIN = 0.005
+CLAMP_MARGIN = 0.001
 
 
 @dataclass
@@ -59,9 +61,9 @@ class BodyController:
         self.planner, self.kin = planner, kinematics
         self.posture, self.guard, self.adaptation = posture, guard, adaptation
         self.reach_holds = 0            # ticks whose twist was held (a foot beyond reach)
-        if posture is not None:         # a walk plane's foothold a leg would refuse: at the
-            self.planner.reach = {      # edge of what it takes (1 mm inside)
-                leg: (np.asarray(k.mount, float), k.target_radius - 1e-3)
+        if posture is not None:         # a target a leg would refuse: at the edge of what
+            self.planner.reach = {      # it takes
+                leg: (np.asarray(k.mount, float), k.target_radius - CLAMP_MARGIN)
                 for leg, k in kinematics.items()}
 
     def command_pose(self, pose: BodyPose) -> None:
@@ -96,6 +98,7 @@ class BodyController:
             return
         if senses is None or self.planner.halted_at is not None:
             self.planner.move_feet(None, dt)
+            self.forget_swings()
             return
         feet = np.array([self.kin[leg].fk(np.asarray(senses.joints[leg], float))
                          for leg in LEGS])
@@ -108,6 +111,12 @@ class BodyController:
         self.planner.set_walk_plane(
             None if plane is None else lambda x, y: plane_height(plane, x, y))
         self.planner.move_feet(twist.foot_velocity, dt)
+
+    def forget_swings(self) -> None:
+        """The swings stride adaptation was following end unread (a tick without senses, a
+        halt, a gait restarted): no (A1) reading of a swing against its old foothold."""
+        if self.adaptation is not None:
+            self.adaptation.forget()
 
     def _beyond_reach(self) -> bool:
         """A stance foot's last target is within HOLD_MARGIN of what its leg takes

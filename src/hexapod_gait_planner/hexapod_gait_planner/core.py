@@ -25,11 +25,11 @@ from hexapod_description.parameters import defaults, Param
 from hexapod_description.robot import LEGS, RobotParams
 import numpy as np
 
+from .adaptation import StrideAdaptation
 from .body import BodyController, Senses
 from .gait import FootTarget, GaitPlanner, HALT_SETTLE, STANCE
 from .guard import TipOverGuard
 from .parameters import CORE_PARAMETERS, GAIT_PARAMETERS, gait_params, GUARD_PARAMETERS
-from .adaptation import StrideAdaptation
 from .parameters import adaptation_params, check_posture, guard_params, POSTURE_PARAMETERS
 from .posture import BodyPose, euler_zyx, PostureController
 from .standup import StandSit
@@ -265,6 +265,8 @@ class PlannerCore:
         if self._last_t is not None and t < self._last_t:
             self._log('warning', 'time went backwards: gait restarted')
             self.planner.reset()
+            if self.body is not None:
+                self.body.forget_swings()
         self._last_t = t
         return dt
 
@@ -308,6 +310,8 @@ class PlannerCore:
             self._status(t, now=True)
         if done:
             self.planner.restart(t, dict(zip(LEGS, pos)), self._index + 1)
+            if self.body is not None:
+                self.body.forget_swings()
             self._log('info', f'standing at {t:.2f} s: walking')
         height = self.planner.params.step_height
         return {leg: FootTarget(STANCE, 0.0, self._index, 0.0, pos[k], pos[k].copy(), vel[k],

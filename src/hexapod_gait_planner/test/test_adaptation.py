@@ -58,6 +58,10 @@ def test_only_a_swing_that_ended_reads_the_ground():
     feet[3, 2] += 0.05                                  # another leg's foot: not lf's
     a.update(0.05, feet, {})
     assert a.touchdowns == 1 and a.relief == 0.0
+    a.update(0.05, FEET, {'lf': hold})
+    a.forget()                                          # the gait restarted mid-swing
+    a.update(0.05, feet + [0, 0, 0.08], {})
+    assert a.touchdowns == 1 and a.relief == 0.0
 
 
 @pytest.mark.parametrize('bad', [dict(relief_memory=0.0), dict(max_body_rise=0.05),

@@ -149,6 +149,7 @@ class LegController:
             pos, vel = _floats(tick.position), _floats(tick.stance_velocity)
             if not (_finite(pos) and _finite(vel) and math.isfinite(tick.progress)):
                 return 'non-finite target'
+            # (kin.target_radius with the default margin; limits may set another)
             reach = self.kin.l1 + self.kin.r_max + limits.reach_margin
             rel = [p - m for p, m in zip(pos, self._mount)]
             # (the max first: a norm of 1e308 overflows)

@@ -28,11 +28,12 @@ complementary filters on the special orthogonal group") with the legs as a secon
     w = w_g + k_l (w_l - w_g) + k_a e_a                                                (O4)
     b <- b - k_b (w_l - w_g) T     the legs observe every axis of the gyro's bias      (O5)
     k = max(P / (P + s_l^2), k_b T),  b <- b - k (w_l - w_g),  P <- (1 - k) P          (O5b)
-          with bias_prior s_b > 0: P starts at s_b^2, so the first ticks average the
-          difference (a Kalman gain for a constant bias measured with noise s_l, the
-          leg_rate_noise) down to O5's gain: the bias is learnt in about (s_l / s_b)^2
-          ticks, not in 1 / k_b s (an unknown 0.005 rad/s bias cost 0.3 deg of yaw in
-          O5's first 3 s)
+          with bias_prior s_b > 0: P starts at s_b^2 (a Kalman gain for a constant bias
+          measured with noise s_l, the leg_rate_noise): the first tick's gain is
+          s_b^2 / (s_b^2 + s_l^2) (0.96 with 0.01 and 0.002), then about 1 / n, the mean of
+          the n differences so far, down to O5's k_b T after about 1 / (k_b T) ticks (67 at
+          20 Hz); O5 alone forgets its zero start over 1 / k_b s (an unknown 0.005 rad/s
+          bias cost 0.3 deg of yaw in O5's first 3 s)
 
 The legs miss the turns of a stance that slides (the tripods' hand-over: in the simulator the
 legs saw -0.1 deg of a 1.7 deg turn over 30 s that the gyro saw to 0.01 deg), so while walking

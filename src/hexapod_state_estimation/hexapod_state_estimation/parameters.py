@@ -28,9 +28,10 @@ ESTIMATOR_PARAMETERS: Tuple[Param, ...] = (
     Param('still_bias_gain', 2.0, 'k_b of O5 standing still (six feet down, none moving; '
           'then k_l = 1)', (0.0, 100.0)),
     Param('bias_prior', 0.0, 'O5b: the gyro bias\'s prior standard deviation (rad/s) an '
-          'unknown bias is learnt from at the start (0: k_b alone)', (0.0, 10.0)),
+          'unknown bias is learnt from at the start (0: k_b alone)', (0.0, 10.0),
+          read_only=True),
     Param('leg_rate_noise', 0.002, 'O5b: a tick\'s legs-less-gyro rate difference\'s '
-          'standard deviation (rad/s)', (1e-6, 10.0)),
+          'standard deviation (rad/s)', (1e-6, 10.0), read_only=True),
     Param('accel_gate', 2.0, 'the accelerometer corrects the tilt when | |a| - g | is below '
           'this (m/s^2)', (0.0, 100.0)),
     Param('accel_prediction', False, 'O7 with the accelerometer (false: a constant velocity, '
