@@ -82,7 +82,11 @@ def test_the_feet_are_estimated_at_the_joints_stamps(procs, ros_probe, tmp_path)
     stamps = {(m.header.stamp.sec, m.header.stamp.nanosec) for m in states}
     for leg, msgs in feet.items():
         assert all(m.header.frame_id == f'{leg}_foot' for m in msgs)
-        assert all((m.header.stamp.sec, m.header.stamp.nanosec) in stamps for m in msgs[:-1])
+        # (within the states heard: the probe's two readers match the driver at their own
+        # moments, so the first and last of either can be the other's unheard)
+        mine = [(m.header.stamp.sec, m.header.stamp.nanosec) for m in msgs]
+        inside = [s for s in mine if min(stamps) <= s <= max(stamps)]
+        assert len(inside) >= 30 and all(s in stamps for s in inside)
         assert not any(m.wrench.torque.x or m.wrench.torque.y or m.wrench.torque.z
                        for m in msgs)
     px = load_robot('phantomx')
