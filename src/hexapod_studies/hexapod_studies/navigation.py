@@ -15,7 +15,7 @@ origin: 2.0 m for the 0.5 m square). A waypoint never walked (the run diverged, 
 duration ended first) has NaN errors and counts as missed.
 
     python -m hexapod_studies.navigation --out DIR [--seeds N] [--families ...]
-        [--duration S] [--attitude A] [--imu-filter mean|sample]
+        [--duration S] [--attitude A] [--imu-filter mean|sample] [--sensors CONDITION]
 
 The simulated IMU reports its period's mean rates by default here (realism imu_filter: mean,
 what an IMU's low-pass filter decimated to the control rate reports; sample, the physics
@@ -31,7 +31,7 @@ import math
 import multiprocessing
 from pathlib import Path
 import time
-from typing import Any, Dict, List, Optional, Sequence, Tuple
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
 
 from hexapod_sim_bridge.realism import IMU_FILTERS
 import numpy as np
@@ -98,10 +98,13 @@ def waypoint_errors(results: Sequence[Any], odom: Sequence[Tuple[int, Any]],
 
 
 def experiment_dict(family: str, seed: int, duration: float, attitude: str = '',
-                    imu_filter: str = IMU_FILTER) -> Dict[str, Any]:
+                    imu_filter: str = IMU_FILTER,
+                    condition: Optional[Mapping[str, Mapping[str, Any]]] = None
+                    ) -> Dict[str, Any]:
     """Case 4 on `family` (a scene spec) with the square as its route, its gait's stroke 0
     (the robot stands until the follower commands), the terrain picked by `seed`; the
-    estimator's `attitude` ('' : its default) and the simulated IMU's `imu_filter`."""
+    estimator's `attitude` ('' : its default), the simulated IMU's `imu_filter`, and a
+    campaign condition's sections over them (sensors: odometry_condition)."""
     from hexapod_experiment.experiment import load_experiment, resolve_experiment
     d = load_experiment(resolve_experiment('case4')).to_dict()
     d.update(scene=family, duration=float(duration), seed=int(seed),
@@ -109,20 +112,36 @@ def experiment_dict(family: str, seed: int, duration: float, attitude: str = '',
     if attitude:
         d['estimator'] = dict(attitude=attitude)
     d['realism'] = dict(d.get('realism') or {}, imu_filter=imu_filter)
+    for section, values in (condition or {}).items():
+        d[section] = {**(d.get(section) or {}), **values}
     return d
 
 
-def run_one(job: Tuple[str, int, float, str, str]) -> List[Dict[str, Any]]:
+def odometry_condition(name: str) -> Dict[str, Dict[str, Any]]:
+    """The sections of condition `name` of the shipped odometry campaign (its sensors: the
+    odometry study's, docs/odometry.md); '' : none. ValueError naming the known ones."""
+    if not name:
+        return {}
+    from .campaign_spec import load_campaign, resolve_campaign
+    conditions = load_campaign(resolve_campaign('odometry')).conditions
+    if name not in conditions:
+        raise ValueError(f'--sensors {name!r}: not a condition of the odometry campaign; '
+                         f'those: {", ".join(conditions)}')
+    return conditions[name]
+
+
+def run_one(job: Tuple[str, int, float, str, str, str]) -> List[Dict[str, Any]]:
     """One run on the fast path; its waypoints' rows (a run that failed: one row, its
     error, and the waypoints it did end)."""
     from hexapod_experiment.experiment import parse_experiment
     from hexapod_studies.fast import FastRun
-    family, seed, duration, attitude, imu_filter = job
+    family, seed, duration, attitude, imu_filter, sensors = job
     base = dict(family=family, seed=seed, error='')
     run, data = None, {}
     try:
-        run = FastRun(parse_experiment(experiment_dict(family, seed, duration, attitude,
-                                                       imu_filter)), every_state=False)
+        d = experiment_dict(family, seed, duration, attitude, imu_filter,
+                            odometry_condition(sensors))
+        run = FastRun(parse_experiment(d), every_state=False)
         data, _ = run.run()
     except Exception as e:      # a divergence: the waypoints it ended, without positions
         base['error'] = f'{type(e).__name__}: {e}'.replace('\n', ' ')[:200]
@@ -228,10 +247,17 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                    help="the simulated IMU's gyro and accelerometer per tick (realism "
                    'imu_filter, docs/realism.md): the mean of the period (default) or the '
                    'physics step at the tick')
+    p.add_argument('--sensors', default='', help='a condition of the odometry campaign whose '
+                   "sensors the run has (e.g. mems_imu_mean_prior: a MEMS IMU's noise and "
+                   'bias, 0.3 N of force noise, the estimator told of the bias); default ideal')
     p.add_argument('--also', type=Path, nargs='*', default=[],
                    help="earlier batches' runs.csv, merged into this one's")
     a = p.parse_args(argv)
-    jobs = [(f, s, a.duration, a.attitude, a.imu_filter) for f in a.families
+    try:
+        odometry_condition(a.sensors)
+    except ValueError as e:
+        p.error(str(e))
+    jobs = [(f, s, a.duration, a.attitude, a.imu_filter, a.sensors) for f in a.families
             for s in range(a.first_seed, a.first_seed + a.seeds)]
     t0, rows = time.time(), []
     with multiprocessing.Pool(a.workers) as pool:
