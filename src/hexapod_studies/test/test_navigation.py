@@ -1,12 +1,16 @@
 """The navigation study's arrival errors from synthetic messages (no simulator): the truth
-put in the odom frame aligned at the first tick, the errors at each waypoint's end."""
+put in the odom frame aligned at the first tick, the errors at each waypoint's end; a run's
+sensors taken from an odometry condition."""
 import math
 
 from geometry_msgs.msg import PoseStamped
+from hexapod_experiment.experiment import parse_experiment
 from hexapod_navigation.follower import Code, Outcome
 from hexapod_navigation.route import Waypoint, WaypointResult
+from hexapod_studies.navigation import experiment_dict, odometry_condition
 from hexapod_studies.navigation import route_length, SQUARE, summarize, waypoint_errors
 from nav_msgs.msg import Odometry
+import pytest
 
 
 def _set(pose, x, y, yaw, ns):
@@ -78,3 +82,13 @@ def test_runs_are_written_and_read_back(tmp_path):
     back = read_rows(tmp_path / 'runs.csv')
     assert back[1]['err_truth'] == 0.06 and back[0]['reached'] is True
     assert math.isnan(back[0]['truth_x'])
+
+
+def test_a_run_takes_the_sensors_of_an_odometry_condition_by_name():
+    sensors = odometry_condition('mems_imu_mean_prior')
+    exp = parse_experiment(experiment_dict('flat', 3, 10.0, condition=sensors))
+    assert exp.estimator['bias_prior'] == 0.01 and exp.realism['gyro_bias'] == 0.005
+    assert exp.realism['imu_filter'] == 'mean' and exp.route
+    assert odometry_condition('') == {}
+    with pytest.raises(ValueError, match='those: ideal'):
+        odometry_condition('mems')
