@@ -14,12 +14,12 @@ from hexapod_recording.bag import decode_topics
 import pytest
 from service_calls import call
 
-# (the bridge's watchdog given 2 s, not 0.5: this test is of driving and Ctrl-C, the
-# watchdog's own are the conformance suite's, and CI saw a leg's commands stall 0.5 s beside
-# the other lane)
+# (the bridge's watchdog given 5 s, not 0.5: this test is of driving and Ctrl-C, the
+# watchdog's own are the conformance suite's; beside the other lane CI saw a leg's commands
+# stall 0.5 s, and a composed real-time graph's for 2 s once in three runs)
 DRIVEN = dict(name='driven', scene='flat', mode='realtime', driven=True, duration=120.0,
               start_pose='lying', gait=dict(stroke=0.0, start_time=0.5),
-              bridge=dict(command_timeout=2.0))
+              bridge=dict(command_timeout=5.0))
 
 
 def test_table1_takes_no_command_and_a_driven_run_takes_them_all():
