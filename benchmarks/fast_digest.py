@@ -42,7 +42,7 @@ VARIANTS = [
 def runs(duration: float) -> List[Any]:
     """(label, experiment) of every run digested: a shipped experiment with its own seed,
     labelled by its name; variant j with seed 9 + j, labelled by its case and scene. A label
-    and a seed do not move when an experiment is shipped. (Before 4f88626 run k had seed k and
+    and a seed do not move when an experiment is shipped. (Before c4e35fe run k had seed k and
     label case_k, k counting the shipped lockstep experiments first: 2534fae's variants had
     seeds 9-12, as here; a digest of then compares with one of now only by hand.)"""
     lockstep = [n for n in shipped_names(experiments_dir())
