@@ -31,6 +31,9 @@ def estimated_phantomx(tmp_path) -> str:
 
 
 def _start(procs, tmp_path, *faults, config='phantomx'):
+    """The emulated PhantomX and its driver; the driver's max_failed_ticks at 50 (2.5 s):
+    beside a busy machine the emulator's bus can miss five ticks in a row, which is the
+    driver's bus watchdog working (the Safety's test_faults.py), not what these test."""
     servo, board = tmp_path / 'dxl', tmp_path / 'board'
     procs.start('emulator', [PY, '-m', 'hexapod_dynamixel_emulator.emulator', '--servo-link',
                              str(servo), '--sensor-link', str(board), '--servo-config',
@@ -38,7 +41,8 @@ def _start(procs, tmp_path, *faults, config='phantomx'):
     assert wait_for_links([servo, board], lambda: procs.procs['emulator'].poll() is None), \
         procs.log_text('emulator')
     procs.start('driver', [PY, '-m', 'hexapod_dynamixel.driver_node', '--ros-args', '-p',
-                           f'port:={servo}', '-p', f'servo_config:={config}'])
+                           f'port:={servo}', '-p', f'servo_config:={config}',
+                           '-p', 'max_failed_ticks:=50'])
 
 
 def _listen(probe):
