@@ -1,7 +1,8 @@
 # Source this file (bash/zsh) for an interactive shell on the workspace:
 #   source scripts/env.sh
-# It activates .venv, overlays install/ and keeps DDS discovery on this machine unless the
-# caller chose otherwise. Run scripts/bootstrap first (scripts/test and scripts/hexapod do).
+# It activates .venv, overlays install/ and keeps DDS discovery on this machine, quick (Fast
+# DDS's announcements every 0.25 s), unless the caller chose otherwise. Run
+# scripts/bootstrap first (scripts/test and scripts/hexapod do).
 _hexapod_root="$(cd "$(dirname "${BASH_SOURCE[0]:-${(%):-%x}}")/.." && pwd)"
 _hexapod_venv="${HEXAPOD_VENV:-$_hexapod_root/.venv}"
 if [ ! -f "$_hexapod_venv/bin/activate" ] || [ ! -f "$_hexapod_root/install/setup.sh" ]; then
@@ -21,5 +22,7 @@ export COLCON_CURRENT_PREFIX="$_hexapod_root/install"
 unset COLCON_CURRENT_PREFIX
 export ROS_AUTOMATIC_DISCOVERY_RANGE="${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}"
 export RMW_IMPLEMENTATION="${RMW_IMPLEMENTATION:-rmw_fastrtps_cpp}"
+# the participants announce themselves every 0.25 s, not 3 s (the profile says why)
+export FASTRTPS_DEFAULT_PROFILES_FILE="${FASTRTPS_DEFAULT_PROFILES_FILE:-$_hexapod_root/install/hexapod_interface/share/hexapod_interface/config/fastdds_profiles.xml}"
 export HEXAPOD_ROOT="$_hexapod_root"
 unset _hexapod_root _hexapod_venv

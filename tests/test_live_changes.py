@@ -47,9 +47,12 @@ def test_a_change_during_the_start_up_is_reported_and_in_the_bag(tmp_path, ros_e
     events = decode_topics(bag, [CHANGES_TOPIC])[CHANGES_TOPIC]
     changed = [(e.node, p.name, p.value.double_value) for _, e in events
                for p in e.changed_parameters]
-    assert changed == [('/leg_lf', 'omega_n', 10.0)], changed
-    said = re.search(r'1 parameter changes: /leg_lf omega_n = 10\.0 (before the first tick|'
-                     r'at ([\d.]+) s)', text)
+    # each request the node accepted is a change: the call is sent again every 2 s until
+    # answered, and a node of the composed graph found before the graph spins takes them
+    # all at once when it starts (the same value each time)
+    assert changed and set(changed) == {('/leg_lf', 'omega_n', 10.0)}, changed
+    said = re.search(rf'{len(changed)} parameter changes: /leg_lf omega_n = 10\.0 '
+                     r'(before the first tick|at ([\d.]+) s)', text)
     assert said, text
     # when: the leg's sim time then (0 before its first tick), the orchestrator's a tick apart
     stamp = events[0][0] * 1e-9

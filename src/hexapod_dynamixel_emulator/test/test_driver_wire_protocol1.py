@@ -75,7 +75,7 @@ def test_the_feet_are_estimated_at_the_joints_stamps(procs, ros_probe, tmp_path)
     """Standing still (the servos hold the standing keyframe), the feet's estimated normal
     loads carry the robot's weight; every wrench is a tick's: its foot's frame, a
     /joint_states stamp, no moment."""
-    _, states, _ = _listen(ros_probe)
+    diag, states, _ = _listen(ros_probe)
     feet = {leg: [] for leg in LEGS}
     for leg in LEGS:
         ros_probe.node.create_subscription(WrenchStamped, wrench_topic(leg),
@@ -96,7 +96,7 @@ def test_the_feet_are_estimated_at_the_joints_stamps(procs, ros_probe, tmp_path)
     px = load_robot('phantomx')
     weight = -px.sim['gravity'] * px.total_mass       # 16.7 N; measured 16.3-16.4 N
     total = [sum(feet[leg][-k].wrench.force.z for leg in LEGS) for k in range(1, 11)]
-    assert all(0.9 * weight < z < 1.1 * weight for z in total), (weight, total)
+    assert all(0.9 * weight < z < 1.1 * weight for z in total), (weight, total, diag)
 
 
 def test_an_ax_overload_makes_the_driver_go_safe(procs, ros_probe, tmp_path):

@@ -16,7 +16,7 @@ from hexapod_interface.topics import ODOM, SIM_FOOT_LOADS, SIM_JOINT_WORK
 import numpy as np
 import yaml
 
-from hexapod_recording.bag import bag_info, decode_topics, typestore
+from hexapod_recording.bag import bag_info, decode_topics, load_yaml, typestore
 from .metrics import FallCriteria, height_above_feet, run_metrics, RunMetrics, unwrapped_rpy
 from .odometry import odometry_drift
 from .terrain import terrain_of
@@ -46,7 +46,7 @@ def load_run(bag: Path, settle: float = 0.5, ts=None) -> RunData:
     """Arrays of one run from its bag (ground-truth pose and feet, leg states)."""
     ts = ts or typestore()
     info = bag_info(bag)
-    config = yaml.safe_load((info['custom_data'] or {}).get('config') or '{}') or {}
+    config = load_yaml((info['custom_data'] or {}).get('config') or '{}') or {}
     data = decode_topics(bag, [t for t in MEASURED_TOPICS if t in info['topics']], ts)
     return run_from_messages(bag, config, data, settle)
 
