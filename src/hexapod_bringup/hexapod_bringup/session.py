@@ -144,11 +144,12 @@ class DomainLock:
         return True
 
     def env(self, base: Optional[Dict[str, str]] = None) -> Dict[str, str]:
-        """Environment for child processes: this domain, localhost discovery by default."""
+        """Environment for child processes: this domain, the project's discovery defaults
+        (ros_interface.local_discovery)."""
+        from hexapod_interface.ros_interface import local_discovery
         env = dict(os.environ if base is None else base)
         env['ROS_DOMAIN_ID'] = str(self.domain)
-        env.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
-        return env
+        return local_discovery(env)
 
     def release(self) -> None:
         """Unlock, and remove the lock file (LockFile.release)."""
@@ -163,7 +164,8 @@ class RosSession:
 
     def __init__(self, node_name: str, domain: int, namespace: str = '') -> None:
         import rclpy
-        from hexapod_interface.ros_interface import make_executor
+        from hexapod_interface.ros_interface import local_discovery, make_executor
+        local_discovery(os.environ)     # as its children have them (DomainLock.env)
         self.context = rclpy.Context()
         # no log file of its own in ~/.ros/log (it logs to stdout and /rosout; the nodes it
         # starts log into the run's directory)

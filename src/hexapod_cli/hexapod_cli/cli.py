@@ -146,10 +146,11 @@ def cmd_drive(args) -> int:
 
 def cmd_teleop(args) -> int:
     """The keyboard teleop (hexapod_teleop.keyboard) on a run's domain."""
+    from hexapod_interface.ros_interface import local_discovery
     from hexapod_teleop.keyboard import main as teleop
     if args.domain is not None:
         os.environ['ROS_DOMAIN_ID'] = str(args.domain)
-    os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')    # as runs are
+    local_discovery(os.environ)         # as runs have it
     argv = ['--ros-args', '-p', f'stamped:={"false" if args.twist else "true"}']
     if args.namespace:
         argv += ['-r', f'__ns:={args.namespace}']

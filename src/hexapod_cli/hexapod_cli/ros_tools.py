@@ -436,8 +436,8 @@ class RosTool:
 
     def __init__(self, domain: int) -> None:
         import rclpy
-        from hexapod_interface.ros_interface import make_executor
-        os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+        from hexapod_interface.ros_interface import local_discovery, make_executor
+        local_discovery(os.environ)
         self.domain = domain
         self.context = rclpy.Context()
         rclpy.init(args=['--ros-args', '--disable-external-lib-logs'], context=self.context,

@@ -264,6 +264,33 @@ def die_with_parent(parent: Optional[int] = None, sig: int = 15) -> None:
 EXECUTORS = ('events', 'single')
 
 
+FASTDDS_PROFILES = 'FASTRTPS_DEFAULT_PROFILES_FILE'    # Fast DDS 2.14 reads this variable
+
+
+def fastdds_profiles() -> str:
+    """The project's Fast DDS profiles (config/fastdds_profiles.xml: quick discovery and
+    acknowledgements, its comment says why and what it costs); '' if not installed."""
+    from pathlib import Path
+    try:
+        from ament_index_python.packages import get_package_share_directory
+        path = Path(get_package_share_directory('hexapod_interface')) / 'config' / \
+            'fastdds_profiles.xml'
+    except (ImportError, LookupError):
+        return ''
+    return str(path) if path.is_file() else ''
+
+
+def local_discovery(env: Any) -> Any:
+    """The project's discovery defaults set in `env` (os.environ before a process's first
+    participant, or a child's environment), each unless the caller chose: on this machine
+    only (ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST) and the Fast DDS profiles."""
+    env.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+    profiles = fastdds_profiles()
+    if profiles:
+        env.setdefault(FASTDDS_PROFILES, profiles)
+    return env
+
+
 def make_executor(context: Any = None) -> Any:
     """The executor every node and tool of the project spins: rclpy's EventsExecutor
     (rclpy.experimental; its callbacks are dispatched from C++, about 6x less overhead per
