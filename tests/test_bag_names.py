@@ -60,7 +60,8 @@ def test_two_runs_started_together_get_two_whole_bags(tmp_path):
     cfg.write_text(yaml.safe_dump(dict(name='short', scene='flat', duration=2.0)))
     env = {k: v for k, v in os.environ.items() if k != 'ROS_DOMAIN_ID'}
     bags = tmp_path / 'bags'
-    procs = [subprocess.Popen([*CLI, '--bags-dir', str(bags), 'run', str(cfg)], env=env,
+    procs = [subprocess.Popen([*CLI, '--bags-dir', str(bags), 'run', str(cfg), '--composed'],
+                              env=env,
                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
              for _ in range(2)]
     outs = [p.communicate(timeout=240) for p in procs]

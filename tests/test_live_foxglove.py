@@ -49,7 +49,7 @@ def test_a_lockstep_run_waits_for_its_client_who_sees_it_from_the_start(tmp_path
     env['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
     run = subprocess.Popen([sys.executable, '-m', 'hexapod_cli.cli', '-q', 'run', str(cfg),
                             '--bag', str(tmp_path / 'bag'), '--foxglove', '0',
-                            '--wait-client'], env=env, stderr=subprocess.PIPE,
+                            '--wait-client', '--composed'], env=env, stderr=subprocess.PIPE,
                            stdout=subprocess.PIPE, text=True)
     try:
         port = None

@@ -51,10 +51,12 @@ def _config(tmp_path, **over):
 
 
 def _run(tmp_path, ros_env, name='short', timeout=180, **over):
+    """A run of _config, composed (what is tested of it is its bag; the tests of processes
+    start their own: _run_until_recording)."""
     bag = tmp_path / f'bag_{name}'
     out = subprocess.run([*CLI, 'run', str(_config(tmp_path, name=name, **over)), '--bag',
-                          str(bag)], env=ros_env, capture_output=True, text=True,
-                         timeout=timeout)
+                          str(bag), '--composed'], env=ros_env, capture_output=True,
+                         text=True, timeout=timeout)
     return out, bag
 
 
