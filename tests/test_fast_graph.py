@@ -55,9 +55,12 @@ def test_foreign_publishers_are_named():
 @pytest.mark.ros
 @pytest.mark.parametrize('rate', [20.0, 500.0])
 def test_every_tick_is_in_the_bag_beside_cpu_hogs(tmp_path, ros_env, rate):
+    """One hog: in the suite the other worker's tests are the other (two hogs shared both
+    cores with them for the 10-24 s these runs take; benchmarks/bench_lossless.py runs four,
+    longer)."""
     ctx = mp.get_context('spawn')      # the test process has threads: no fork
     stop = ctx.Event()
-    hogs = [ctx.Process(target=_hog, args=(stop,), daemon=True) for _ in range(2)]
+    hogs = [ctx.Process(target=_hog, args=(stop,), daemon=True) for _ in range(1)]
     for h in hogs:
         h.start()
     try:
