@@ -286,12 +286,12 @@ def _find_pid(pattern: str, domain: str) -> int:
     return 0
 
 
-def _run_until_recording(tmp_path, ros_env, procs, name, node):
+def _run_until_recording(tmp_path, ros_env, procs, name, node, *extra):
     """Start a long run; return (orchestrator process, bag, pid of `node`) once the bag holds
     data."""
     bag = tmp_path / f'bag_{name}'
     config = _config(tmp_path, name=name, duration=60.0)
-    proc = procs.start('orchestrator', [*CLI, 'run', str(config), '--bag', str(bag)])
+    proc = procs.start('orchestrator', [*CLI, 'run', str(config), '--bag', str(bag), *extra])
     deadline = time.monotonic() + 90
     pid = 0
     while time.monotonic() < deadline and proc.poll() is None:
@@ -338,7 +338,9 @@ def test_a_sigkilled_orchestrator_takes_its_graph_with_it_and_the_bag_is_closed(
 
 
 def test_a_hung_leg_is_named(tmp_path, ros_env, procs):
-    proc, bag, pid = _run_until_recording(tmp_path, ros_env, procs, 'hung', 'leg_lr')
+    # hung after 4 s without progress, not the default 10 (a tick waits at most 1 s)
+    proc, bag, pid = _run_until_recording(tmp_path, ros_env, procs, 'hung', 'leg_lr',
+                                          '--hang-timeout', '4')
     os.kill(pid, signal.SIGSTOP)
     try:
         assert proc.wait(timeout=90) != 0

@@ -2,7 +2,7 @@
 
     hexapod run CONFIG.yaml [--bag DIR] [--duration S] [--scene SPEC] [--mode MODE]
                 [--rate HZ] [--composed] [--namespace NS] [--foxglove [PORT]] [--wait-client]
-                                                        one experiment -> one bag
+                [--hang-timeout S]                      one experiment -> one bag
     hexapod drive [CONFIG] [--duration S] [--twist]    a recorded real-time run a user drives
     hexapod teleop [--domain N] [--namespace NS]        drive it from the keyboard
     hexapod sweep [--duration S] [--jobs N] [--processes] [--out DIR]
@@ -130,7 +130,7 @@ def cmd_run(args) -> int:
     if args.wait_client and args.foxglove is None:
         raise ValueError('--wait-client: give --foxglove too (it waits for a Foxglove client)')
     kwargs = dict(composed=args.composed, progress=not args.quiet, foxglove=args.foxglove,
-                  wait_client=args.wait_client)
+                  wait_client=args.wait_client, hang_timeout=args.hang_timeout)
     return _run_and_report(exp, args, kwargs)
 
 
@@ -552,6 +552,9 @@ def _add_run(sub: _Subcommands) -> None:
     p.add_argument('--mode', help="override the config's mode: lockstep or realtime")
     p.add_argument('--rate', type=_positive_float, metavar='HZ',
                    help="override the config's control_rate (Hz)")
+    p.add_argument('--hang-timeout', type=_positive_float, default=10.0, metavar='S',
+                   help='wall seconds without progress before the run fails naming the node '
+                   'that hangs (default: %(default)g; longer on a slow or busy machine)')
 
 
 def _add_drive(sub: _Subcommands) -> None:
