@@ -91,6 +91,11 @@ def test_a_driven_run_walks_where_it_is_sent_and_ends_on_ctrl_c(tmp_path, ros_en
             ros_probe.spin_until(lambda: False, 0.5)
         proc.send_signal(signal.SIGINT)
         out, err = proc.communicate(timeout=60)
+    except AssertionError as e:         # with what the run said (why it ended, if it did)
+        if alive():
+            proc.kill()
+        out, err = proc.communicate(timeout=30)
+        raise AssertionError(f'{e}\nthe run said:\n{out}{err}') from None
     finally:
         if alive():
             proc.kill()

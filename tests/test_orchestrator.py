@@ -338,9 +338,11 @@ def test_a_sigkilled_orchestrator_takes_its_graph_with_it_and_the_bag_is_closed(
 
 
 def test_a_hung_leg_is_named(tmp_path, ros_env, procs):
-    # hung after 4 s without progress, not the default 10 (a tick waits at most 1 s)
+    # --hang-timeout 8, not the default 10: the leg is named once the bridge's reports named
+    # it for half of it, before the clock stuck for all of it (at 4 the stuck clock came
+    # first once beside the other lane: the first report a lockstep timeout, 1 s, and more)
     proc, bag, pid = _run_until_recording(tmp_path, ros_env, procs, 'hung', 'leg_lr',
-                                          '--hang-timeout', '4')
+                                          '--hang-timeout', '8')
     os.kill(pid, signal.SIGSTOP)
     try:
         assert proc.wait(timeout=90) != 0
