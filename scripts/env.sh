@@ -22,7 +22,8 @@ export COLCON_CURRENT_PREFIX="$_hexapod_root/install"
 unset COLCON_CURRENT_PREFIX
 export ROS_AUTOMATIC_DISCOVERY_RANGE="${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}"
 export RMW_IMPLEMENTATION="${RMW_IMPLEMENTATION:-rmw_fastrtps_cpp}"
-# the participants announce themselves every 0.25 s, not 3 s (the profile says why)
+# Fast DDS's announcements and heartbeats quicker (the profile says why; the path is
+# ros_interface.fastdds_profiles', for the processes a shell starts itself)
 export FASTRTPS_DEFAULT_PROFILES_FILE="${FASTRTPS_DEFAULT_PROFILES_FILE:-$_hexapod_root/install/hexapod_interface/share/hexapod_interface/config/fastdds_profiles.xml}"
 export HEXAPOD_ROOT="$_hexapod_root"
 unset _hexapod_root _hexapod_venv

@@ -60,22 +60,20 @@ def test_every_tick_is_in_the_bag_beside_cpu_hogs(tmp_path, ros_env, rate):
     longer)."""
     ctx = mp.get_context('spawn')      # the test process has threads: no fork
     stop = ctx.Event()
-    hogs = [ctx.Process(target=_hog, args=(stop,), daemon=True) for _ in range(1)]
-    for h in hogs:
-        h.start()
+    hog = ctx.Process(target=_hog, args=(stop,), daemon=True)
+    hog.start()
+    duration = 1.0 if rate > 100 else 2.0
     try:
         # 20 Hz a process per node, 500 Hz composed (both ways at both rates, longer:
         # benchmarks/bench_lossless.py)
         out, bag = _run(tmp_path, ros_env, f'r{rate:g}', *(('--composed',) if rate > 100 else ()),
-                        duration=1.0 if rate > 100 else 2.0, control_rate=rate)
+                        duration=duration, control_rate=rate)
     finally:
         stop.set()
-        for h in hogs:
-            h.join(timeout=5)
+        hog.join(timeout=5)
     assert out.returncode == 0, out.stdout + out.stderr
     stamps = list(message_stamps(bag))
     ticks = [s for t, s in stamps if t == '/clock']
-    duration = 1.0 if rate > 100 else 2.0
     assert len(ticks) == int(round(duration * rate)) + 1
     assert incomplete_ticks(stamps, tick_topics(list(graph_types()))) == []
 

@@ -285,9 +285,10 @@ def local_discovery(env: Any) -> Any:
     participant, or a child's environment), each unless the caller chose: on this machine
     only (ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST) and the Fast DDS profiles."""
     env.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
-    profiles = fastdds_profiles()
-    if profiles:
-        env.setdefault(FASTDDS_PROFILES, profiles)
+    if FASTDDS_PROFILES not in env:         # (the package index is looked up only then)
+        profiles = fastdds_profiles()
+        if profiles:
+            env[FASTDDS_PROFILES] = profiles
     return env
 
 
